@@ -1,0 +1,43 @@
+//! # rodgas
+//!
+//! Event-driven simulation of a one-dimensional driven granular gas:
+//! N inelastic hard rods (mass m, length sigma) on a ring of length L,
+//! colliding with restitution r and heated by a stochastic bath (Kramers,
+//! Andersen or white-noise kicks), as in Cecconi, Diotallevi, Marini Bettolo
+//! Marconi & Puglisi, "Fluid-like behavior of a one-dimensional granular gas".
+//!
+//! Main types:
+//! - [`Params`] (the state point) and [`Controls`] (bath step, durations, seed);
+//! - [`Engine`]: exact, time-ordered collisions with piecewise-exact
+//!   Ornstein-Uhlenbeck flights; it changes the [`State`];
+//! - [`observe::Observer`]: read-only measurements such as [`observe::Thermo`];
+//! - [`run::run`]: warm-up, production, block-averaged errors;
+//! - [`theory`]: the closed forms, each citing its source.
+//!
+//! ```
+//! use rodgas::{observe::{Observer, Thermo}, run, Controls, Params};
+//! let p = Params { n: 20, length: 20.0, restitution: 1.0, ..Params::default() };
+//! let c = Controls { warmup: 20.0, time: 200.0, dt: Some(0.01), seed: 3, ..Controls::default() };
+//! let layout = run::layout(&p, &c).unwrap();
+//! let mut thermo = Thermo::new(&layout);
+//! let out = run::run(&p, &c, &mut [&mut thermo as &mut dyn Observer], |_| true).unwrap();
+//! let t = out.reports[0].scalars.iter().find(|s| s.name == "temperature").unwrap();
+//! // Elastic rods in a Kramers bath equilibrate at T_g = T_b = 1.
+//! assert!((t.value.mean - 1.0).abs() < 6.0 * t.value.stderr + 0.05);
+//! ```
+
+pub mod engine;
+pub mod kinematics;
+pub mod noise;
+pub mod observe;
+pub mod params;
+pub mod queue;
+pub mod run;
+pub mod state;
+pub mod stats;
+pub mod theory;
+
+pub use engine::{Counters, Engine, EngineError};
+pub use params::{BathKind, Controls, Guard, ParamError, Params};
+pub use state::State;
+pub use stats::Estimate;

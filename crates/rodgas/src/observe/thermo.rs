@@ -1,0 +1,102 @@
+//! The scalar thermodynamics of DESIGN §3: temperature, pressure (kinetic
+//! and collisional), collision rates, kurtosis and energy fluctuation.
+
+use super::{Layout, Observer, Report, StepInfo};
+use crate::params::Params;
+use crate::state::State;
+use crate::stats::BlockAverager;
+
+// Series sampled once per bath step.
+const T_TIME: usize = 0; // kinetic_integral / (N dt) = time average of m v^2 over the step
+const V2: usize = 1; // snapshot (1/N) sum v^2
+const V4: usize = 2; // snapshot (1/N) sum v^4
+const E: usize = 3; // snapshot E = m sum v^2 / 2
+const E2: usize = 4; // E^2
+const RATE: usize = 5; // collisions / (N dt)
+const FAST_RATE: usize = 6; // fast collisions / (N dt)
+const IMPULSE_RATE: usize = 7; // sum of impulses / dt
+const WIDTH: usize = 8;
+
+/// Block-averaged scalars. T_g is the exact time average of m v^2 along the
+/// simulated trajectory (not only at the sampling instants); kurtosis and
+/// energy fluctuations use snapshots after each bath step.
+#[derive(Debug, Clone)]
+pub struct Thermo {
+    blocks: BlockAverager,
+    row: [f64; WIDTH],
+}
+
+impl Thermo {
+    pub fn new(layout: &Layout) -> Self {
+        Self {
+            blocks: BlockAverager::new(WIDTH, layout.blocks),
+            row: [0.0; WIDTH],
+        }
+    }
+}
+
+impl Observer for Thermo {
+    fn name(&self) -> &str {
+        "thermo"
+    }
+
+    fn observe(&mut self, state: &State, step: &StepInfo) {
+        let n = state.n() as f64;
+        let (mut s2, mut s4) = (0.0, 0.0);
+        for &v in &state.v {
+            let v2 = v * v;
+            s2 += v2;
+            s4 += v2 * v2;
+        }
+        let e = 0.5 * state.mass * s2;
+        self.row = [
+            step.kinetic_integral / (n * step.dt),
+            s2 / n,
+            s4 / n,
+            e,
+            e * e,
+            step.n_collisions as f64 / (n * step.dt),
+            step.n_fast_collisions as f64 / (n * step.dt),
+            step.impulse_sum / step.dt,
+        ];
+        self.blocks.push(step.block, &self.row);
+    }
+
+    fn report(&self, p: &Params, _layout: &Layout) -> Report {
+        let rho = p.density();
+        let coll = p.sigma / p.length;
+        let b = &self.blocks;
+        let mut r = Report::default();
+        let temperature = b.mean(T_TIME);
+        r.scalar("temperature", "energy (k_B = 1)", temperature);
+        r.scalar(
+            "pressure",
+            "energy/length",
+            b.jackknife(|m| rho * m[T_TIME] + coll * m[IMPULSE_RATE]),
+        );
+        r.scalar(
+            "pressure_kinetic",
+            "energy/length",
+            b.jackknife(|m| rho * m[T_TIME]),
+        );
+        r.scalar(
+            "pressure_collisional",
+            "energy/length",
+            b.jackknife(|m| coll * m[IMPULSE_RATE]),
+        );
+        r.scalar("collision_rate", "1/time (per rod)", b.mean(RATE));
+        r.scalar("collision_rate_fast", "1/time (per rod)", b.mean(FAST_RATE));
+        r.scalar("kurtosis", "1", b.jackknife(|m| m[V4] / (m[V2] * m[V2])));
+        r.scalar(
+            "energy_fluctuation",
+            "1",
+            b.jackknife(|m| (m[E2] - m[E] * m[E]) / (m[E] * m[E])),
+        );
+        r.scalar(
+            "temperature_snapshot",
+            "energy (k_B = 1)",
+            b.jackknife(|m| p.mass * m[V2]),
+        );
+        r
+    }
+}

@@ -1,0 +1,439 @@
+//! The state point (physics) and the run controls, with validation.
+//!
+//! Units: lengths in the units of `length`, masses in units of `mass`
+//! (m = 1 by default), temperatures in energy units (k_B = 1), times in the
+//! unit implied by those (sqrt(m L^2 / T)). Every public field says its meaning.
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// A parameter that breaks a rule. The message names the parameter and the rule.
+#[derive(Debug, Clone, Error, PartialEq)]
+#[error("{parameter} {rule}")]
+pub struct ParamError {
+    /// Name of the offending parameter, as spelled on the command line / in TOML.
+    pub parameter: String,
+    /// The rule it breaks, including the value it had.
+    pub rule: String,
+}
+
+impl ParamError {
+    pub fn new(parameter: impl Into<String>, rule: impl Into<String>) -> Self {
+        Self {
+            parameter: parameter.into(),
+            rule: rule.into(),
+        }
+    }
+}
+
+/// The stochastic bath acting on every rod.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum BathKind {
+    /// Kramers (Langevin) bath of the paper: m dv/dt = -m gamma v + xi,
+    /// <xi xi> = 2 gamma m T_b delta. Integrated as piecewise-exact
+    /// Ornstein-Uhlenbeck: friction flights, Gaussian kick at each bath step.
+    #[default]
+    Kramers,
+    /// Andersen thermostat: each rod's velocity is redrawn from the
+    /// Maxwellian at T_b at Poisson times of rate `andersen_rate` per rod;
+    /// free flights (no friction) in between.
+    Andersen,
+    /// White-noise kicks without friction (Williams & MacKintosh, PRE 1996,
+    /// the gamma -> 0 limit with gamma T_b fixed): dv = sqrt(2 gamma T_b/m) dW.
+    Kicks,
+}
+
+impl BathKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            BathKind::Kramers => "kramers",
+            BathKind::Andersen => "andersen",
+            BathKind::Kicks => "kicks",
+        }
+    }
+}
+
+/// The physical state point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Params {
+    /// Number of rods N (>= 1).
+    pub n: usize,
+    /// Ring circumference L [length].
+    pub length: f64,
+    /// Rod length sigma [length] (>= 0, N sigma < L).
+    pub sigma: f64,
+    /// Rod mass m [mass] (> 0).
+    pub mass: f64,
+    /// Coefficient of normal restitution r in [0, 1].
+    pub restitution: f64,
+    /// Bath friction gamma [1/time] (>= 0). For `kicks` only gamma T_b matters.
+    pub gamma: f64,
+    /// Bath temperature T_b [energy] (>= 0).
+    pub bath_temperature: f64,
+    /// Which bath heats the rods.
+    pub bath: BathKind,
+    /// Andersen collision rate nu per rod [1/time] (used by `andersen` only).
+    pub andersen_rate: f64,
+    /// Hard-core collisions on (false = free rods that pass through each other).
+    pub collisions: bool,
+}
+
+impl Default for Params {
+    /// The paper's common parameters (sigma = gamma = 0.2, T_b = m = 1) at
+    /// N = 40, L = 40, r = 0.6.
+    fn default() -> Self {
+        Self {
+            n: 40,
+            length: 40.0,
+            sigma: 0.2,
+            mass: 1.0,
+            restitution: 0.6,
+            gamma: 0.2,
+            bath_temperature: 1.0,
+            bath: BathKind::Kramers,
+            andersen_rate: 1.0,
+            collisions: true,
+        }
+    }
+}
+
+fn finite(name: &str, x: f64) -> Result<(), ParamError> {
+    if x.is_finite() {
+        Ok(())
+    } else {
+        Err(ParamError::new(
+            name,
+            format!("must be a finite number, got {x}"),
+        ))
+    }
+}
+
+fn positive(name: &str, x: f64) -> Result<(), ParamError> {
+    finite(name, x)?;
+    if x > 0.0 {
+        Ok(())
+    } else {
+        Err(ParamError::new(name, format!("must be > 0, got {x}")))
+    }
+}
+
+fn non_negative(name: &str, x: f64) -> Result<(), ParamError> {
+    finite(name, x)?;
+    if x >= 0.0 {
+        Ok(())
+    } else {
+        Err(ParamError::new(name, format!("must be >= 0, got {x}")))
+    }
+}
+
+impl Params {
+    /// Check every rule; the first broken one is returned.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        if self.n == 0 {
+            return Err(ParamError::new("n", "must be >= 1, got 0"));
+        }
+        if self.n > u32::MAX as usize / 2 {
+            return Err(ParamError::new(
+                "n",
+                format!("must be <= {}, got {}", u32::MAX / 2, self.n),
+            ));
+        }
+        positive("length", self.length)?;
+        non_negative("sigma", self.sigma)?;
+        positive("mass", self.mass)?;
+        finite("restitution", self.restitution)?;
+        if !(0.0..=1.0).contains(&self.restitution) {
+            return Err(ParamError::new(
+                "restitution",
+                format!("must lie in [0, 1], got {}", self.restitution),
+            ));
+        }
+        non_negative("gamma", self.gamma)?;
+        non_negative("bath_temperature", self.bath_temperature)?;
+        if self.bath == BathKind::Andersen {
+            non_negative("andersen_rate", self.andersen_rate)?;
+        }
+        if self.collisions && self.n as f64 * self.sigma >= self.length {
+            return Err(ParamError::new(
+                "sigma",
+                format!(
+                    "must satisfy n*sigma < length (free length > 0), got n*sigma = {} >= length = {}",
+                    self.n as f64 * self.sigma,
+                    self.length
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Number density rho = N/L [1/length].
+    pub fn density(&self) -> f64 {
+        self.n as f64 / self.length
+    }
+
+    /// Free length F = L - N sigma [length].
+    pub fn free_length(&self) -> f64 {
+        self.length - self.n as f64 * self.sigma
+    }
+
+    /// Mean free path lambda = (1 - rho sigma)/rho = F/N [length] (paper Eq. tauc).
+    pub fn mean_free_path(&self) -> f64 {
+        self.free_length() / self.n as f64
+    }
+
+    /// Friction rate applied during flights [1/time]: gamma for Kramers,
+    /// 0 for Andersen and kicks.
+    pub fn flight_friction(&self) -> f64 {
+        match self.bath {
+            BathKind::Kramers => self.gamma,
+            BathKind::Andersen | BathKind::Kicks => 0.0,
+        }
+    }
+
+    /// Whether the bath injects any energy at all.
+    pub fn bath_is_active(&self) -> bool {
+        match self.bath {
+            BathKind::Kramers | BathKind::Kicks => self.gamma > 0.0 && self.bath_temperature > 0.0,
+            BathKind::Andersen => self.andersen_rate > 0.0,
+        }
+    }
+}
+
+/// The inelastic-collapse guard: the TC model of Luding & McNamara
+/// (Granular Matter 1, 113 (1998)). A collision that happens within `tc` of
+/// either rod's previous collision is made elastic (r = 1). Triggers are
+/// counted and reported; `max_events_per_step` is a last-resort cap that turns a
+/// runaway cascade into an error instead of a hang.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Guard {
+    /// Contact duration t_c [time]. `None`: `TC_OVER_TAU_C` times the
+    /// estimated mean free time lambda sqrt(m/T_b).
+    pub tc: Option<f64>,
+    /// Hard cap on events in one bath step (error when exceeded).
+    pub max_events_per_step: u64,
+}
+
+/// Default t_c in units of the mean free time lambda sqrt(m/T_b).
+pub const TC_OVER_TAU_C: f64 = 1e-6;
+
+impl Default for Guard {
+    fn default() -> Self {
+        Self {
+            tc: None,
+            max_events_per_step: 50_000_000,
+        }
+    }
+}
+
+/// Run controls: the bath step, the durations, the seed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Controls {
+    /// Bath step tau [time]; `None` chooses it from the state point
+    /// (see [`Controls::default_dt`]).
+    pub dt: Option<f64>,
+    /// Warm-up time before measuring [time].
+    pub warmup: f64,
+    /// Production (measurement) time [time].
+    pub time: f64,
+    /// Master seed: the run is a pure function of (params, controls).
+    pub seed: u64,
+    /// Number of blocks for block-averaged standard errors (>= 4).
+    pub blocks: usize,
+    /// Collapse guard.
+    pub guard: Guard,
+}
+
+impl Default for Controls {
+    fn default() -> Self {
+        Self {
+            dt: None,
+            warmup: 500.0,
+            time: 5000.0,
+            seed: 1,
+            blocks: 32,
+            guard: Guard::default(),
+        }
+    }
+}
+
+/// Default bath step in units of the mean free time: tau = DT_OVER_TAU_C * tau_c.
+pub const DT_OVER_TAU_C: f64 = 0.004;
+/// Default bath step in units of 1/gamma: tau <= DT_GAMMA / gamma.
+pub const DT_GAMMA: f64 = 0.002;
+
+impl Controls {
+    pub fn validate(&self, params: &Params) -> Result<(), ParamError> {
+        if let Some(dt) = self.dt {
+            positive("dt", dt)?;
+        }
+        non_negative("warmup", self.warmup)?;
+        positive("time", self.time)?;
+        if self.blocks < 4 {
+            return Err(ParamError::new(
+                "blocks",
+                format!("must be >= 4, got {}", self.blocks),
+            ));
+        }
+        if let Some(tc) = self.guard.tc {
+            non_negative("guard.tc", tc)?;
+        }
+        if self.guard.max_events_per_step == 0 {
+            return Err(ParamError::new(
+                "guard.max_events_per_step",
+                "must be >= 1, got 0",
+            ));
+        }
+        let dt = self.resolved_dt(params);
+        if self.time / dt > 1e15 {
+            return Err(ParamError::new(
+                "time",
+                format!(
+                    "must be at most 1e15 bath steps, got time/dt = {:e}",
+                    self.time / dt
+                ),
+            ));
+        }
+        if self.blocks as f64 > (self.time / dt).floor() {
+            return Err(ParamError::new(
+                "time",
+                format!(
+                    "must cover at least one bath step per block ({} blocks), got time/dt = {}",
+                    self.blocks,
+                    self.time / dt
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The bath step actually used [time].
+    pub fn resolved_dt(&self, params: &Params) -> f64 {
+        self.dt.unwrap_or_else(|| Self::default_dt(params))
+    }
+
+    /// The automatic bath step.
+    ///
+    /// tau = min(DT_OVER_TAU_C * tau_c, DT_GAMMA / gamma), with
+    /// tau_c = lambda sqrt(m/T_b) the mean free time at the bath temperature
+    /// (a lower bound on the true one, since T_g <= T_b). Without any bath
+    /// (pure event-driven MD) the step is only a scheduling horizon: tau = tau_c.
+    /// Free rods use lambda = L/N.
+    pub fn default_dt(p: &Params) -> f64 {
+        let lambda = if p.collisions {
+            p.mean_free_path()
+        } else {
+            p.length / p.n as f64
+        };
+        let t_ref = if p.bath_temperature > 0.0 {
+            p.bath_temperature
+        } else {
+            1.0
+        };
+        let tau_c = lambda * (p.mass / t_ref).sqrt();
+        if !p.bath_is_active() {
+            return tau_c;
+        }
+        let mut dt = DT_OVER_TAU_C * tau_c;
+        let rate = match p.bath {
+            BathKind::Kramers | BathKind::Kicks => p.gamma,
+            BathKind::Andersen => p.andersen_rate,
+        };
+        if rate > 0.0 {
+            dt = dt.min(DT_GAMMA / rate);
+        }
+        dt
+    }
+
+    /// The guard's contact time t_c [time] actually used.
+    pub fn resolved_tc(&self, p: &Params) -> f64 {
+        self.guard.tc.unwrap_or_else(|| {
+            let t_ref = if p.bath_temperature > 0.0 {
+                p.bath_temperature
+            } else {
+                1.0
+            };
+            TC_OVER_TAU_C * p.mean_free_path() * (p.mass / t_ref).sqrt()
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_params_are_valid() {
+        Params::default().validate().unwrap();
+        Controls::default().validate(&Params::default()).unwrap();
+    }
+
+    #[test]
+    fn bad_values_name_parameter_and_rule() {
+        let cases: Vec<(Params, &str)> = vec![
+            (
+                Params {
+                    n: 0,
+                    ..Params::default()
+                },
+                "n must be >= 1",
+            ),
+            (
+                Params {
+                    length: -1.0,
+                    ..Params::default()
+                },
+                "length must be > 0",
+            ),
+            (
+                Params {
+                    sigma: f64::NAN,
+                    ..Params::default()
+                },
+                "sigma must be a finite number",
+            ),
+            (
+                Params {
+                    mass: 0.0,
+                    ..Params::default()
+                },
+                "mass must be > 0",
+            ),
+            (
+                Params {
+                    restitution: 1.5,
+                    ..Params::default()
+                },
+                "restitution must lie in [0, 1]",
+            ),
+            (
+                Params {
+                    gamma: -0.1,
+                    ..Params::default()
+                },
+                "gamma must be >= 0",
+            ),
+            (
+                Params {
+                    bath_temperature: f64::INFINITY,
+                    ..Params::default()
+                },
+                "bath_temperature must be a finite",
+            ),
+            (
+                Params {
+                    n: 200,
+                    ..Params::default()
+                },
+                "sigma must satisfy n*sigma < length",
+            ),
+        ];
+        for (p, msg) in cases {
+            let e = p.validate().unwrap_err().to_string();
+            assert!(e.starts_with(msg), "{e:?} should start with {msg:?}");
+        }
+    }
+}

@@ -1,0 +1,109 @@
+//! The microscopic state: unwrapped positions and velocities of the rods.
+
+use crate::noise::{Noise, Purpose};
+use crate::params::Params;
+
+/// Positions are *unwrapped* centre positions [length]: rods never pass, so
+/// label order is spatial order and x_0 < x_1 < ... < x_{N-1} < x_0 + L
+/// holds at all times (with hard cores, gaps of at least sigma). The
+/// position on the ring is x mod L. Velocities in [length/time].
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    /// Unwrapped centre positions x_i [length].
+    pub x: Vec<f64>,
+    /// Velocities v_i [length/time].
+    pub v: Vec<f64>,
+    /// Simulated time since the start (warm-up included) [time].
+    pub time: f64,
+    /// Ring circumference L [length].
+    pub length: f64,
+    /// Rod length sigma [length].
+    pub sigma: f64,
+    /// Rod mass m [mass].
+    pub mass: f64,
+}
+
+impl State {
+    /// Rods on an equispaced lattice with Maxwellian velocities at T_b (or at
+    /// T = 1 when T_b = 0), drawn from the counter-based noise.
+    pub fn lattice(p: &Params, noise: &Noise) -> Self {
+        let n = p.n;
+        let a = p.length / n as f64;
+        let t0 = if p.bath_temperature > 0.0 {
+            p.bath_temperature
+        } else {
+            1.0
+        };
+        let sd = (t0 / p.mass).sqrt();
+        let key = noise.step_key(0, Purpose::Init);
+        let x = (0..n).map(|i| (i as f64 + 0.5) * a).collect();
+        let v = (0..n).map(|i| sd * key.rod(i as u64).gaussian()).collect();
+        Self {
+            x,
+            v,
+            time: 0.0,
+            length: p.length,
+            sigma: p.sigma,
+            mass: p.mass,
+        }
+    }
+
+    pub fn n(&self) -> usize {
+        self.x.len()
+    }
+
+    /// Gap of pair `i` = (i-1, i) (pair 0 is the wrap-around pair (N-1, 0)):
+    /// x_i - x_{i-1} - sigma [length], >= 0 for hard rods.
+    #[inline]
+    pub fn gap(&self, i: usize) -> f64 {
+        let n = self.n();
+        if i == 0 {
+            self.x[0] + self.length - self.x[n - 1] - self.sigma
+        } else {
+            self.x[i] - self.x[i - 1] - self.sigma
+        }
+    }
+
+    /// Centre-to-centre spacing dx_i = x_i - x_{i-1} (>= sigma) [length].
+    #[inline]
+    pub fn spacing(&self, i: usize) -> f64 {
+        self.gap(i) + self.sigma
+    }
+
+    /// Position on the ring, in [0, L) [length].
+    pub fn wrapped(&self, i: usize) -> f64 {
+        self.x[i].rem_euclid(self.length)
+    }
+
+    /// Total kinetic energy E = m sum v^2 / 2 [energy].
+    pub fn kinetic_energy(&self) -> f64 {
+        0.5 * self.mass * self.v.iter().map(|v| v * v).sum::<f64>()
+    }
+
+    /// Total momentum m sum v [mass length/time].
+    pub fn momentum(&self) -> f64 {
+        self.mass * self.v.iter().sum::<f64>()
+    }
+
+    /// Check the hard-rod invariants: finite values, label order and no
+    /// overlap beyond `tol` (absolute, in length units). N = 1 has no pair.
+    pub fn check_hard_core(&self, tol: f64) -> Result<(), String> {
+        if let Some(i) = (0..self.n()).find(|&i| !self.x[i].is_finite() || !self.v[i].is_finite()) {
+            return Err(format!("rod {i} has a non-finite position or velocity"));
+        }
+        if self.n() < 2 {
+            return Ok(());
+        }
+        for i in 0..self.n() {
+            let g = self.gap(i);
+            if g < -tol {
+                return Err(format!(
+                    "overlap of pair ({}, {i}): gap {g:e} at time {}",
+                    if i == 0 { self.n() - 1 } else { i - 1 },
+                    self.time
+                ));
+            }
+        }
+        Ok(())
+    }
+}
