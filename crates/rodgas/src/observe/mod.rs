@@ -14,6 +14,56 @@ use serde::{Deserialize, Serialize};
 pub mod thermo;
 pub use thermo::Thermo;
 
+/// Which observers a run carries, and their settings. The thermodynamic
+/// scalars ([`Thermo`]) are always on. TOML/JSON keys are the field names.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ObserverConfig {
+    pub velocity_pdf: bool,
+    pub spacing_pdf: bool,
+    pub collision_time_pdf: bool,
+    pub structure_factor: bool,
+    pub velocity_structure: bool,
+    pub msd: bool,
+}
+
+impl Default for ObserverConfig {
+    /// Everything on (a single run); sweeps use [`ObserverConfig::scalars_only`].
+    fn default() -> Self {
+        Self::all()
+    }
+}
+
+impl ObserverConfig {
+    pub fn all() -> Self {
+        Self {
+            velocity_pdf: true,
+            spacing_pdf: true,
+            collision_time_pdf: true,
+            structure_factor: true,
+            velocity_structure: true,
+            msd: true,
+        }
+    }
+    pub fn scalars_only() -> Self {
+        Self {
+            velocity_pdf: false,
+            spacing_pdf: false,
+            collision_time_pdf: false,
+            structure_factor: false,
+            velocity_structure: false,
+            msd: false,
+        }
+    }
+}
+
+/// The observers of a run, [`Thermo`] first. The caller owns them and passes
+/// `&mut` references to [`crate::run::run`].
+pub fn build(_p: &Params, layout: &Layout, _cfg: &ObserverConfig) -> Vec<Box<dyn Observer + Send>> {
+    let v: Vec<Box<dyn Observer + Send>> = vec![Box::new(Thermo::new(layout))];
+    v
+}
+
 /// How the production run is laid out in time; fixed before it starts so
 /// observers can size their accumulators.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
