@@ -17,7 +17,9 @@ fn main() {
         warmup: 100.0,
         time: args[3],
         dt: if args[4] > 0.0 { Some(args[4]) } else { None },
-        seed: 1,
+        seed: std::env::var("SEED")
+            .map(|s| s.parse().unwrap())
+            .unwrap_or(1),
         ..Controls::default()
     };
     let layout = run::layout(&p, &c).unwrap();

@@ -45,7 +45,7 @@ pub struct Noise {
 impl Noise {
     pub fn new(seed: u64) -> Self {
         Self {
-            key: mix64(seed ^ 0x5EED_0F_0D_6A5),
+            key: mix64(seed ^ 0x05EE_D0F0_D6A5),
         }
     }
 

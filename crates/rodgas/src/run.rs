@@ -80,7 +80,7 @@ pub fn run(
     for _ in 0..lay.warmup_steps {
         engine.step()?;
         done += 1;
-        if done % report_every == 0
+        if done.is_multiple_of(report_every)
             && !progress(Progress {
                 steps_done: done,
                 steps_total: total,
@@ -111,7 +111,7 @@ pub fn run(
             }
             produced += 1;
             done += 1;
-            if done % report_every == 0
+            if done.is_multiple_of(report_every)
                 && !progress(Progress {
                     steps_done: done,
                     steps_total: total,

@@ -17,9 +17,11 @@ const FAST_RATE: usize = 6; // fast collisions / (N dt)
 const IMPULSE_RATE: usize = 7; // sum of impulses / dt
 const WIDTH: usize = 8;
 
-/// Block-averaged scalars. T_g is the exact time average of m v^2 along the
-/// simulated trajectory (not only at the sampling instants); kurtosis and
-/// energy fluctuations use snapshots after each bath step.
+/// Block-averaged scalars, from snapshots after every bath step (after the
+/// kick: for rods that do not collide the piecewise-exact OU scheme samples
+/// the exact velocity process at those instants, so T_g = T_b holds there
+/// for any dt, whereas the in-step trajectory lacks the noise not yet
+/// delivered). Collision counts and impulses are summed over all steps.
 #[derive(Debug, Clone)]
 pub struct Thermo {
     blocks: BlockAverager,
@@ -67,17 +69,21 @@ impl Observer for Thermo {
         let coll = p.sigma / p.length;
         let b = &self.blocks;
         let mut r = Report::default();
-        let temperature = b.mean(T_TIME);
-        r.scalar("temperature", "energy (k_B = 1)", temperature);
+        let mass = p.mass;
+        r.scalar(
+            "temperature",
+            "energy (k_B = 1)",
+            b.jackknife(|m| mass * m[V2]),
+        );
         r.scalar(
             "pressure",
             "energy/length",
-            b.jackknife(|m| rho * m[T_TIME] + coll * m[IMPULSE_RATE]),
+            b.jackknife(|m| rho * mass * m[V2] + coll * m[IMPULSE_RATE]),
         );
         r.scalar(
             "pressure_kinetic",
             "energy/length",
-            b.jackknife(|m| rho * m[T_TIME]),
+            b.jackknife(|m| rho * mass * m[V2]),
         );
         r.scalar(
             "pressure_collisional",
@@ -92,10 +98,12 @@ impl Observer for Thermo {
             "1",
             b.jackknife(|m| (m[E2] - m[E] * m[E]) / (m[E] * m[E])),
         );
+        // Diagnostic: time average of m v^2 along the in-step trajectory
+        // (below `temperature` by O(gamma dt) T_b: noise arrives at step ends).
         r.scalar(
-            "temperature_snapshot",
+            "temperature_in_step_average",
             "energy (k_B = 1)",
-            b.jackknife(|m| p.mass * m[V2]),
+            b.mean(T_TIME),
         );
         r
     }

@@ -1,0 +1,162 @@
+//! Tier 3 of STYLE.md: elastic rods in a bath form an equilibrium hard-rod
+//! gas, whose properties are known exactly (DESIGN §4). Fixed seeds; each
+//! check is a z-score against the block-averaged standard error plus a
+//! relative bound.
+
+use rodgas::observe::{Observer, Thermo};
+use rodgas::{run, BathKind, Controls, Estimate, Params};
+
+fn scalars(p: &Params, c: &Controls) -> impl Fn(&str) -> Estimate {
+    let layout = run::layout(p, c).unwrap();
+    let mut thermo = Thermo::new(&layout);
+    let out = run::run(p, c, &mut [&mut thermo as &mut dyn Observer], |_| true).unwrap();
+    let report = out.reports[0].clone();
+    move |name: &str| {
+        report
+            .scalars
+            .iter()
+            .find(|s| s.name == name)
+            .unwrap_or_else(|| panic!("no {name}"))
+            .value
+    }
+}
+
+/// |value - expected| < 6 stderr and < `rel` relative (HOOMD's assert_close).
+fn assert_close(name: &str, e: Estimate, expected: f64, rel: f64) {
+    let z = e.z(expected);
+    eprintln!(
+        "{name}: {:.6} ± {:.6} vs {expected:.6} (z = {z:.2})",
+        e.mean, e.stderr
+    );
+    assert!(
+        e.stderr > 0.0 && e.stderr.is_finite(),
+        "{name}: bad stderr {}",
+        e.stderr
+    );
+    assert!(
+        z.abs() < 6.0,
+        "{name}: {} ± {} vs {expected}, z = {z}",
+        e.mean,
+        e.stderr
+    );
+    assert!(
+        ((e.mean - expected) / expected).abs() < rel,
+        "{name}: relative error above {rel}"
+    );
+}
+
+/// Exact results for N elastic rods on a ring at temperature T (DESIGN §4):
+/// P = T (1/L + (N-1)/(L - N sigma)) from the configurational integral
+/// L F^{N-1}/(N-1)!; collision rate per rod (N-1)/F sqrt(T/(pi m)) (contact
+/// density of one gap, (N-1)/F, times the mean approach speed of two
+/// Maxwellians sqrt(T/(pi m))); kurtosis 3; energy fluctuation 2/N.
+fn check_equilibrium(p: &Params, c: &Controls, rel: f64) {
+    let s = scalars(p, c);
+    let (n, t) = (p.n as f64, p.bath_temperature);
+    let f = p.free_length();
+    assert_close("temperature", s("temperature"), t, rel);
+    assert_close(
+        "pressure",
+        s("pressure"),
+        t * (1.0 / p.length + (n - 1.0) / f),
+        rel,
+    );
+    assert_close(
+        "collision_rate",
+        s("collision_rate"),
+        (n - 1.0) / f * (t / (std::f64::consts::PI * p.mass)).sqrt(),
+        rel,
+    );
+    assert_close("kurtosis", s("kurtosis"), 3.0, rel);
+    assert_close(
+        "energy_fluctuation",
+        s("energy_fluctuation"),
+        2.0 / n,
+        5.0 * rel,
+    );
+}
+
+/// The paper's state point (N = L = 40, sigma = gamma = 0.2, T_b = 1), elastic.
+#[test]
+fn elastic_kramers_paper_point() {
+    let p = Params {
+        restitution: 1.0,
+        ..Params::default()
+    };
+    let c = Controls {
+        warmup: 100.0,
+        time: 15_000.0,
+        seed: 11,
+        ..Controls::default()
+    };
+    check_equilibrium(&p, &c, 0.02);
+}
+
+/// An odd point: m != 1, T_b != 1, gamma >= 1, high density (rho sigma = 0.75).
+#[test]
+fn elastic_kramers_odd_dense_point() {
+    let p = Params {
+        n: 50,
+        length: 20.0,
+        sigma: 0.3,
+        mass: 2.5,
+        restitution: 1.0,
+        gamma: 1.5,
+        bath_temperature: 0.7,
+        ..Params::default()
+    };
+    let c = Controls {
+        warmup: 20.0,
+        time: 1_500.0,
+        seed: 12,
+        ..Controls::default()
+    };
+    check_equilibrium(&p, &c, 0.02);
+}
+
+/// The Andersen bath also equilibrates elastic rods at T_b.
+#[test]
+fn elastic_andersen_equilibrium() {
+    let p = Params {
+        restitution: 1.0,
+        bath: BathKind::Andersen,
+        andersen_rate: 0.5,
+        ..Params::default()
+    };
+    let c = Controls {
+        warmup: 100.0,
+        time: 8_000.0,
+        seed: 13,
+        ..Controls::default()
+    };
+    check_equilibrium(&p, &c, 0.02);
+}
+
+/// Free rods in a Kramers bath: the piecewise-exact OU scheme samples the
+/// exact velocity process, so T_g = T_b and kurtosis 3 even for a coarse step.
+#[test]
+fn free_mode_is_exact_ou() {
+    let p = Params {
+        collisions: false,
+        n: 200,
+        length: 200.0,
+        ..Params::default()
+    };
+    let c = Controls {
+        dt: Some(0.5),
+        warmup: 50.0,
+        time: 20_000.0,
+        seed: 14,
+        ..Controls::default()
+    };
+    let s = scalars(&p, &c);
+    assert_close("temperature", s("temperature"), 1.0, 0.01);
+    assert_close("kurtosis", s("kurtosis"), 3.0, 0.01);
+    assert_close(
+        "energy_fluctuation",
+        s("energy_fluctuation"),
+        2.0 / 200.0,
+        0.05,
+    );
+    assert_eq!(s("collision_rate").mean, 0.0);
+}

@@ -1,0 +1,319 @@
+//! Tier 2 of STYLE.md: exact invariants of the engine on random states, the
+//! fast queue against the plain reference, determinism.
+
+use proptest::prelude::*;
+use rodgas::queue::{HeapQueue, SortedVecQueue};
+use rodgas::{BathKind, Controls, Engine, Params, State};
+
+/// A random hard-rod state: gaps drawn as random fractions of the free length.
+fn random_state(p: &Params, gaps: &[f64], v: &[f64], offset: f64) -> State {
+    let n = p.n;
+    let free = p.free_length();
+    let total: f64 = gaps.iter().sum();
+    let mut x = Vec::with_capacity(n);
+    let mut pos = offset;
+    for g in &gaps[..n] {
+        x.push(pos);
+        pos += p.sigma + free * g / total;
+    }
+    State {
+        x,
+        v: v.to_vec(),
+        time: 0.0,
+        length: p.length,
+        sigma: p.sigma,
+        mass: p.mass,
+    }
+}
+
+fn controls(dt: f64, seed: u64) -> Controls {
+    Controls {
+        dt: Some(dt),
+        warmup: 0.0,
+        time: 1e4,
+        blocks: 4,
+        seed,
+        ..Controls::default()
+    }
+}
+
+prop_compose! {
+    fn system()(n in 2usize..24, packing in 0.0f64..0.9, r in 0.0f64..=1.0,
+                gamma in prop_oneof![Just(0.0), 0.0f64..3.0], tb in prop_oneof![Just(0.0), 0.1f64..3.0],
+                mass in 0.2f64..5.0, length in 1.0f64..50.0, dt in 0.001f64..0.5,
+                bath in prop_oneof![Just(BathKind::Kramers), Just(BathKind::Andersen), Just(BathKind::Kicks)])
+        (gaps in prop::collection::vec(0.001f64..1.0, n), v in prop::collection::vec(-3.0f64..3.0, n),
+         offset in -100.0f64..100.0, n in Just(n), packing in Just(packing), r in Just(r), gamma in Just(gamma),
+         tb in Just(tb), mass in Just(mass), length in Just(length), dt in Just(dt), bath in Just(bath))
+        -> (Params, State, f64)
+    {
+        let p = Params { n, length, sigma: packing * length / n as f64, mass, restitution: r, gamma,
+                         bath_temperature: tb, bath, andersen_rate: 1.3, collisions: true };
+        let s = random_state(&p, &gaps, &v, offset);
+        (p, s, dt)
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    /// Rods never overlap or pass, whatever the bath, restitution, density
+    /// and step: label order is spatial order after every step.
+    #[test]
+    fn order_and_no_overlap((p, s, dt) in system(), seed in any::<u64>()) {
+        let mut e = Engine::from_state(&p, &controls(dt, seed), s, HeapQueue::default()).unwrap();
+        for _ in 0..60 {
+            e.step().unwrap();
+            let st = e.state();
+            // Rounding-level tolerance relative to the ring size.
+            prop_assert!(st.check_hard_core(1e-9 * p.length).is_ok(), "{:?}", st.check_hard_core(1e-9 * p.length));
+            for i in 1..p.n {
+                prop_assert!(st.x[i] > st.x[i - 1]);
+            }
+        }
+    }
+
+    /// Without a bath (gamma = 0, T_b = 0, Kramers) total momentum is
+    /// conserved by every collision, and for r = 1 so is kinetic energy.
+    #[test]
+    fn momentum_and_elastic_energy_without_bath((p, s, dt) in system(), elastic in any::<bool>()) {
+        let p = Params { gamma: 0.0, bath_temperature: 0.0, bath: BathKind::Kramers,
+                         restitution: if elastic { 1.0 } else { p.restitution }, ..p };
+        let p0 = s.momentum();
+        let e0 = s.kinetic_energy();
+        let scale = s.v.iter().map(|v| v.abs()).sum::<f64>() * p.mass + 1e-300;
+        let mut e = Engine::from_state(&p, &controls(dt, 1), s, HeapQueue::default()).unwrap();
+        let mut coll = 0;
+        for _ in 0..60 {
+            let t = e.step().unwrap();
+            coll += t.collisions;
+            let st = e.state();
+            prop_assert!((st.momentum() - p0).abs() <= 1e-12 * scale);
+            if elastic {
+                prop_assert!((st.kinetic_energy() - e0).abs() <= 1e-11 * e0.max(1e-300));
+            } else {
+                prop_assert!(st.kinetic_energy() <= e0 * (1.0 + 1e-12));
+            }
+        }
+        prop_assert_eq!(coll, e.counters().collisions);
+    }
+
+    /// The heap and the plain sorted-Vec queue see the same event sequences
+    /// and produce bit-identical trajectories.
+    #[test]
+    fn heap_matches_reference_queue((p, s, dt) in system(), seed in any::<u64>()) {
+        let c = controls(dt, seed);
+        let mut a = Engine::from_state(&p, &c, s.clone(), HeapQueue::default()).unwrap();
+        let mut b = Engine::from_state(&p, &c, s, SortedVecQueue::default()).unwrap();
+        for _ in 0..40 {
+            a.step().unwrap();
+            b.step().unwrap();
+        }
+        prop_assert_eq!(a.state(), b.state());
+        prop_assert_eq!(a.counters(), b.counters());
+    }
+}
+
+/// Two rods on a ring, no bath: the contact happens exactly when the gap
+/// closes, and velocities are exchanged for r = 1.
+#[test]
+fn two_rod_head_on_collision_time() {
+    let p = Params {
+        n: 2,
+        length: 10.0,
+        sigma: 1.0,
+        gamma: 0.0,
+        bath_temperature: 0.0,
+        restitution: 1.0,
+        ..Params::default()
+    };
+    let s = State {
+        x: vec![0.0, 3.0],
+        v: vec![1.0, -1.0],
+        time: 0.0,
+        length: 10.0,
+        sigma: 1.0,
+        mass: 1.0,
+    };
+    // Gap 2 closes at relative speed 2: contact at t = 1, at x = 1 and 2.
+    let mut e = Engine::from_state(&p, &controls(1.5, 0), s, HeapQueue::default()).unwrap();
+    e.set_record_collisions(true);
+    e.step().unwrap();
+    let c = e.last_collisions();
+    assert_eq!(c.len(), 1);
+    assert!((c[0].time - 1.0).abs() < 1e-14);
+    assert_eq!((c[0].left, c[0].right), (0, 1));
+    let st = e.state();
+    assert_eq!(st.v, vec![-1.0, 1.0]);
+    assert!((st.x[0] - 0.5).abs() < 1e-14 && (st.x[1] - 2.5).abs() < 1e-14);
+}
+
+/// Under friction the contact time is t* = -ln(1 - gamma g/u)/gamma (DESIGN §2).
+#[test]
+fn contact_time_under_friction() {
+    let gamma = 0.5;
+    let p = Params {
+        n: 2,
+        length: 10.0,
+        sigma: 1.0,
+        gamma,
+        bath_temperature: 0.0,
+        restitution: 0.5,
+        ..Params::default()
+    };
+    let s = State {
+        x: vec![0.0, 2.0],
+        v: vec![2.0, 0.0],
+        time: 0.0,
+        length: 10.0,
+        sigma: 1.0,
+        mass: 1.0,
+    };
+    let mut e = Engine::from_state(&p, &controls(2.0, 0), s, HeapQueue::default()).unwrap();
+    e.set_record_collisions(true);
+    e.step().unwrap();
+    let expected = -(1.0f64 - gamma * 1.0 / 2.0).ln() / gamma;
+    let c = e.last_collisions();
+    assert_eq!(c.len(), 1);
+    assert!(
+        (c[0].time - expected).abs() < 1e-13,
+        "{} vs {}",
+        c[0].time,
+        expected
+    );
+    // Approach speed at contact u0 e^{-gamma t*} = 2 (1 - gamma g/u0) = 1.5.
+    assert!((c[0].approach_speed - 1.5).abs() < 1e-13);
+    assert!((c[0].impulse - 0.75 * 1.5).abs() < 1e-13);
+}
+
+/// The wrap-around pair (N-1, 0) collides across the seam.
+#[test]
+fn wrap_pair_collides_across_the_seam() {
+    let p = Params {
+        n: 2,
+        length: 4.0,
+        sigma: 1.0,
+        gamma: 0.0,
+        bath_temperature: 0.0,
+        restitution: 1.0,
+        ..Params::default()
+    };
+    // Gaps: pair (0,1) = 2.0 - 0 - 1 = 1.0; seam pair (1,0) = 0 + 4 - 2 - 1 = 1.0.
+    // Rod 1 moves right at speed 1: hits rod 0 across the seam at t = 1.
+    let s = State {
+        x: vec![0.0, 2.0],
+        v: vec![0.0, 1.0],
+        time: 0.0,
+        length: 4.0,
+        sigma: 1.0,
+        mass: 1.0,
+    };
+    let mut e = Engine::from_state(&p, &controls(1.5, 0), s, HeapQueue::default()).unwrap();
+    e.set_record_collisions(true);
+    e.step().unwrap();
+    let c = e.last_collisions();
+    assert_eq!(c.len(), 1);
+    assert_eq!((c[0].left, c[0].right), (1, 0));
+    assert!((c[0].time - 1.0).abs() < 1e-14);
+}
+
+/// r = 0 with three rods in contact: a zero-time cascade that the TC guard
+/// ends; the engine neither hangs nor overlaps, and counts the triggers.
+#[test]
+fn sticky_cascade_is_guarded() {
+    let p = Params {
+        n: 3,
+        length: 10.0,
+        sigma: 1.0,
+        gamma: 0.0,
+        bath_temperature: 0.0,
+        restitution: 0.0,
+        ..Params::default()
+    };
+    let s = State {
+        x: vec![0.0, 1.0, 2.0 + 1e-12],
+        v: vec![0.0, 0.0, -1.0],
+        time: 0.0,
+        length: 10.0,
+        sigma: 1.0,
+        mass: 1.0,
+    };
+    let mut c = controls(0.5, 0);
+    c.guard.tc = Some(1e-6);
+    let mut e = Engine::from_state(&p, &c, s, HeapQueue::default()).unwrap();
+    for _ in 0..10 {
+        e.step().unwrap();
+        e.state().check_hard_core(1e-9).unwrap();
+    }
+    assert!(e.counters().guard_triggers > 0);
+    assert!((e.state().momentum() + 1.0).abs() < 1e-12);
+}
+
+/// A cascade beyond the event cap is an error, not a hang. (Unguarded, the
+/// zero-time r = 0 cascade of three touching rods takes dozens of events
+/// until the velocity differences round to zero.)
+#[test]
+fn event_cap_turns_collapse_into_error() {
+    let p = Params {
+        n: 3,
+        length: 10.0,
+        sigma: 1.0,
+        gamma: 0.0,
+        bath_temperature: 0.0,
+        restitution: 0.0,
+        ..Params::default()
+    };
+    let s = State {
+        x: vec![0.0, 1.0, 2.0 + 1e-12],
+        v: vec![0.0, 0.0, -1.0],
+        time: 0.0,
+        length: 10.0,
+        sigma: 1.0,
+        mass: 1.0,
+    };
+    let mut c = controls(0.5, 0);
+    c.guard.tc = Some(0.0); // guard off
+    c.guard.max_events_per_step = 10;
+    let mut e = Engine::from_state(&p, &c, s, HeapQueue::default()).unwrap();
+    let err = (0..5).map(|_| e.step()).find_map(|r| r.err());
+    assert!(
+        matches!(err, Some(rodgas::EngineError::Collapse { .. })),
+        "{err:?}"
+    );
+}
+
+/// Same parameters and seed: the same numbers bit for bit; another seed: not.
+#[test]
+fn determinism() {
+    let p = Params {
+        n: 30,
+        length: 30.0,
+        restitution: 0.7,
+        ..Params::default()
+    };
+    let run = |seed| {
+        let mut e = Engine::new(
+            &p,
+            &Controls {
+                dt: Some(0.01),
+                warmup: 0.0,
+                time: 100.0,
+                blocks: 4,
+                seed,
+                ..Controls::default()
+            },
+        )
+        .unwrap();
+        for _ in 0..2000 {
+            e.step().unwrap();
+        }
+        (e.state().clone(), e.counters())
+    };
+    let (a, ca) = run(5);
+    let (b, cb) = run(5);
+    assert_eq!(a, b);
+    assert_eq!(ca, cb);
+    assert!(ca.collisions > 100);
+    let (c, _) = run(6);
+    assert_ne!(a.v, c.v);
+}
