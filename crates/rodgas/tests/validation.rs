@@ -1,0 +1,165 @@
+//! Long physics validations of the numerical scheme (ignored by default).
+//!
+//! Run with:
+//!   cargo test --release -p rodgas --test validation -- --ignored --nocapture
+//!
+//! They print the numbers quoted in BENCHMARKS.md / the issue notes.
+
+use rodgas::observe::{Observer, Thermo};
+use rodgas::{run, Controls, Estimate, Params};
+
+fn scalars(p: &Params, c: &Controls) -> (impl Fn(&str) -> Estimate, rodgas::Counters, f64) {
+    let layout = run::layout(p, c).unwrap();
+    let mut thermo = Thermo::new(&layout);
+    let out = run::run(p, c, &mut [&mut thermo as &mut dyn Observer], |_| true).unwrap();
+    let report = out.reports[0].clone();
+    (
+        move |name: &str| {
+            report
+                .scalars
+                .iter()
+                .find(|s| s.name == name)
+                .unwrap()
+                .value
+        },
+        out.counters,
+        out.run.dt,
+    )
+}
+
+/// The state point at which an independent implementation collapsed with
+/// dt = 0.01 (issue 2): r = 0.6, N = 80, L = 40, sigma = gamma = 0.2, T_b = 1.
+fn collapse_point() -> Params {
+    Params {
+        n: 80,
+        length: 40.0,
+        restitution: 0.6,
+        ..Params::default()
+    }
+}
+
+/// Weighted least-squares line y = a + b x; returns (a, se(a), b).
+fn fit_line(x: &[f64], y: &[Estimate]) -> (f64, f64, f64) {
+    let w: Vec<f64> = y.iter().map(|e| 1.0 / (e.stderr * e.stderr)).collect();
+    let sw: f64 = w.iter().sum();
+    let sx: f64 = w.iter().zip(x).map(|(w, x)| w * x).sum();
+    let sxx: f64 = w.iter().zip(x).map(|(w, x)| w * x * x).sum();
+    let sy: f64 = w.iter().zip(y).map(|(w, y)| w * y.mean).sum();
+    let sxy: f64 = w
+        .iter()
+        .zip(x)
+        .zip(y)
+        .map(|((w, x), y)| w * x * y.mean)
+        .sum();
+    let det = sw * sxx - sx * sx;
+    let a = (sxx * sy - sx * sxy) / det;
+    let b = (sw * sxy - sx * sy) / det;
+    (a, (sxx / det).sqrt(), b)
+}
+
+/// dt convergence: T_g and P at several bath steps, extrapolated linearly to
+/// dt -> 0; the default step's systematic error must be below its own
+/// statistical error (DESIGN §2).
+#[test]
+#[ignore]
+fn dt_convergence_at_collapse_point() {
+    let p = collapse_point();
+    let dts = [0.02, 0.01, 0.005, 0.0025];
+    let mut xs = Vec::new();
+    let (mut ts, mut ps) = (Vec::new(), Vec::new());
+    for (k, &dt) in dts.iter().enumerate() {
+        let c = Controls {
+            dt: Some(dt),
+            warmup: 200.0,
+            time: 40_000.0,
+            seed: 100 + k as u64,
+            ..Controls::default()
+        };
+        let (s, counters, _) = scalars(&p, &c);
+        eprintln!(
+            "dt = {dt:<7} T_g = {:.5} ± {:.5}  P = {:.5} ± {:.5}  guard triggers = {}",
+            s("temperature").mean,
+            s("temperature").stderr,
+            s("pressure").mean,
+            s("pressure").stderr,
+            counters.guard_triggers
+        );
+        xs.push(dt);
+        ts.push(s("temperature"));
+        ps.push(s("pressure"));
+    }
+    let c = Controls {
+        warmup: 200.0,
+        time: 40_000.0,
+        seed: 99,
+        ..Controls::default()
+    };
+    let (s, counters, dt0) = scalars(&p, &c);
+    let (t_def, p_def) = (s("temperature"), s("pressure"));
+    eprintln!(
+        "default dt = {dt0:.5}: T_g = {:.5} ± {:.5}  P = {:.5} ± {:.5}  guard triggers = {}",
+        t_def.mean, t_def.stderr, p_def.mean, p_def.stderr, counters.guard_triggers
+    );
+    for (name, ys, def) in [("T_g", &ts, t_def), ("P", &ps, p_def)] {
+        let (a, se_a, b) = fit_line(&xs, ys);
+        let bias = b * dt0;
+        eprintln!(
+            "{name}: extrapolated dt->0 = {a:.5} ± {se_a:.5}, slope {b:.4}/time; bias of the default dt = {bias:.2e} (stat. error {:.2e}); default - extrapolation = {:.2e}",
+            def.stderr,
+            def.mean - a
+        );
+        assert!(
+            bias.abs() < def.stderr,
+            "{name}: default dt bias {bias} above stat error {}",
+            def.stderr
+        );
+        assert!(((def.mean - a) / (def.stderr.powi(2) + se_a.powi(2)).sqrt()).abs() < 4.0);
+    }
+}
+
+/// The TC guard's default t_c leaves T_g and P unchanged within errors: the
+/// same runs with t_c 100 times shorter (closer to no guard) and 100 times
+/// longer, at the collapse point with the coarse step dt = 0.01 (where
+/// cascades are most frequent).
+#[test]
+#[ignore]
+fn guard_default_leaves_observables_unchanged() {
+    let p = collapse_point();
+    let base = Controls {
+        dt: Some(0.01),
+        warmup: 200.0,
+        time: 40_000.0,
+        seed: 7,
+        ..Controls::default()
+    };
+    let tc0 = base.resolved_tc(&p);
+    let mut results = Vec::new();
+    for factor in [1.0, 0.01, 100.0] {
+        let mut c = base.clone();
+        c.guard.tc = Some(tc0 * factor);
+        c.seed = 7 + (factor * 1000.0) as u64;
+        let (s, counters, _) = scalars(&p, &c);
+        eprintln!(
+            "t_c = {:.2e}: T_g = {:.5} ± {:.5}  P = {:.5} ± {:.5}  rate = {:.4}  fast rate = {:.4}  triggers = {} of {} collisions",
+            tc0 * factor,
+            s("temperature").mean,
+            s("temperature").stderr,
+            s("pressure").mean,
+            s("pressure").stderr,
+            s("collision_rate").mean,
+            s("collision_rate_fast").mean,
+            counters.guard_triggers,
+            counters.collisions
+        );
+        results.push((s("temperature"), s("pressure")));
+    }
+    let (t0, p0) = results[0];
+    for (t, pr) in &results[1..] {
+        let zt = (t.mean - t0.mean) / (t.stderr.powi(2) + t0.stderr.powi(2)).sqrt();
+        let zp = (pr.mean - p0.mean) / (pr.stderr.powi(2) + p0.stderr.powi(2)).sqrt();
+        assert!(
+            zt.abs() < 4.0 && zp.abs() < 4.0,
+            "guard changes observables: z_T = {zt}, z_P = {zp}"
+        );
+    }
+}
