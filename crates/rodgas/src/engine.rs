@@ -18,7 +18,7 @@ use crate::kinematics::{collide, collides_within, flight_distance_factor, time_t
 use crate::noise::{Noise, Purpose};
 use crate::observe::Collision;
 use crate::params::{BathKind, Controls, ParamError, Params};
-use crate::queue::{Event, EventKind, EventQueue, HeapQueue};
+use crate::queue::{BucketQueue, Event, EventKind, EventQueue};
 use crate::state::State;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -56,6 +56,18 @@ pub enum EngineError {
     NonFinite { step: u64, rod: usize },
 }
 
+/// (e^{-gamma t}, phi(t), phi_2(t)) with phi(t) = (1 - e^{-gamma t})/gamma and
+/// phi_2(t) = (1 - e^{-2 gamma t})/(2 gamma), from one `expm1`
+/// (1 - e^{-2x} = (1 - e^{-x})(1 + e^{-x})); exact limits for gamma = 0.
+#[inline(always)]
+fn flight_factors(gamma: f64, t: f64) -> (f64, f64, f64) {
+    if gamma == 0.0 {
+        return (1.0, t, t);
+    }
+    let em1 = (-gamma * t).exp_m1();
+    (1.0 + em1, -em1 / gamma, -em1 * (2.0 + em1) / (2.0 * gamma))
+}
+
 /// The per-step constants of the bath.
 #[derive(Debug, Clone, Copy)]
 struct StepConsts {
@@ -73,7 +85,7 @@ struct StepConsts {
 
 /// The event-driven engine for one system.
 #[derive(Debug, Clone)]
-pub struct Engine<Q: EventQueue = HeapQueue> {
+pub struct Engine<Q: EventQueue = BucketQueue> {
     params: Params,
     dt: f64,
     tc: f64,
@@ -93,6 +105,9 @@ pub struct Engine<Q: EventQueue = HeapQueue> {
     andersen_count: Vec<u64>,
     queue: Q,
     record: bool,
+    /// Events pushed in the previous step (sizes the bucket queue).
+    expected_events: usize,
+    pushed: usize,
     collisions: Vec<Collision>,
     counters: Counters,
     // per-step accumulators
@@ -113,10 +128,10 @@ pub struct StepTotals {
     pub kinetic_integral: f64,
 }
 
-impl Engine<HeapQueue> {
+impl Engine<BucketQueue> {
     /// A new system on a lattice with Maxwellian velocities.
     pub fn new(params: &Params, controls: &Controls) -> Result<Self, EngineError> {
-        Self::with_queue(params, controls, HeapQueue::default())
+        Self::with_queue(params, controls, BucketQueue::default())
     }
 }
 
@@ -206,6 +221,8 @@ impl<Q: EventQueue> Engine<Q> {
             ],
             queue,
             record: false,
+            expected_events: n / 8 + 8,
+            pushed: 0,
             collisions: Vec::new(),
             counters: Counters::default(),
             kinetic_correction: 0.0,
@@ -279,14 +296,13 @@ impl<Q: EventQueue> Engine<Q> {
             });
         }
         let l = self.left_of(i);
-        self.queue.push(Event {
-            time: t,
-            id: i as u32,
-            kind: EventKind::Collision {
-                version_left: self.version[l],
-                version_right: self.version[i],
-            },
-        });
+        self.pushed += 1;
+        self.queue.push(Event::collision(
+            t,
+            i as u32,
+            self.version[l],
+            self.version[i],
+        ));
         Ok(())
     }
 
@@ -304,10 +320,7 @@ impl<Q: EventQueue> Engine<Q> {
 
     fn resolve_collision(&mut self, r: usize, t: f64) -> Result<(), EngineError> {
         let l = self.left_of(r);
-        let g = self.consts.gamma;
-        let decay = (-g * t).exp();
-        let phi = flight_distance_factor(g, t);
-        let phi2 = flight_distance_factor(2.0 * g, t);
+        let (decay, phi, phi2) = flight_factors(self.consts.gamma, t);
         let (xl, xr) = (
             self.state.x[l] + self.state.v[l] * phi,
             self.state.x[r] + self.state.v[r] * phi,
@@ -375,17 +388,13 @@ impl<Q: EventQueue> Engine<Q> {
 
     fn push_andersen(&mut self, i: usize) {
         let t = (self.andersen_next[i] - self.state.time).max(0.0);
-        self.queue.push(Event {
-            time: t,
-            id: i as u32,
-            kind: EventKind::Andersen,
-        });
+        self.queue.push(Event::andersen(t, i as u32));
     }
 
     /// Advance the system by one bath step.
     pub fn step(&mut self) -> Result<StepTotals, EngineError> {
         let n = self.params.n;
-        self.queue.clear();
+        self.queue.begin_step(self.dt, self.expected_events);
         self.collisions.clear();
         self.kinetic_correction = 0.0;
         self.step_impulse = 0.0;
@@ -406,19 +415,20 @@ impl<Q: EventQueue> Engine<Q> {
         let limit = self.max_events;
         let mut events: u64 = 0;
         while let Some(ev) = self.queue.pop() {
-            match ev.kind {
-                EventKind::Andersen => self.resolve_andersen(ev.id as usize, ev.time)?,
+            match ev.kind() {
+                EventKind::Andersen { rod } => self.resolve_andersen(rod as usize, ev.time())?,
                 EventKind::Collision {
+                    pair,
                     version_left,
                     version_right,
                 } => {
-                    let r = ev.id as usize;
+                    let r = pair as usize;
                     let l = self.left_of(r);
                     if self.version[l] != version_left || self.version[r] != version_right {
                         self.counters.stale_events += 1;
                         continue;
                     }
-                    self.resolve_collision(r, ev.time)?;
+                    self.resolve_collision(r, ev.time())?;
                 }
             }
             events += 1;
@@ -430,6 +440,9 @@ impl<Q: EventQueue> Engine<Q> {
                 });
             }
         }
+        // Smoothed count of events per step sizes next step's bucket queue.
+        self.expected_events = (self.expected_events + self.pushed + 1) / 2;
+        self.pushed = 0;
         let kin = self.finish_flights();
         self.kick();
         self.state.time += self.dt;

@@ -73,7 +73,8 @@ mod tests {
         // gamma -> 0 is continuous.
         let t = 0.3;
         assert!((flight_distance_factor(1e-300, t) - t).abs() < 1e-15);
-        assert!((flight_distance_factor(1e-9, t) - t).abs() < 1e-15);
+        // phi = t - gamma t^2/2 + O(gamma^2 t^3)
+        assert!((flight_distance_factor(1e-9, t) - (t - 0.5e-9 * t * t)).abs() < 1e-18);
         // gamma t large saturates at 1/gamma.
         assert!((flight_distance_factor(2.0, 100.0) - 0.5).abs() < 1e-15);
     }

@@ -255,8 +255,8 @@ mod tests {
         }
         let d = h.finish();
         // block 0: 0.1, 0.3, 0.9, -0.1 ; block 1: 0.2, 0.6, 1.5, 0.55
-        // densities (count / (4 * 0.25)): block0 [2,0,0,1], block1 [1,0,2,0]
-        assert_eq!(d.density, vec![1.5, 0.0, 1.0, 0.5]);
+        // densities (count / (4 entries * 0.25 width)): block0 [1,1,0,1], block1 [1,0,2,0]
+        assert_eq!(d.density, vec![1.0, 0.5, 1.0, 0.5]);
         assert!((d.outside_fraction - 0.25).abs() < 1e-12);
         assert_eq!(d.centers, vec![0.125, 0.375, 0.625, 0.875]);
     }
