@@ -1,18 +1,32 @@
 //! One bath step: friction flights, collisions in exact time order, the
-//! collapse guard, and the bath kicks.
+//! collapse guard, and the bath kicks — on one core or on many, with the
+//! same numbers.
 //!
-//! Within a step every rod's trajectory is stored as a *virtual initial
-//! condition* (x0, v0) at the step start, such that x(t) = x0 + v0 phi(t),
-//! v(t) = v0 e^{-gamma t} (see [`crate::kinematics`]). A collision at t*
-//! changes a rod's velocity to w; its new virtual state is
-//! v0 = w e^{gamma t*}, x0 = x(t*) - v0 phi(t*). So every pair's gap is
-//! g(t) = G - U phi(t) with G, U from virtual values, and all contact times are
-//! computed by the same closed form with no per-rod clock.
+//! **Virtual states.** Within a step every rod's trajectory is stored as a
+//! virtual initial condition (x0, v0) at the step start, such that
+//! x(t) = x0 + v0 phi(t), v(t) = v0 e^{-gamma t} (see [`crate::kinematics`]).
+//! A collision at t* changes a rod's velocity to w; its new virtual state is
+//! v0 = w e^{gamma t*}, x0 = x(t*) - v0 phi(t*). Every pair's gap is then
+//! g(t) = G - U phi(t) with G, U from virtual values, and all contact times
+//! come from one closed form with no per-rod clock.
 //!
-//! Cost per step: one O(N) pass to find the pairs that can close within the
-//! step (g < u phi(tau), no transcendental), O(log) per collision in a binary
-//! heap with lazy invalidation by per-rod counters, one O(N) pass to finish
-//! the flights and kick.
+//! **A step** has three phases:
+//! 1. *scan* (O(N), no transcendental): each pair (i-1, i) is a *candidate*
+//!    if it closes within the step (g < u phi(tau)), and a *cut* if it cannot
+//!    close whatever collisions happen: collisions mix velocities convexly,
+//!    so velocities stay within [v_min, v_max] of the step start and a gap
+//!    g >= (v_max - v_min) phi(tau) never closes. Cuts split the ring into
+//!    segments that evolve independently during the step.
+//! 2. *events*: every segment holding a candidate runs its own event loop —
+//!    a queue with lazy invalidation by per-rod counters, O(log) or O(1) per
+//!    event, the TC collapse guard. Segments are independent, so they run in
+//!    parallel (rayon) and the result does not depend on how they are spread
+//!    over threads. Without any cut the whole ring is one loop.
+//! 3. *finish* (O(N)): end the flights, add the bath kick drawn from the
+//!    counter-based noise keyed by (seed, step, rod).
+//!
+//! Every reduction (sums of impulses, counts) runs in a fixed order (segment
+//! order, tile order), so a run is bit-identical for any number of threads.
 
 use crate::kinematics::{collide, collides_within, flight_distance_factor, time_to_contact};
 use crate::noise::{Noise, Purpose};
@@ -20,6 +34,7 @@ use crate::observe::Collision;
 use crate::params::{BathKind, Controls, ParamError, Params};
 use crate::queue::{BucketQueue, Event, EventKind, EventQueue};
 use crate::state::State;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -56,6 +71,10 @@ pub enum EngineError {
     NonFinite { step: u64, rod: usize },
 }
 
+/// Rods per tile of the O(N) passes. Fixed (not derived from the thread
+/// count) because partial sums are added tile by tile.
+pub const TILE: usize = 8192;
+
 /// (e^{-gamma t}, phi(t), phi_2(t)) with phi(t) = (1 - e^{-gamma t})/gamma and
 /// phi_2(t) = (1 - e^{-2 gamma t})/(2 gamma), from one `expm1`
 /// (1 - e^{-2x} = (1 - e^{-x})(1 + e^{-x})); exact limits for gamma = 0.
@@ -68,53 +87,308 @@ fn flight_factors(gamma: f64, t: f64) -> (f64, f64, f64) {
     (1.0 + em1, -em1 / gamma, -em1 * (2.0 + em1) / (2.0 * gamma))
 }
 
-/// The per-step constants of the bath.
+/// Constants of the dynamics shared by all event loops.
 #[derive(Debug, Clone, Copy)]
-struct StepConsts {
+struct Consts {
+    n: usize,
+    length: f64,
+    sigma: f64,
+    mass: f64,
+    restitution: f64,
     /// Friction during flights [1/time].
     gamma: f64,
+    /// Bath step tau [time].
+    dt: f64,
     /// phi(tau) [time].
     phi_dt: f64,
     /// e^{-gamma tau}.
     decay_dt: f64,
-    /// (1 - e^{-2 gamma tau})/(2 gamma) [time]: integral of e^{-2 gamma t} over the step.
+    /// phi_2(tau) [time].
     phi2_dt: f64,
-    /// Standard deviation of the end-of-step kick [length/time] (0: no kick).
+    /// Standard deviation of the end-of-step kick [length/time] (0: none).
     kick_sd: f64,
+    /// TC guard contact time [time].
+    tc: f64,
+    /// Approach speed above which a collision is "fast" [length/time].
+    fast_speed: f64,
+    max_events: u64,
+    record: bool,
+    /// Hard cores on (false: free rods, only Andersen events).
+    collisions: bool,
+}
+
+/// Andersen thermostat state (per rod).
+#[derive(Debug, Clone)]
+struct Andersen {
+    /// Absolute time of each rod's next redraw.
+    next: Vec<f64>,
+    /// Redraws so far per rod (keys its random stream).
+    count: Vec<u64>,
+    rate: f64,
+    /// sqrt(T_b/m).
+    sd: f64,
+}
+
+/// What the event loops of one step added up.
+#[derive(Debug, Clone, Copy, Default)]
+struct Totals {
+    collisions: u64,
+    fast: u64,
+    guard: u64,
+    stale: u64,
+    andersen: u64,
+    events: u64,
+    impulse: f64,
+    kinetic_correction: f64,
+}
+
+impl Totals {
+    fn add(&mut self, o: &Totals) {
+        self.collisions += o.collisions;
+        self.fast += o.fast;
+        self.guard += o.guard;
+        self.stale += o.stale;
+        self.andersen += o.andersen;
+        self.events += o.events;
+        self.impulse += o.impulse;
+        self.kinetic_correction += o.kinetic_correction;
+    }
+}
+
+/// A run of consecutive rods handled by one event loop: local rod k is
+/// global rod (first + k) mod N; local pair k in 1..len joins local rods
+/// k-1 and k. A `ring` (first = 0, len = N) also has pair 0 joining rod N-1
+/// and rod 0; otherwise the pairs at both ends are cuts.
+#[derive(Debug, Clone)]
+struct Segment {
+    first: usize,
+    len: usize,
+    ring: bool,
+    /// Candidate pairs (global indices).
+    candidates: Vec<u32>,
+}
+
+/// One event loop over the rods of a segment (in place for a ring, on
+/// copies otherwise).
+struct EventLoop<'a, Q: EventQueue> {
+    c: &'a Consts,
+    seg_len: usize,
+    ring: bool,
+    /// Local pair whose gap crosses the seam x = L (adds L), if any.
+    seam: Option<usize>,
+    /// Global index of local rod 0.
+    first: usize,
+    x: &'a mut [f64],
+    v: &'a mut [f64],
+    last: &'a mut [f64],
+    version: &'a mut [u32],
+    andersen: Option<&'a mut Andersen>,
+    noise: &'a Noise,
+    queue: &'a mut Q,
+    collisions: &'a mut Vec<Collision>,
+    /// Absolute time at the step start.
+    t0: f64,
+    step: u64,
+    totals: Totals,
+}
+
+impl<Q: EventQueue> EventLoop<'_, Q> {
+    #[inline(always)]
+    fn left_of(&self, k: usize) -> usize {
+        if k == 0 {
+            self.seg_len - 1
+        } else {
+            k - 1
+        }
+    }
+
+    /// Whether local pair k is inside this loop (end pairs of a segment are cuts).
+    #[inline(always)]
+    fn is_internal(&self, k: usize) -> bool {
+        self.ring || (k >= 1 && k < self.seg_len)
+    }
+
+    /// Virtual gap G and approach speed U of local pair k.
+    #[inline(always)]
+    fn pair_gap(&self, k: usize) -> (f64, f64) {
+        let l = self.left_of(k);
+        let wrap = if self.seam == Some(k) { self.c.length } else { 0.0 };
+        (self.x[k] + wrap - self.x[l] - self.c.sigma, self.v[l] - self.v[k])
+    }
+
+    /// Queue local pair k if it closes before the end of the step, checked
+    /// from time `now` within the step.
+    #[inline]
+    fn schedule(&mut self, k: usize, now: f64) -> Result<(), EngineError> {
+        if !self.c.collisions || !self.is_internal(k) {
+            return Ok(());
+        }
+        let (g, u) = self.pair_gap(k);
+        if !collides_within(g, u, self.c.phi_dt) {
+            return Ok(());
+        }
+        let t = match time_to_contact(self.c.gamma, g, u) {
+            Some(t) => t.max(now),
+            None => return Ok(()),
+        };
+        if !t.is_finite() {
+            return Err(EngineError::NonFinite {
+                step: self.step,
+                rod: (self.first + k) % self.c.n,
+            });
+        }
+        let l = self.left_of(k);
+        self.queue
+            .push(Event::collision(t, k as u32, self.version[l], self.version[k]));
+        Ok(())
+    }
+
+    /// Give local rod k velocity `w` at a time with the given flight factors,
+    /// at position `x_at`: new virtual state and kinetic-integral correction.
+    #[inline(always)]
+    fn set_velocity(&mut self, k: usize, decay: f64, phi: f64, phi2: f64, x_at: f64, w: f64) {
+        let v0_new = w / decay;
+        let v0_old = self.v[k];
+        self.totals.kinetic_correction += (v0_old * v0_old - v0_new * v0_new) * phi2;
+        self.v[k] = v0_new;
+        self.x[k] = x_at - v0_new * phi;
+        self.version[k] = self.version[k].wrapping_add(1);
+    }
+
+    fn collide(&mut self, r: usize, t: f64) -> Result<(), EngineError> {
+        let l = self.left_of(r);
+        let (decay, phi, phi2) = flight_factors(self.c.gamma, t);
+        let (xl, xr) = (self.x[l] + self.v[l] * phi, self.x[r] + self.v[r] * phi);
+        let (wl, wr) = (self.v[l] * decay, self.v[r] * decay);
+        let u = wl - wr;
+        let abs_t = self.t0 + t;
+        let guarded = abs_t - self.last[l] < self.c.tc || abs_t - self.last[r] < self.c.tc;
+        let rest = if guarded { 1.0 } else { self.c.restitution };
+        let (wl2, wr2) = collide(wl, wr, rest);
+        self.set_velocity(l, decay, phi, phi2, xl, wl2);
+        self.set_velocity(r, decay, phi, phi2, xr, wr2);
+        self.last[l] = abs_t;
+        self.last[r] = abs_t;
+        let impulse = self.c.mass * 0.5 * (1.0 + rest) * u;
+        self.totals.impulse += impulse;
+        self.totals.collisions += 1;
+        self.totals.fast += (u > self.c.fast_speed) as u64;
+        self.totals.guard += guarded as u64;
+        if self.c.record {
+            self.collisions.push(Collision {
+                time: abs_t,
+                left: ((self.first + l) % self.c.n) as u32,
+                right: ((self.first + r) % self.c.n) as u32,
+                approach_speed: u,
+                impulse,
+                guarded,
+            });
+        }
+        self.schedule(l, t)?;
+        let next = if r + 1 == self.seg_len { 0 } else { r + 1 };
+        self.schedule(next, t)
+    }
+
+    /// Andersen redraw of rod k (rings only, so local = global index).
+    fn redraw(&mut self, k: usize, t: f64) -> Result<(), EngineError> {
+        let a = self.andersen.as_deref_mut().expect("Andersen event without Andersen bath");
+        let count = a.count[k];
+        let mut s = self.noise.stream(count, k as u64, Purpose::Andersen);
+        let w = a.sd * s.gaussian();
+        a.count[k] = count + 1;
+        a.next[k] += s.exponential() / a.rate;
+        let again = a.next[k] < self.t0 + self.c.dt;
+        let next_t = a.next[k] - self.t0;
+        // Andersen flights have no friction: phi(t) = t, decay = 1.
+        let x_at = self.x[k] + self.v[k] * t;
+        self.set_velocity(k, 1.0, t, t, x_at, w);
+        self.totals.andersen += 1;
+        {
+            self.schedule(k, t)?;
+            let next = if k + 1 == self.seg_len { 0 } else { k + 1 };
+            self.schedule(next, t)?;
+        }
+        if again {
+            self.queue.push(Event::andersen(next_t.max(t), k as u32));
+        }
+        Ok(())
+    }
+
+    /// Process every event of the step in time order.
+    fn run(&mut self) -> Result<(), EngineError> {
+        while let Some(ev) = self.queue.pop() {
+            match ev.kind() {
+                EventKind::Andersen { rod } => self.redraw(rod as usize, ev.time())?,
+                EventKind::Collision {
+                    pair,
+                    version_left,
+                    version_right,
+                } => {
+                    let r = pair as usize;
+                    let l = self.left_of(r);
+                    if self.version[l] != version_left || self.version[r] != version_right {
+                        self.totals.stale += 1;
+                        continue;
+                    }
+                    self.collide(r, ev.time())?;
+                }
+            }
+            self.totals.events += 1;
+            if self.totals.events > self.c.max_events {
+                return Err(EngineError::Collapse {
+                    step: self.step,
+                    time: self.t0,
+                    limit: self.c.max_events,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// What the scan of one tile of pairs found: candidates and the cuts that
+/// bound them (the first and last cut of the tile, and every cut just
+/// before or after a candidate), in pair order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Mark {
+    Cut(u32),
+    Candidate(u32),
+}
+
+/// Scratch of one segment's event loop, reused across steps.
+#[derive(Debug, Clone, Default)]
+struct Scratch<Q> {
+    x: Vec<f64>,
+    v: Vec<f64>,
+    last: Vec<f64>,
+    version: Vec<u32>,
+    collisions: Vec<Collision>,
+    queue: Q,
 }
 
 /// The event-driven engine for one system.
 #[derive(Debug, Clone)]
 pub struct Engine<Q: EventQueue = BucketQueue> {
     params: Params,
-    dt: f64,
-    tc: f64,
-    fast_speed: f64,
-    max_events: u64,
-    consts: StepConsts,
+    c: Consts,
     noise: Noise,
     state: State,
     step: u64,
-    /// Per-rod change counters for lazy invalidation (valid within a step).
+    /// Per-rod change counters (valid within a step; ring loops only).
     version: Vec<u32>,
     /// Absolute time of each rod's last collision (for the TC guard).
     last_collision: Vec<f64>,
-    /// Absolute time of each rod's next Andersen event.
-    andersen_next: Vec<f64>,
-    /// Andersen events so far per rod (keys its random stream).
-    andersen_count: Vec<u64>,
+    andersen: Option<Andersen>,
+    /// Smallest and largest velocity (after the last kick).
+    v_range: (f64, f64),
+    /// Queue of the ring loop.
     queue: Q,
-    record: bool,
-    /// Events pushed in the previous step (sizes the bucket queue).
-    expected_events: usize,
-    pushed: usize,
     collisions: Vec<Collision>,
     counters: Counters,
-    // per-step accumulators
-    kinetic_correction: f64,
-    step_impulse: f64,
-    step_collisions: u64,
-    step_fast: u64,
+    expected_events: usize,
+    parallel: bool,
+    marks: Vec<Vec<Mark>>,
+    segments: Vec<Segment>,
 }
 
 /// What one call of [`Engine::step`] reports.
@@ -126,6 +400,8 @@ pub struct StepTotals {
     pub impulse_sum: f64,
     /// Integral over the step of sum_i m v_i^2 [energy time].
     pub kinetic_integral: f64,
+    /// Number of independent event loops (segments) run in the step.
+    pub segments: usize,
 }
 
 impl Engine<BucketQueue> {
@@ -135,7 +411,7 @@ impl Engine<BucketQueue> {
     }
 }
 
-impl<Q: EventQueue> Engine<Q> {
+impl<Q: EventQueue + Default + Send> Engine<Q> {
     /// As [`Engine::new`] with a chosen event queue (tests compare queues).
     pub fn with_queue(params: &Params, controls: &Controls, queue: Q) -> Result<Self, EngineError> {
         params.validate()?;
@@ -182,53 +458,55 @@ impl<Q: EventQueue> Engine<Q> {
             }
             BathKind::Andersen => 0.0,
         };
-        let consts = StepConsts {
+        let n = params.n;
+        let c = Consts {
+            n,
+            length: params.length,
+            sigma: params.sigma,
+            mass: params.mass,
+            restitution: params.restitution,
             gamma,
+            dt,
             phi_dt: flight_distance_factor(gamma, dt),
             decay_dt: (-gamma * dt).exp(),
             phi2_dt: flight_distance_factor(2.0 * gamma, dt),
             kick_sd,
-        };
-        let n = params.n;
-        let noise = Noise::new(controls.seed);
-        let mut andersen_next = Vec::new();
-        if params.bath == BathKind::Andersen && params.andersen_rate > 0.0 {
-            let key = noise.step_key(u64::MAX, Purpose::Andersen);
-            andersen_next = (0..n)
-                .map(|i| key.rod(i as u64).exponential() / params.andersen_rate)
-                .collect();
-        }
-        Ok(Self {
-            params: params.clone(),
-            dt,
             tc: controls.resolved_tc(params),
             fast_speed: FAST_COLLISION_SPEED * (t_scale / params.mass).sqrt(),
-            consts,
-            noise,
             max_events: controls.guard.max_events_per_step,
+            record: false,
+            collisions: params.collisions && n > 1,
+        };
+        let noise = Noise::new(controls.seed);
+        let andersen = (params.bath == BathKind::Andersen && params.andersen_rate > 0.0).then(|| {
+            let key = noise.step_key(u64::MAX, Purpose::Andersen);
+            Andersen {
+                next: (0..n)
+                    .map(|i| key.rod(i as u64).exponential() / params.andersen_rate)
+                    .collect(),
+                count: vec![0; n],
+                rate: params.andersen_rate,
+                sd: (params.bath_temperature / params.mass).sqrt(),
+            }
+        });
+        let v_range = velocity_range(&state.v);
+        Ok(Self {
+            params: params.clone(),
+            c,
+            noise,
             state,
             step: 0,
             version: vec![0; n],
             last_collision: vec![f64::NEG_INFINITY; n],
-            andersen_next,
-            andersen_count: vec![
-                0;
-                if params.bath == BathKind::Andersen {
-                    n
-                } else {
-                    0
-                }
-            ],
+            andersen,
+            v_range,
             queue,
-            record: false,
-            expected_events: n / 8 + 8,
-            pushed: 0,
             collisions: Vec::new(),
             counters: Counters::default(),
-            kinetic_correction: 0.0,
-            step_impulse: 0.0,
-            step_collisions: 0,
-            step_fast: 0,
+            expected_events: n / 8 + 8,
+            parallel: true,
+            marks: Vec::new(),
+            segments: Vec::new(),
         })
     }
 
@@ -240,265 +518,396 @@ impl<Q: EventQueue> Engine<Q> {
     }
     /// Bath step tau in use [time].
     pub fn dt(&self) -> f64 {
-        self.dt
+        self.c.dt
     }
     /// TC guard contact time in use [time].
     pub fn tc(&self) -> f64 {
-        self.tc
+        self.c.tc
     }
     pub fn counters(&self) -> Counters {
         self.counters
     }
     /// Record every collision of each step (for observers that want them).
     pub fn set_record_collisions(&mut self, on: bool) {
-        self.record = on;
+        self.c.record = on;
     }
-    /// The collisions of the last step (when recording).
+    /// The collisions of the last step (when recording): grouped by
+    /// segment, in time order within each, so in time order for every rod.
     pub fn last_collisions(&self) -> &[Collision] {
         &self.collisions
     }
-
-    #[inline(always)]
-    fn left_of(&self, i: usize) -> usize {
-        if i == 0 {
-            self.params.n - 1
-        } else {
-            i - 1
-        }
-    }
-
-    /// Virtual gap G and approach speed U of pair i = (i-1, i).
-    #[inline(always)]
-    fn pair_gap(&self, i: usize) -> (f64, f64) {
-        let l = self.left_of(i);
-        let x = &self.state.x;
-        let v = &self.state.v;
-        let wrap = if i == 0 { self.state.length } else { 0.0 };
-        (x[i] + wrap - x[l] - self.state.sigma, v[l] - v[i])
-    }
-
-    /// Queue pair i if it closes before the end of the step; `now` is the
-    /// time within the step from which it is checked.
-    #[inline]
-    fn schedule_pair(&mut self, i: usize, now: f64) -> Result<(), EngineError> {
-        let (g, u) = self.pair_gap(i);
-        if !collides_within(g, u, self.consts.phi_dt) {
-            return Ok(());
-        }
-        let t = match time_to_contact(self.consts.gamma, g, u) {
-            Some(t) => t.max(now),
-            None => return Ok(()),
-        };
-        if !t.is_finite() {
-            return Err(EngineError::NonFinite {
-                step: self.step,
-                rod: i,
-            });
-        }
-        let l = self.left_of(i);
-        self.pushed += 1;
-        self.queue.push(Event::collision(
-            t,
-            i as u32,
-            self.version[l],
-            self.version[i],
-        ));
-        Ok(())
-    }
-
-    /// Change rod `i`'s velocity at time `t` in the step to `w`, keeping
-    /// its position; updates the virtual state and the kinetic integral.
-    #[inline]
-    fn set_velocity(&mut self, i: usize, decay: f64, phi: f64, phi2: f64, x_at: f64, w: f64) {
-        let v0_new = w / decay;
-        let v0_old = self.state.v[i];
-        self.kinetic_correction += (v0_old * v0_old - v0_new * v0_new) * phi2;
-        self.state.v[i] = v0_new;
-        self.state.x[i] = x_at - v0_new * phi;
-        self.version[i] = self.version[i].wrapping_add(1);
-    }
-
-    fn resolve_collision(&mut self, r: usize, t: f64) -> Result<(), EngineError> {
-        let l = self.left_of(r);
-        let (decay, phi, phi2) = flight_factors(self.consts.gamma, t);
-        let (xl, xr) = (
-            self.state.x[l] + self.state.v[l] * phi,
-            self.state.x[r] + self.state.v[r] * phi,
-        );
-        let (wl, wr) = (self.state.v[l] * decay, self.state.v[r] * decay);
-        let u = wl - wr;
-        let abs_t = self.state.time + t;
-        let guarded =
-            abs_t - self.last_collision[l] < self.tc || abs_t - self.last_collision[r] < self.tc;
-        let rest = if guarded {
-            1.0
-        } else {
-            self.params.restitution
-        };
-        let (wl2, wr2) = collide(wl, wr, rest);
-        self.set_velocity(l, decay, phi, phi2, xl, wl2);
-        self.set_velocity(r, decay, phi, phi2, xr, wr2);
-        self.last_collision[l] = abs_t;
-        self.last_collision[r] = abs_t;
-        let impulse = self.params.mass * 0.5 * (1.0 + rest) * u;
-        self.step_impulse += impulse;
-        self.step_collisions += 1;
-        if u > self.fast_speed {
-            self.step_fast += 1;
-        }
-        if guarded {
-            self.counters.guard_triggers += 1;
-        }
-        if self.record {
-            self.collisions.push(Collision {
-                time: abs_t,
-                left: l as u32,
-                right: r as u32,
-                approach_speed: u,
-                impulse,
-                guarded,
-            });
-        }
-        self.schedule_pair(l, t)?;
-        let next = if r + 1 == self.params.n { 0 } else { r + 1 };
-        self.schedule_pair(next, t)
-    }
-
-    fn resolve_andersen(&mut self, i: usize, t: f64) -> Result<(), EngineError> {
-        // Andersen runs without friction: phi(t) = t, decay = 1.
-        let x_at = self.state.x[i] + self.state.v[i] * t;
-        let k = self.andersen_count[i];
-        let mut s = self.noise.stream(k, i as u64, Purpose::Andersen);
-        let w = (self.params.bath_temperature / self.params.mass).sqrt() * s.gaussian();
-        self.set_velocity(i, 1.0, t, t, x_at, w);
-        self.andersen_count[i] = k + 1;
-        self.andersen_next[i] += s.exponential() / self.params.andersen_rate;
-        self.counters.andersen_events += 1;
-        if self.params.collisions && self.params.n > 1 {
-            self.schedule_pair(i, t)?;
-            let next = if i + 1 == self.params.n { 0 } else { i + 1 };
-            self.schedule_pair(next, t)?;
-        }
-        let t_end = self.state.time + self.dt;
-        if self.andersen_next[i] < t_end {
-            self.push_andersen(i);
-        }
-        Ok(())
-    }
-
-    fn push_andersen(&mut self, i: usize) {
-        let t = (self.andersen_next[i] - self.state.time).max(0.0);
-        self.queue.push(Event::andersen(t, i as u32));
+    /// Use the ambient rayon thread pool (default) or stay on the calling
+    /// thread. Results are identical either way.
+    pub fn set_parallel(&mut self, on: bool) {
+        self.parallel = on;
     }
 
     /// Advance the system by one bath step.
     pub fn step(&mut self) -> Result<StepTotals, EngineError> {
-        let n = self.params.n;
-        self.queue.begin_step(self.dt, self.expected_events);
         self.collisions.clear();
-        self.kinetic_correction = 0.0;
-        self.step_impulse = 0.0;
-        self.step_collisions = 0;
-        self.step_fast = 0;
-        let collisions_on = self.params.collisions && n > 1;
-        if collisions_on {
-            self.scan_pairs()?;
+        let mut totals = Totals::default();
+        let mut n_segments = 0;
+        if self.params.collisions && self.c.n > 1 {
+            self.scan();
+            n_segments = self.segments.len();
+            self.run_segments(&mut totals)?;
+        } else if self.andersen.is_some() {
+            // Free rods with Andersen redraws: one loop without pairs.
+            self.segments.clear();
+            self.segments.push(Segment {
+                first: 0,
+                len: self.c.n,
+                ring: true,
+                candidates: Vec::new(),
+            });
+            n_segments = 1;
+            self.run_segments(&mut totals)?;
         }
-        if !self.andersen_next.is_empty() {
-            let t_end = self.state.time + self.dt;
-            for i in 0..n {
-                if self.andersen_next[i] < t_end {
-                    self.push_andersen(i);
-                }
-            }
-        }
-        let limit = self.max_events;
-        let mut events: u64 = 0;
-        while let Some(ev) = self.queue.pop() {
-            match ev.kind() {
-                EventKind::Andersen { rod } => self.resolve_andersen(rod as usize, ev.time())?,
-                EventKind::Collision {
-                    pair,
-                    version_left,
-                    version_right,
-                } => {
-                    let r = pair as usize;
-                    let l = self.left_of(r);
-                    if self.version[l] != version_left || self.version[r] != version_right {
-                        self.counters.stale_events += 1;
-                        continue;
-                    }
-                    self.resolve_collision(r, ev.time())?;
-                }
-            }
-            events += 1;
-            if events > limit {
-                return Err(EngineError::Collapse {
-                    step: self.step,
-                    time: self.state.time,
-                    limit,
-                });
-            }
-        }
-        // Smoothed count of events per step sizes next step's bucket queue.
-        self.expected_events = (self.expected_events + self.pushed + 1) / 2;
-        self.pushed = 0;
-        let kin = self.finish_flights();
-        self.kick();
-        self.state.time += self.dt;
+        let kin = self.finish();
+        self.state.time += self.c.dt;
         self.step += 1;
         self.counters.steps += 1;
-        self.counters.collisions += self.step_collisions;
-        self.counters.fast_collisions += self.step_fast;
-        self.counters.max_collisions_in_step = self
-            .counters
-            .max_collisions_in_step
-            .max(self.step_collisions);
+        self.counters.collisions += totals.collisions;
+        self.counters.fast_collisions += totals.fast;
+        self.counters.guard_triggers += totals.guard;
+        self.counters.stale_events += totals.stale;
+        self.counters.andersen_events += totals.andersen;
+        self.counters.max_collisions_in_step = self.counters.max_collisions_in_step.max(totals.collisions);
         Ok(StepTotals {
-            collisions: self.step_collisions,
-            fast_collisions: self.step_fast,
-            impulse_sum: self.step_impulse,
-            kinetic_integral: self.params.mass
-                * (kin * self.consts.phi2_dt + self.kinetic_correction),
+            collisions: totals.collisions,
+            fast_collisions: totals.fast,
+            impulse_sum: totals.impulse,
+            kinetic_integral: self.c.mass * (kin * self.c.phi2_dt + totals.kinetic_correction),
+            segments: n_segments,
         })
     }
 
-    /// Queue every pair that can close within the step.
-    fn scan_pairs(&mut self) -> Result<(), EngineError> {
-        let n = self.params.n;
-        let phi = self.consts.phi_dt;
-        let sigma = self.state.sigma;
-        for i in 1..n {
-            let g = self.state.x[i] - self.state.x[i - 1] - sigma;
-            let u = self.state.v[i - 1] - self.state.v[i];
-            if collides_within(g, u, phi) {
-                self.schedule_pair(i, 0.0)?;
+    fn use_threads(&self, work: usize) -> bool {
+        self.parallel && work >= 2 * TILE && rayon::current_num_threads() > 1
+    }
+
+    /// Phase 1: find candidates and cuts, tile by tile, and group the
+    /// candidates into segments.
+    fn scan(&mut self) {
+        let c = self.c;
+        let n = c.n;
+        // Andersen redraws leave the velocity range: no cuts, one ring.
+        let cut_gap = if self.andersen.is_some() {
+            f64::INFINITY
+        } else {
+            // Rounding margin: relative on the bound, absolute on positions.
+            (self.v_range.1 - self.v_range.0) * c.phi_dt * (1.0 + 1e-9) + 1e-12 * c.length
+        };
+        let tiles = n.div_ceil(TILE);
+        self.marks.resize_with(tiles, Vec::new);
+        let x = &self.state.x;
+        let v = &self.state.v;
+        let scan_tile = |t: usize, marks: &mut Vec<Mark>| {
+            marks.clear();
+            let lo = t * TILE;
+            let hi = ((t + 1) * TILE).min(n);
+            let mut last_cut: Option<u32> = None;
+            let mut pushed_cut: Option<u32> = None;
+            let mut open = false;
+            for i in lo..hi {
+                let (g, u) = if i == 0 {
+                    (x[0] + c.length - x[n - 1] - c.sigma, v[n - 1] - v[0])
+                } else {
+                    (x[i] - x[i - 1] - c.sigma, v[i - 1] - v[i])
+                };
+                if collides_within(g, u, c.phi_dt) {
+                    if !open {
+                        if let Some(cut) = last_cut {
+                            if pushed_cut != Some(cut) {
+                                marks.push(Mark::Cut(cut));
+                                pushed_cut = Some(cut);
+                            }
+                        }
+                        open = true;
+                    }
+                    marks.push(Mark::Candidate(i as u32));
+                } else if g >= cut_gap {
+                    if open || pushed_cut.is_none() {
+                        // Closing cut, or the tile's first cut.
+                        marks.push(Mark::Cut(i as u32));
+                        pushed_cut = Some(i as u32);
+                        open = false;
+                    }
+                    last_cut = Some(i as u32);
+                }
+            }
+            if let Some(cut) = last_cut {
+                if pushed_cut != Some(cut) {
+                    marks.push(Mark::Cut(cut));
+                }
+            }
+        };
+        if self.use_threads(n) {
+            self.marks.par_iter_mut().enumerate().for_each(|(t, m)| scan_tile(t, m));
+        } else {
+            self.marks.iter_mut().enumerate().for_each(|(t, m)| scan_tile(t, m));
+        }
+        // Merge the marks of all tiles into segments.
+        self.segments.clear();
+        let mut start: Option<u32> = None;
+        let mut first_cut: Option<u32> = None;
+        let mut pending: Vec<u32> = Vec::new();
+        let mut leading: Vec<u32> = Vec::new();
+        for m in self.marks.iter().flatten() {
+            match *m {
+                Mark::Candidate(p) => pending.push(p),
+                Mark::Cut(cut) => {
+                    if first_cut.is_none() {
+                        first_cut = Some(cut);
+                    }
+                    if !pending.is_empty() {
+                        match start {
+                            Some(s) => self.segments.push(Segment {
+                                first: s as usize,
+                                len: (cut - s) as usize,
+                                ring: false,
+                                candidates: std::mem::take(&mut pending),
+                            }),
+                            None => leading = std::mem::take(&mut pending),
+                        }
+                    }
+                    start = Some(cut);
+                }
             }
         }
-        self.schedule_pair(0, 0.0)
+        match (start, first_cut) {
+            (Some(s), Some(f)) => {
+                pending.extend_from_slice(&leading);
+                if !pending.is_empty() {
+                    // The segment across the seam, from the last cut to the first.
+                    self.segments.push(Segment {
+                        first: s as usize,
+                        len: f as usize + n - s as usize,
+                        ring: false,
+                        candidates: pending,
+                    });
+                }
+            }
+            _ => {
+                if !pending.is_empty() || self.andersen.is_some() {
+                    self.segments.push(Segment {
+                        first: 0,
+                        len: n,
+                        ring: true,
+                        candidates: pending,
+                    });
+                }
+            }
+        }
     }
 
-    /// Turn virtual states into real ones at the end of the step; returns
-    /// sum_i v0_i^2 (for the kinetic integral).
-    fn finish_flights(&mut self) -> f64 {
-        let (phi, decay) = (self.consts.phi_dt, self.consts.decay_dt);
-        let mut kin = 0.0;
-        for (x, v) in self.state.x.iter_mut().zip(self.state.v.iter_mut()) {
-            kin += *v * *v;
-            *x += *v * phi;
-            *v *= decay;
+    /// Phase 2: run the event loop of every segment.
+    fn run_segments(&mut self, totals: &mut Totals) -> Result<(), EngineError> {
+        let segments = std::mem::take(&mut self.segments);
+        let result = self.run_segments_inner(&segments, totals);
+        self.segments = segments;
+        result
+    }
+
+    fn run_segments_inner(&mut self, segments: &[Segment], totals: &mut Totals) -> Result<(), EngineError> {
+        let t0 = self.state.time;
+        let step = self.step;
+        let c = self.c;
+        // A ring is processed in place (it is then the only segment).
+        if let [seg] = segments {
+            if seg.ring {
+                let expected = self.expected_events.max(seg.candidates.len());
+                self.queue.begin_step(c.dt, expected);
+                let mut lp = EventLoop {
+                    c: &c,
+                    seg_len: seg.len,
+                    ring: true,
+                    seam: Some(0),
+                    first: 0,
+                    x: &mut self.state.x,
+                    v: &mut self.state.v,
+                    last: &mut self.last_collision,
+                    version: &mut self.version,
+                    andersen: self.andersen.as_mut(),
+                    noise: &self.noise,
+                    queue: &mut self.queue,
+                    collisions: &mut self.collisions,
+                    t0,
+                    step,
+                    totals: Totals::default(),
+                };
+                for &p in &seg.candidates {
+                    lp.schedule(p as usize, 0.0)?;
+                }
+                if let Some(a) = lp.andersen.as_deref() {
+                    let t_end = t0 + c.dt;
+                    let due: Vec<(usize, f64)> = a
+                        .next
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, &t)| t < t_end)
+                        .map(|(i, &t)| (i, (t - t0).max(0.0)))
+                        .collect();
+                    for (i, t) in due {
+                        lp.queue.push(Event::andersen(t, i as u32));
+                    }
+                }
+                lp.run()?;
+                let pushed = lp.totals.events + lp.totals.stale;
+                *totals = lp.totals;
+                self.expected_events = (self.expected_events + pushed as usize).div_ceil(2);
+                return Ok(());
+            }
         }
+        // Independent segments: copies in, event loops, copies back.
+        let state = &self.state;
+        let last = &self.last_collision;
+        let noise = &self.noise;
+        let work = |scratch: &mut Scratch<Q>, seg: &Segment| -> Result<Totals, EngineError> {
+            let n = c.n;
+            let idx = |k: usize| {
+                let g = seg.first + k;
+                if g >= n {
+                    g - n
+                } else {
+                    g
+                }
+            };
+            scratch.x.clear();
+            scratch.v.clear();
+            scratch.last.clear();
+            scratch.x.extend((0..seg.len).map(|k| state.x[idx(k)]));
+            scratch.v.extend((0..seg.len).map(|k| state.v[idx(k)]));
+            scratch.last.extend((0..seg.len).map(|k| last[idx(k)]));
+            scratch.version.clear();
+            scratch.version.resize(seg.len, 0);
+            scratch.collisions.clear();
+            scratch.queue.begin_step(c.dt, seg.candidates.len());
+            let seam = (n - seg.first) % n;
+            let mut lp = EventLoop {
+                c: &c,
+                seg_len: seg.len,
+                ring: false,
+                seam: (seam >= 1 && seam < seg.len).then_some(seam),
+                first: seg.first,
+                x: &mut scratch.x,
+                v: &mut scratch.v,
+                last: &mut scratch.last,
+                version: &mut scratch.version,
+                andersen: None,
+                noise,
+                queue: &mut scratch.queue,
+                collisions: &mut scratch.collisions,
+                t0,
+                step,
+                totals: Totals::default(),
+            };
+            for &p in &seg.candidates {
+                let k = (p as usize + n - seg.first) % n;
+                lp.schedule(k, 0.0)?;
+            }
+            lp.run()?;
+            Ok(lp.totals)
+        };
+        let n_work: usize = segments.iter().map(|s| s.len).sum();
+        let results: Vec<(Scratch<Q>, Result<Totals, EngineError>)> = if self.use_threads(n_work) && segments.len() > 1 {
+            segments
+                .par_iter()
+                .map_init(Scratch::<Q>::default, |scratch, seg| {
+                    let r = work(scratch, seg);
+                    (take_results(scratch), r)
+                })
+                .collect()
+        } else {
+            let mut scratch = Scratch::<Q>::default();
+            segments
+                .iter()
+                .map(|seg| {
+                    let r = work(&mut scratch, seg);
+                    (take_results(&mut scratch), r)
+                })
+                .collect()
+        };
+        for (seg, (out, r)) in segments.iter().zip(results) {
+            let t = r?;
+            totals.add(&t);
+            let n = c.n;
+            for k in 0..seg.len {
+                let g = (seg.first + k) % n;
+                self.state.x[g] = out.x[k];
+                self.state.v[g] = out.v[k];
+                self.last_collision[g] = out.last[k];
+            }
+            self.collisions.extend_from_slice(&out.collisions);
+        }
+        Ok(())
+    }
+
+    /// Phase 3: end the flights and kick; returns sum_i v0_i^2 (virtual
+    /// velocities, for the kinetic integral) and updates the velocity range.
+    fn finish(&mut self) -> f64 {
+        let c = self.c;
+        let key = self.noise.step_key(self.step, Purpose::Kick);
+        let tile = |t: usize, x: &mut [f64], v: &mut [f64]| -> (f64, f64, f64) {
+            let (mut kin, mut lo, mut hi) = (0.0, f64::INFINITY, f64::NEG_INFINITY);
+            let base = t * TILE;
+            for (k, (x, v)) in x.iter_mut().zip(v.iter_mut()).enumerate() {
+                let v0 = *v;
+                kin += v0 * v0;
+                *x += v0 * c.phi_dt;
+                let mut w = v0 * c.decay_dt;
+                if c.kick_sd != 0.0 {
+                    w += c.kick_sd * key.rod((base + k) as u64).gaussian();
+                }
+                *v = w;
+                lo = lo.min(w);
+                hi = hi.max(w);
+            }
+            (kin, lo, hi)
+        };
+        let n = c.n;
+        let parts: Vec<(f64, f64, f64)> = if self.use_threads(n) {
+            self.state
+                .x
+                .par_chunks_mut(TILE)
+                .zip(self.state.v.par_chunks_mut(TILE))
+                .enumerate()
+                .map(|(t, (x, v))| tile(t, x, v))
+                .collect()
+        } else {
+            self.state
+                .x
+                .chunks_mut(TILE)
+                .zip(self.state.v.chunks_mut(TILE))
+                .enumerate()
+                .map(|(t, (x, v))| tile(t, x, v))
+                .collect()
+        };
+        let mut kin = 0.0;
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for (k, l, h) in parts {
+            kin += k;
+            lo = lo.min(l);
+            hi = hi.max(h);
+        }
+        self.v_range = (lo, hi);
         kin
     }
+}
 
-    fn kick(&mut self) {
-        let sd = self.consts.kick_sd;
-        if sd == 0.0 {
-            return;
-        }
-        let key = self.noise.step_key(self.step, Purpose::Kick);
-        for (i, v) in self.state.v.iter_mut().enumerate() {
-            *v += sd * key.rod(i as u64).gaussian();
-        }
+/// Move a scratch's outputs out (leaving the buffers' queue for reuse).
+fn take_results<Q: Default>(s: &mut Scratch<Q>) -> Scratch<Q> {
+    Scratch {
+        x: std::mem::take(&mut s.x),
+        v: std::mem::take(&mut s.v),
+        last: std::mem::take(&mut s.last),
+        version: Vec::new(),
+        collisions: std::mem::take(&mut s.collisions),
+        queue: Q::default(),
     }
+}
+
+fn velocity_range(v: &[f64]) -> (f64, f64) {
+    v.iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &w| (lo.min(w), hi.max(w)))
 }
