@@ -217,6 +217,18 @@ fn temperature_balance(p: &Params) -> (f64, f64) {
 /// a = (1 - r^2)/(2 gamma lambda sqrt m); see [`solve_temperature_cubic`].
 /// It is a mean-field estimate (exact only for r = 1, where T_g = T_b).
 ///
+/// Two remarks on the paper's factors. (i) The paper motivates
+/// m<dv^2> = 4 T_g by velocity correlations; for independent Maxwellians it
+/// is in fact exact as the flux-weighted mean, <u^3>/<u> over approaching
+/// pairs = 4T/m. (ii) A collision dissipates (1 - r^2) m u^2/4, so
+/// w = (1 - r^2)/8 m<dv^2>/tau_c holds when 1/tau_c is the rate at which one
+/// rod takes part in collisions (each collision counted for both rods),
+/// whereas the text after Eq. (Ptot) defines 1/tau_c = M_c/(N t_ob) (each
+/// counted once), a factor 2 apart. Both enter only through the estimate
+/// tau_c = lambda sqrt(m/T_g), itself approximate (the exact elastic rates
+/// are sqrt(1/pi) and 2 sqrt(1/pi) times 1/tau_c); we keep Eq. (Tg) as
+/// published.
+///
 /// **Kicks bath** (white noise without friction, dv = sqrt(2 gamma T_b/m) dW;
 /// Williams & MacKintosh, PRE 54, R9 (1996), the gamma -> 0 limit at fixed
 /// Omega = gamma T_b): the injected power per rod Omega balances the same w,
