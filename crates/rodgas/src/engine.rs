@@ -212,8 +212,15 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
     #[inline(always)]
     fn pair_gap(&self, k: usize) -> (f64, f64) {
         let l = self.left_of(k);
-        let wrap = if self.seam == Some(k) { self.c.length } else { 0.0 };
-        (self.x[k] + wrap - self.x[l] - self.c.sigma, self.v[l] - self.v[k])
+        let wrap = if self.seam == Some(k) {
+            self.c.length
+        } else {
+            0.0
+        };
+        (
+            self.x[k] + wrap - self.x[l] - self.c.sigma,
+            self.v[l] - self.v[k],
+        )
     }
 
     /// Queue local pair k if it closes before the end of the step, checked
@@ -238,8 +245,12 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
             });
         }
         let l = self.left_of(k);
-        self.queue
-            .push(Event::collision(t, k as u32, self.version[l], self.version[k]));
+        self.queue.push(Event::collision(
+            t,
+            k as u32,
+            self.version[l],
+            self.version[k],
+        ));
         Ok(())
     }
 
@@ -291,7 +302,10 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
 
     /// Andersen redraw of rod k (rings only, so local = global index).
     fn redraw(&mut self, k: usize, t: f64) -> Result<(), EngineError> {
-        let a = self.andersen.as_deref_mut().expect("Andersen event without Andersen bath");
+        let a = self
+            .andersen
+            .as_deref_mut()
+            .expect("Andersen event without Andersen bath");
         let count = a.count[k];
         let mut s = self.noise.stream(count, k as u64, Purpose::Andersen);
         let w = a.sd * s.gaussian();
@@ -478,17 +492,18 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             collisions: params.collisions && n > 1,
         };
         let noise = Noise::new(controls.seed);
-        let andersen = (params.bath == BathKind::Andersen && params.andersen_rate > 0.0).then(|| {
-            let key = noise.step_key(u64::MAX, Purpose::Andersen);
-            Andersen {
-                next: (0..n)
-                    .map(|i| key.rod(i as u64).exponential() / params.andersen_rate)
-                    .collect(),
-                count: vec![0; n],
-                rate: params.andersen_rate,
-                sd: (params.bath_temperature / params.mass).sqrt(),
-            }
-        });
+        let andersen =
+            (params.bath == BathKind::Andersen && params.andersen_rate > 0.0).then(|| {
+                let key = noise.step_key(u64::MAX, Purpose::Andersen);
+                Andersen {
+                    next: (0..n)
+                        .map(|i| key.rod(i as u64).exponential() / params.andersen_rate)
+                        .collect(),
+                    count: vec![0; n],
+                    rate: params.andersen_rate,
+                    sd: (params.bath_temperature / params.mass).sqrt(),
+                }
+            });
         let v_range = velocity_range(&state.v);
         Ok(Self {
             params: params.clone(),
@@ -572,7 +587,8 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
         self.counters.guard_triggers += totals.guard;
         self.counters.stale_events += totals.stale;
         self.counters.andersen_events += totals.andersen;
-        self.counters.max_collisions_in_step = self.counters.max_collisions_in_step.max(totals.collisions);
+        self.counters.max_collisions_in_step =
+            self.counters.max_collisions_in_step.max(totals.collisions);
         Ok(StepTotals {
             collisions: totals.collisions,
             fast_collisions: totals.fast,
@@ -643,9 +659,15 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             }
         };
         if self.use_threads(n) {
-            self.marks.par_iter_mut().enumerate().for_each(|(t, m)| scan_tile(t, m));
+            self.marks
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(t, m)| scan_tile(t, m));
         } else {
-            self.marks.iter_mut().enumerate().for_each(|(t, m)| scan_tile(t, m));
+            self.marks
+                .iter_mut()
+                .enumerate()
+                .for_each(|(t, m)| scan_tile(t, m));
         }
         // Merge the marks of all tiles into segments.
         self.segments.clear();
@@ -709,7 +731,11 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
         result
     }
 
-    fn run_segments_inner(&mut self, segments: &[Segment], totals: &mut Totals) -> Result<(), EngineError> {
+    fn run_segments_inner(
+        &mut self,
+        segments: &[Segment],
+        totals: &mut Totals,
+    ) -> Result<(), EngineError> {
         let t0 = self.state.time;
         let step = self.step;
         let c = self.c;
@@ -810,24 +836,25 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             Ok(lp.totals)
         };
         let n_work: usize = segments.iter().map(|s| s.len).sum();
-        let results: Vec<(Scratch<Q>, Result<Totals, EngineError>)> = if self.use_threads(n_work) && segments.len() > 1 {
-            segments
-                .par_iter()
-                .map_init(Scratch::<Q>::default, |scratch, seg| {
-                    let r = work(scratch, seg);
-                    (take_results(scratch), r)
-                })
-                .collect()
-        } else {
-            let mut scratch = Scratch::<Q>::default();
-            segments
-                .iter()
-                .map(|seg| {
-                    let r = work(&mut scratch, seg);
-                    (take_results(&mut scratch), r)
-                })
-                .collect()
-        };
+        let results: Vec<(Scratch<Q>, Result<Totals, EngineError>)> =
+            if self.use_threads(n_work) && segments.len() > 1 {
+                segments
+                    .par_iter()
+                    .map_init(Scratch::<Q>::default, |scratch, seg| {
+                        let r = work(scratch, seg);
+                        (take_results(scratch), r)
+                    })
+                    .collect()
+            } else {
+                let mut scratch = Scratch::<Q>::default();
+                segments
+                    .iter()
+                    .map(|seg| {
+                        let r = work(&mut scratch, seg);
+                        (take_results(&mut scratch), r)
+                    })
+                    .collect()
+            };
         for (seg, (out, r)) in segments.iter().zip(results) {
             let t = r?;
             totals.add(&t);
@@ -909,5 +936,7 @@ fn take_results<Q: Default>(s: &mut Scratch<Q>) -> Scratch<Q> {
 
 fn velocity_range(v: &[f64]) -> (f64, f64) {
     v.iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &w| (lo.min(w), hi.max(w)))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &w| {
+            (lo.min(w), hi.max(w))
+        })
 }

@@ -317,3 +317,48 @@ fn determinism() {
     let (c, _) = run(6);
     assert_ne!(a.v, c.v);
 }
+
+/// One large system on 1 or 2 threads (and with threads off): bit-identical
+/// states and counters. N is above the engine's threshold for parallel
+/// phases (2 tiles), and the point is dilute enough to have many segments.
+#[test]
+fn thread_count_does_not_change_a_single_number() {
+    let p = Params {
+        n: 3 * rodgas::engine::TILE + 17,
+        length: 3.0 * rodgas::engine::TILE as f64,
+        restitution: 0.6,
+        ..Params::default()
+    };
+    let c = Controls {
+        dt: Some(0.01),
+        warmup: 0.0,
+        time: 1e4,
+        blocks: 4,
+        seed: 3,
+        ..Controls::default()
+    };
+    let run = |threads: usize, parallel: bool| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut e = Engine::new(&p, &c).unwrap();
+            e.set_parallel(parallel);
+            let mut segments = 0;
+            for _ in 0..200 {
+                segments = segments.max(e.step().unwrap().segments);
+            }
+            (e.state().clone(), e.counters(), segments)
+        })
+    };
+    let (a, ca, sa) = run(1, true);
+    let (b, cb, _) = run(2, true);
+    let (s, cs, _) = run(2, false);
+    assert!(sa > 10, "expected many segments, got {sa}");
+    assert!(ca.collisions > 1000);
+    assert_eq!(a, b);
+    assert_eq!(ca, cb);
+    assert_eq!(a, s);
+    assert_eq!(ca, cs);
+}
