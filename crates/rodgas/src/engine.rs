@@ -71,6 +71,55 @@ pub enum EngineError {
     NonFinite { step: u64, rod: usize },
 }
 
+/// The scan's running state within a tile: the last cut seen, the last one
+/// recorded, and whether candidates follow the last recorded cut.
+#[derive(Debug, Clone, Copy)]
+struct ScanState {
+    last_cut: u32,
+    pushed_cut: u32,
+    open: bool,
+}
+
+impl Default for ScanState {
+    fn default() -> Self {
+        Self {
+            last_cut: u32::MAX,
+            pushed_cut: u32::MAX,
+            open: false,
+        }
+    }
+}
+
+impl ScanState {
+    #[inline(always)]
+    fn visit(&mut self, marks: &mut Vec<Mark>, i: u32, g: f64, u: f64, phi_dt: f64, cut_gap: f64) {
+        if collides_within(g, u, phi_dt) {
+            if !self.open {
+                if self.last_cut != u32::MAX && self.pushed_cut != self.last_cut {
+                    marks.push(Mark::Cut(self.last_cut));
+                    self.pushed_cut = self.last_cut;
+                }
+                self.open = true;
+            }
+            marks.push(Mark::Candidate(i));
+        } else if g >= cut_gap {
+            if self.open || self.pushed_cut == u32::MAX {
+                // Closing cut, or the tile's first cut.
+                marks.push(Mark::Cut(i));
+                self.pushed_cut = i;
+                self.open = false;
+            }
+            self.last_cut = i;
+        }
+    }
+
+    fn finish(&self, marks: &mut Vec<Mark>) {
+        if self.last_cut != u32::MAX && self.pushed_cut != self.last_cut {
+            marks.push(Mark::Cut(self.last_cut));
+        }
+    }
+}
+
 /// Rods per tile of the O(N) passes. Fixed (not derived from the thread
 /// count) because partial sums are added tile by tile.
 pub const TILE: usize = 8192;
@@ -155,10 +204,10 @@ impl Totals {
     }
 }
 
-/// A run of consecutive rods handled by one event loop: local rod k is
-/// global rod (first + k) mod N; local pair k in 1..len joins local rods
-/// k-1 and k. A `ring` (first = 0, len = N) also has pair 0 joining rod N-1
-/// and rod 0; otherwise the pairs at both ends are cuts.
+/// A run of consecutive rods handled by one event loop: rods `first`,
+/// `first + 1`, ..., `first + len - 1` (mod N), so pair `first` (joining
+/// rod first - 1 and rod first) and pair `first + len` are cuts at its
+/// ends. A `ring` (first = 0, len = N) has no ends: every pair is inside.
 #[derive(Debug, Clone)]
 struct Segment {
     first: usize,
@@ -168,16 +217,23 @@ struct Segment {
     candidates: Vec<u32>,
 }
 
-/// One event loop over the rods of a segment (in place for a ring, on
-/// copies otherwise).
+impl Segment {
+    fn wraps(&self, n: usize) -> bool {
+        self.ring || self.first + self.len > n
+    }
+}
+
+/// One event loop over the rods of a segment, on slices of the global
+/// arrays that start at global rod `base` (0 for a ring or a segment across
+/// the seam; the segment's first rod otherwise). Rods and pairs carry their
+/// global indices; pair p joins rods p-1 and p (pair 0: rods N-1 and 0,
+/// across the seam).
 struct EventLoop<'a, Q: EventQueue> {
     c: &'a Consts,
-    seg_len: usize,
-    ring: bool,
-    /// Local pair whose gap crosses the seam x = L (adds L), if any.
-    seam: Option<usize>,
-    /// Global index of local rod 0.
     first: usize,
+    len: usize,
+    ring: bool,
+    base: usize,
     x: &'a mut [f64],
     v: &'a mut [f64],
     last: &'a mut [f64],
@@ -194,43 +250,47 @@ struct EventLoop<'a, Q: EventQueue> {
 
 impl<Q: EventQueue> EventLoop<'_, Q> {
     #[inline(always)]
-    fn left_of(&self, k: usize) -> usize {
-        if k == 0 {
-            self.seg_len - 1
+    fn left_of(&self, p: usize) -> usize {
+        if p == 0 {
+            self.c.n - 1
         } else {
-            k - 1
+            p - 1
         }
     }
 
-    /// Whether local pair k is inside this loop (end pairs of a segment are cuts).
+    /// Whether pair p joins two rods of this loop (the end pairs are cuts).
     #[inline(always)]
-    fn is_internal(&self, k: usize) -> bool {
-        self.ring || (k >= 1 && k < self.seg_len)
+    fn is_internal(&self, p: usize) -> bool {
+        if self.ring {
+            return true;
+        }
+        let d = if p >= self.first {
+            p - self.first
+        } else {
+            p + self.c.n - self.first
+        };
+        d >= 1 && d < self.len
     }
 
-    /// Virtual gap G and approach speed U of local pair k.
+    /// Virtual gap G and approach speed U of pair p.
     #[inline(always)]
-    fn pair_gap(&self, k: usize) -> (f64, f64) {
-        let l = self.left_of(k);
-        let wrap = if self.seam == Some(k) {
-            self.c.length
-        } else {
-            0.0
-        };
+    fn pair_gap(&self, p: usize) -> (f64, f64) {
+        let (l, r) = (self.left_of(p) - self.base, p - self.base);
+        let wrap = if p == 0 { self.c.length } else { 0.0 };
         (
-            self.x[k] + wrap - self.x[l] - self.c.sigma,
-            self.v[l] - self.v[k],
+            self.x[r] + wrap - self.x[l] - self.c.sigma,
+            self.v[l] - self.v[r],
         )
     }
 
-    /// Queue local pair k if it closes before the end of the step, checked
-    /// from time `now` within the step.
+    /// Queue pair p if it closes before the end of the step, checked from
+    /// time `now` within the step.
     #[inline]
-    fn schedule(&mut self, k: usize, now: f64) -> Result<(), EngineError> {
-        if !self.c.collisions || !self.is_internal(k) {
+    fn schedule(&mut self, p: usize, now: f64) -> Result<(), EngineError> {
+        if !self.c.collisions || !self.is_internal(p) {
             return Ok(());
         }
-        let (g, u) = self.pair_gap(k);
+        let (g, u) = self.pair_gap(p);
         if !collides_within(g, u, self.c.phi_dt) {
             return Ok(());
         }
@@ -241,21 +301,21 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
         if !t.is_finite() {
             return Err(EngineError::NonFinite {
                 step: self.step,
-                rod: (self.first + k) % self.c.n,
+                rod: p,
             });
         }
-        let l = self.left_of(k);
+        let (l, r) = (self.left_of(p) - self.base, p - self.base);
         self.queue.push(Event::collision(
             t,
-            k as u32,
+            p as u32,
             self.version[l],
-            self.version[k],
+            self.version[r],
         ));
         Ok(())
     }
 
-    /// Give local rod k velocity `w` at a time with the given flight factors,
-    /// at position `x_at`: new virtual state and kinetic-integral correction.
+    /// Give rod k (slice index) velocity `w` at a time with the given flight
+    /// factors, at position `x_at`: new virtual state and kinetic correction.
     #[inline(always)]
     fn set_velocity(&mut self, k: usize, decay: f64, phi: f64, phi2: f64, x_at: f64, w: f64) {
         let v0_new = w / decay;
@@ -266,8 +326,9 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
         self.version[k] = self.version[k].wrapping_add(1);
     }
 
-    fn collide(&mut self, r: usize, t: f64) -> Result<(), EngineError> {
-        let l = self.left_of(r);
+    fn collide(&mut self, p: usize, t: f64) -> Result<(), EngineError> {
+        let lg = self.left_of(p);
+        let (l, r) = (lg - self.base, p - self.base);
         let (decay, phi, phi2) = flight_factors(self.c.gamma, t);
         let (xl, xr) = (self.x[l] + self.v[l] * phi, self.x[r] + self.v[r] * phi);
         let (wl, wr) = (self.v[l] * decay, self.v[r] * decay);
@@ -288,19 +349,19 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
         if self.c.record {
             self.collisions.push(Collision {
                 time: abs_t,
-                left: ((self.first + l) % self.c.n) as u32,
-                right: ((self.first + r) % self.c.n) as u32,
+                left: lg as u32,
+                right: p as u32,
                 approach_speed: u,
                 impulse,
                 guarded,
             });
         }
-        self.schedule(l, t)?;
-        let next = if r + 1 == self.seg_len { 0 } else { r + 1 };
+        self.schedule(lg, t)?;
+        let next = if p + 1 == self.c.n { 0 } else { p + 1 };
         self.schedule(next, t)
     }
 
-    /// Andersen redraw of rod k (rings only, so local = global index).
+    /// Andersen redraw of rod k (rings only: base = 0).
     fn redraw(&mut self, k: usize, t: f64) -> Result<(), EngineError> {
         let a = self
             .andersen
@@ -317,11 +378,9 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
         let x_at = self.x[k] + self.v[k] * t;
         self.set_velocity(k, 1.0, t, t, x_at, w);
         self.totals.andersen += 1;
-        {
-            self.schedule(k, t)?;
-            let next = if k + 1 == self.seg_len { 0 } else { k + 1 };
-            self.schedule(next, t)?;
-        }
+        self.schedule(k, t)?;
+        let next = if k + 1 == self.c.n { 0 } else { k + 1 };
+        self.schedule(next, t)?;
         if again {
             self.queue.push(Event::andersen(next_t.max(t), k as u32));
         }
@@ -338,13 +397,13 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
                     version_left,
                     version_right,
                 } => {
-                    let r = pair as usize;
-                    let l = self.left_of(r);
+                    let p = pair as usize;
+                    let (l, r) = (self.left_of(p) - self.base, p - self.base);
                     if self.version[l] != version_left || self.version[r] != version_right {
                         self.totals.stale += 1;
                         continue;
                     }
-                    self.collide(r, ev.time())?;
+                    self.collide(p, ev.time())?;
                 }
             }
             self.totals.events += 1;
@@ -367,17 +426,6 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
 enum Mark {
     Cut(u32),
     Candidate(u32),
-}
-
-/// Scratch of one segment's event loop, reused across steps.
-#[derive(Debug, Clone, Default)]
-struct Scratch<Q> {
-    x: Vec<f64>,
-    v: Vec<f64>,
-    last: Vec<f64>,
-    version: Vec<u32>,
-    collisions: Vec<Collision>,
-    queue: Q,
 }
 
 /// The event-driven engine for one system.
@@ -622,41 +670,20 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             marks.clear();
             let lo = t * TILE;
             let hi = ((t + 1) * TILE).min(n);
-            let mut last_cut: Option<u32> = None;
-            let mut pushed_cut: Option<u32> = None;
-            let mut open = false;
-            for i in lo..hi {
-                let (g, u) = if i == 0 {
-                    (x[0] + c.length - x[n - 1] - c.sigma, v[n - 1] - v[0])
-                } else {
-                    (x[i] - x[i - 1] - c.sigma, v[i - 1] - v[i])
-                };
-                if collides_within(g, u, c.phi_dt) {
-                    if !open {
-                        if let Some(cut) = last_cut {
-                            if pushed_cut != Some(cut) {
-                                marks.push(Mark::Cut(cut));
-                                pushed_cut = Some(cut);
-                            }
-                        }
-                        open = true;
-                    }
-                    marks.push(Mark::Candidate(i as u32));
-                } else if g >= cut_gap {
-                    if open || pushed_cut.is_none() {
-                        // Closing cut, or the tile's first cut.
-                        marks.push(Mark::Cut(i as u32));
-                        pushed_cut = Some(i as u32);
-                        open = false;
-                    }
-                    last_cut = Some(i as u32);
+            let mut st = ScanState::default();
+            let mut visit =
+                |i: usize, g: f64, u: f64| st.visit(marks, i as u32, g, u, c.phi_dt, cut_gap);
+            if lo == 0 {
+                visit(0, x[0] + c.length - x[n - 1] - c.sigma, v[n - 1] - v[0]);
+            }
+            let start = lo.max(1);
+            if start < hi {
+                let pairs = x[start - 1..hi].windows(2).zip(v[start - 1..hi].windows(2));
+                for (j, (xw, vw)) in pairs.enumerate() {
+                    visit(start + j, xw[1] - xw[0] - c.sigma, vw[0] - vw[1]);
                 }
             }
-            if let Some(cut) = last_cut {
-                if pushed_cut != Some(cut) {
-                    marks.push(Mark::Cut(cut));
-                }
-            }
+            st.finish(marks);
         };
         if self.use_threads(n) {
             self.marks
@@ -739,133 +766,140 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
         let t0 = self.state.time;
         let step = self.step;
         let c = self.c;
-        // A ring is processed in place (it is then the only segment).
-        if let [seg] = segments {
-            if seg.ring {
-                let expected = self.expected_events.max(seg.candidates.len());
-                self.queue.begin_step(c.dt, expected);
+        let n = c.n;
+        let noise = &self.noise;
+        // Segments across the seam (and rings) run on the whole arrays; the
+        // others run on disjoint slices, in parallel when worth it.
+        let (wrapping, inner): (Vec<&Segment>, Vec<&Segment>) =
+            segments.iter().partition(|s| s.wraps(n));
+        let mut results: Vec<(Totals, Vec<Collision>)> = Vec::with_capacity(segments.len());
+        let n_work: usize = inner.iter().map(|s| s.len).sum();
+        let threads = self.use_threads(n_work) && inner.len() > 1;
+        {
+            let mut x = &mut self.state.x[..];
+            let mut v = &mut self.state.v[..];
+            let mut last = &mut self.last_collision[..];
+            let mut version = &mut self.version[..];
+            let mut offset = 0;
+            let mut jobs = Vec::with_capacity(inner.len());
+            for seg in &inner {
+                // Slices [seg.first, seg.first + seg.len) of every array.
+                let skip = seg.first - offset;
+                let (_, rest) = std::mem::take(&mut x).split_at_mut(skip);
+                let (sx, rest) = rest.split_at_mut(seg.len);
+                x = rest;
+                let (_, rest) = std::mem::take(&mut v).split_at_mut(skip);
+                let (sv, rest) = rest.split_at_mut(seg.len);
+                v = rest;
+                let (_, rest) = std::mem::take(&mut last).split_at_mut(skip);
+                let (sl, rest) = rest.split_at_mut(seg.len);
+                last = rest;
+                let (_, rest) = std::mem::take(&mut version).split_at_mut(skip);
+                let (sver, rest) = rest.split_at_mut(seg.len);
+                version = rest;
+                offset = seg.first + seg.len;
+                jobs.push((*seg, sx, sv, sl, sver));
+            }
+            let work = |queue: &mut Q,
+                        (seg, x, v, last, version): (
+                &Segment,
+                &mut [f64],
+                &mut [f64],
+                &mut [f64],
+                &mut [u32],
+            )| {
+                let mut collisions = Vec::new();
+                queue.begin_step(c.dt, seg.candidates.len());
                 let mut lp = EventLoop {
                     c: &c,
-                    seg_len: seg.len,
-                    ring: true,
-                    seam: Some(0),
-                    first: 0,
-                    x: &mut self.state.x,
-                    v: &mut self.state.v,
-                    last: &mut self.last_collision,
-                    version: &mut self.version,
-                    andersen: self.andersen.as_mut(),
-                    noise: &self.noise,
-                    queue: &mut self.queue,
-                    collisions: &mut self.collisions,
+                    first: seg.first,
+                    len: seg.len,
+                    ring: false,
+                    base: seg.first,
+                    x,
+                    v,
+                    last,
+                    version,
+                    andersen: None,
+                    noise,
+                    queue,
+                    collisions: &mut collisions,
                     t0,
                     step,
                     totals: Totals::default(),
                 };
-                for &p in &seg.candidates {
-                    lp.schedule(p as usize, 0.0)?;
-                }
-                if let Some(a) = lp.andersen.as_deref() {
-                    let t_end = t0 + c.dt;
-                    let due: Vec<(usize, f64)> = a
-                        .next
-                        .iter()
-                        .enumerate()
-                        .filter(|(_, &t)| t < t_end)
-                        .map(|(i, &t)| (i, (t - t0).max(0.0)))
-                        .collect();
-                    for (i, t) in due {
-                        lp.queue.push(Event::andersen(t, i as u32));
-                    }
-                }
-                lp.run()?;
-                let pushed = lp.totals.events + lp.totals.stale;
-                *totals = lp.totals;
-                self.expected_events = (self.expected_events + pushed as usize).div_ceil(2);
-                return Ok(());
+                let r = seg
+                    .candidates
+                    .iter()
+                    .try_for_each(|&p| lp.schedule(p as usize, 0.0))
+                    .and_then(|_| lp.run());
+                r.map(|_| (lp.totals, collisions))
+            };
+            let out: Vec<Result<(Totals, Vec<Collision>), EngineError>> = if threads {
+                jobs.into_par_iter().map_init(Q::default, work).collect()
+            } else {
+                jobs.into_iter().map(|j| work(&mut self.queue, j)).collect()
+            };
+            for r in out {
+                results.push(r?);
             }
         }
-        // Independent segments: copies in, event loops, copies back.
-        let state = &self.state;
-        let last = &self.last_collision;
-        let noise = &self.noise;
-        let work = |scratch: &mut Scratch<Q>, seg: &Segment| -> Result<Totals, EngineError> {
-            let n = c.n;
-            let idx = |k: usize| {
-                let g = seg.first + k;
-                if g >= n {
-                    g - n
-                } else {
-                    g
-                }
+        for seg in wrapping {
+            let expected = if seg.ring {
+                self.expected_events.max(seg.candidates.len())
+            } else {
+                seg.candidates.len()
             };
-            scratch.x.clear();
-            scratch.v.clear();
-            scratch.last.clear();
-            scratch.x.extend((0..seg.len).map(|k| state.x[idx(k)]));
-            scratch.v.extend((0..seg.len).map(|k| state.v[idx(k)]));
-            scratch.last.extend((0..seg.len).map(|k| last[idx(k)]));
-            scratch.version.clear();
-            scratch.version.resize(seg.len, 0);
-            scratch.collisions.clear();
-            scratch.queue.begin_step(c.dt, seg.candidates.len());
-            let seam = (n - seg.first) % n;
+            self.queue.begin_step(c.dt, expected);
+            let mut collisions = Vec::new();
             let mut lp = EventLoop {
                 c: &c,
-                seg_len: seg.len,
-                ring: false,
-                seam: (seam >= 1 && seam < seg.len).then_some(seam),
                 first: seg.first,
-                x: &mut scratch.x,
-                v: &mut scratch.v,
-                last: &mut scratch.last,
-                version: &mut scratch.version,
-                andersen: None,
+                len: seg.len,
+                ring: seg.ring,
+                base: 0,
+                x: &mut self.state.x,
+                v: &mut self.state.v,
+                last: &mut self.last_collision,
+                version: &mut self.version,
+                andersen: if seg.ring {
+                    self.andersen.as_mut()
+                } else {
+                    None
+                },
                 noise,
-                queue: &mut scratch.queue,
-                collisions: &mut scratch.collisions,
+                queue: &mut self.queue,
+                collisions: &mut collisions,
                 t0,
                 step,
                 totals: Totals::default(),
             };
             for &p in &seg.candidates {
-                let k = (p as usize + n - seg.first) % n;
-                lp.schedule(k, 0.0)?;
+                lp.schedule(p as usize, 0.0)?;
+            }
+            if let Some(a) = lp.andersen.as_deref() {
+                let t_end = t0 + c.dt;
+                let due: Vec<(usize, f64)> = a
+                    .next
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, &t)| t < t_end)
+                    .map(|(i, &t)| (i, (t - t0).max(0.0)))
+                    .collect();
+                for (i, t) in due {
+                    lp.queue.push(Event::andersen(t, i as u32));
+                }
             }
             lp.run()?;
-            Ok(lp.totals)
-        };
-        let n_work: usize = segments.iter().map(|s| s.len).sum();
-        let results: Vec<(Scratch<Q>, Result<Totals, EngineError>)> =
-            if self.use_threads(n_work) && segments.len() > 1 {
-                segments
-                    .par_iter()
-                    .map_init(Scratch::<Q>::default, |scratch, seg| {
-                        let r = work(scratch, seg);
-                        (take_results(scratch), r)
-                    })
-                    .collect()
-            } else {
-                let mut scratch = Scratch::<Q>::default();
-                segments
-                    .iter()
-                    .map(|seg| {
-                        let r = work(&mut scratch, seg);
-                        (take_results(&mut scratch), r)
-                    })
-                    .collect()
-            };
-        for (seg, (out, r)) in segments.iter().zip(results) {
-            let t = r?;
-            totals.add(&t);
-            let n = c.n;
-            for k in 0..seg.len {
-                let g = (seg.first + k) % n;
-                self.state.x[g] = out.x[k];
-                self.state.v[g] = out.v[k];
-                self.last_collision[g] = out.last[k];
+            if seg.ring {
+                let pushed = lp.totals.events + lp.totals.stale;
+                self.expected_events = (self.expected_events + pushed as usize).div_ceil(2);
             }
-            self.collisions.extend_from_slice(&out.collisions);
+            results.push((lp.totals, collisions));
+        }
+        for (t, coll) in results {
+            totals.add(&t);
+            self.collisions.extend_from_slice(&coll);
         }
         Ok(())
     }
@@ -878,17 +912,26 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
         let tile = |t: usize, x: &mut [f64], v: &mut [f64]| -> (f64, f64, f64) {
             let (mut kin, mut lo, mut hi) = (0.0, f64::INFINITY, f64::NEG_INFINITY);
             let base = t * TILE;
-            for (k, (x, v)) in x.iter_mut().zip(v.iter_mut()).enumerate() {
-                let v0 = *v;
-                kin += v0 * v0;
-                *x += v0 * c.phi_dt;
-                let mut w = v0 * c.decay_dt;
-                if c.kick_sd != 0.0 {
-                    w += c.kick_sd * key.rod((base + k) as u64).gaussian();
+            if c.kick_sd != 0.0 {
+                for (k, (x, v)) in x.iter_mut().zip(v.iter_mut()).enumerate() {
+                    let v0 = *v;
+                    kin += v0 * v0;
+                    *x += v0 * c.phi_dt;
+                    let w = v0 * c.decay_dt + c.kick_sd * key.rod((base + k) as u64).gaussian();
+                    *v = w;
+                    lo = if w < lo { w } else { lo };
+                    hi = if w > hi { w } else { hi };
                 }
-                *v = w;
-                lo = lo.min(w);
-                hi = hi.max(w);
+            } else {
+                for (x, v) in x.iter_mut().zip(v.iter_mut()) {
+                    let v0 = *v;
+                    kin += v0 * v0;
+                    *x += v0 * c.phi_dt;
+                    let w = v0 * c.decay_dt;
+                    *v = w;
+                    lo = if w < lo { w } else { lo };
+                    hi = if w > hi { w } else { hi };
+                }
             }
             (kin, lo, hi)
         };
@@ -914,23 +957,11 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for (k, l, h) in parts {
             kin += k;
-            lo = lo.min(l);
-            hi = hi.max(h);
+            lo = if l < lo { l } else { lo };
+            hi = if h > hi { h } else { hi };
         }
         self.v_range = (lo, hi);
         kin
-    }
-}
-
-/// Move a scratch's outputs out (leaving the buffers' queue for reuse).
-fn take_results<Q: Default>(s: &mut Scratch<Q>) -> Scratch<Q> {
-    Scratch {
-        x: std::mem::take(&mut s.x),
-        v: std::mem::take(&mut s.v),
-        last: std::mem::take(&mut s.last),
-        version: Vec::new(),
-        collisions: std::mem::take(&mut s.collisions),
-        queue: Q::default(),
     }
 }
 

@@ -72,12 +72,14 @@ impl StepKey {
     #[inline(always)]
     pub fn rod(self, rod: u64) -> Stream {
         Stream {
-            state: mix64(self.0 ^ rod.wrapping_mul(K_ROD)),
+            state: self.0 ^ rod.wrapping_mul(K_ROD),
         }
     }
 }
 
-/// A short SplitMix64 stream (one per step, rod and purpose).
+/// A short SplitMix64 stream (one per step, rod and purpose): the k-th
+/// output is mix64(seed + k * golden) with seed = step_key ^ rod * K_ROD, i.e.
+/// a hash of the full counter (seed, step, purpose, rod, k).
 #[derive(Debug, Clone)]
 pub struct Stream {
     state: u64,
@@ -104,10 +106,8 @@ impl RngCore for Stream {
     }
     #[inline(always)]
     fn next_u64(&mut self) -> u64 {
-        // The stream's first output is the mixed key itself (already a hash).
-        let out = self.state;
-        self.state = mix64(self.state.wrapping_add(GOLDEN));
-        out
+        self.state = self.state.wrapping_add(GOLDEN);
+        mix64(self.state)
     }
     fn fill_bytes(&mut self, dest: &mut [u8]) {
         rand::rand_core::impls::fill_bytes_via_next(self, dest)
