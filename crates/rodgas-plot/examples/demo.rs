@@ -233,6 +233,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .color(6),
     )
     .legend(Legend::LowerLeft);
+    let mut main3 = main3;
+    main3.y.range = Some([1e-3, 1e2]);
     let ratio_y: Vec<f64> = x3
         .iter()
         .zip(&y3)
@@ -271,7 +273,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "Fig. 3  Isothermal compressibility, r = 0.6",
             main3.clone(),
         )
-        .inset(inset.clone(), 0.47, 0.03, 0.51, 0.5)
+        .inset_auto(inset.clone(), 0.46, 0.44)
         .caption(
             "Paper: χ_T of the inelastic gas is larger than the elastic one; inset: their ratio.",
         ),
@@ -369,7 +371,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     // Fig 6: S_v(k) log-log with k^{-1/2} guide
     let mut p6 = Panel::new(
-        Axis::log("wave number", "k", "1/label"),
+        Axis::log("wave number (over labels)", "k", ""),
         Axis::log("velocity structure function", "S_v(k)", "T_b/m"),
     );
     let ks: Vec<f64> = (1..=500).map(|n| 2.0 * PI * n as f64 / 1000.0).collect();
@@ -530,7 +532,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             })
             .collect();
         p9 = p9.series(
-            Series::line_markers(&label_r(r), kk.iter().map(|k| k * SIGMA).collect(), y, None)
+            Series::line_markers(&label_r(r), kk.clone(), y, None)
                 .color(i)
                 .marker(MARKERS[i])
                 .marker_size(3.0),
@@ -540,11 +542,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Series::function(
             "Percus (elastic)",
             SeriesKind::Dashed,
-            0.001,
-            3.0,
+            0.005,
+            15.0,
             300,
             Scale::Log,
-            |ks| percus(ks / SIGMA),
+            percus,
         )
         .color(6),
     );

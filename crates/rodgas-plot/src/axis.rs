@@ -147,7 +147,7 @@ fn linear_ticks(lo: f64, hi: f64) -> (Vec<Tick>, Vec<f64>) {
         .unwrap_or((10.0, 5.0));
     let step = step_m * mag;
     let max_abs = lo.abs().max(hi.abs());
-    let sci = max_abs >= 1e5 || max_abs < 1e-3;
+    let sci = !(1e-3..1e5).contains(&max_abs);
     let exp = if sci {
         max_abs.log10().floor() as i32
     } else {
@@ -195,7 +195,7 @@ fn log_ticks(lo: f64, hi: f64) -> (Vec<Tick>, Vec<f64>) {
     let n_decades = (d1 - d0 + 1).max(0);
     let mut major = Vec::new();
     let mut minor = Vec::new();
-    if n_decades >= 2 {
+    if hi - lo >= 2.2 && n_decades >= 2 {
         let stride = ((n_decades + 6) / 7).max(1);
         for e in d0..=d1 {
             let label = if e.rem_euclid(stride) == 0 {

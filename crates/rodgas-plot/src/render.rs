@@ -13,7 +13,7 @@ use plotters::style::{FontDesc, FontFamily, FontStyle, FontTransform};
 
 use crate::axis::{self, ResolvedAxis};
 use crate::font::{self, FONT_FAMILY};
-use crate::rich::{self, Script};
+use crate::rich;
 use crate::spec::{FigureSpec, Legend, Marker, Panel, Placement, Scale, Series, SeriesKind};
 use crate::PlotError;
 
@@ -74,7 +74,11 @@ pub fn render_svg(spec: &FigureSpec) -> Result<String, PlotError> {
         draw_figure(&canvas, spec)?;
         root.present().map_err(draw_err)?;
     }
-    Ok(out)
+    // round joins: SVG's default miter joins spike at the sharp turns of noisy data
+    Ok(out.replace(
+        "<polyline fill=\"none\" ",
+        "<polyline fill=\"none\" stroke-linejoin=\"round\" ",
+    ))
 }
 
 /// Renders the figure as RGB pixels (`width * height * 3` bytes, row-major).
@@ -100,20 +104,24 @@ pub fn render_rgb(spec: &FigureSpec) -> Result<Vec<u8>, PlotError> {
         draw_figure(&canvas, spec)?;
         root.present().map_err(draw_err)?;
     }
+    // average each s x s block (a box filter)
     let mut small = vec![0u8; w * h * 3];
-    let bw = w * s;
-    for y in 0..h {
-        for x in 0..w {
-            for c in 0..3 {
-                let mut sum = 0u32;
-                for dy in 0..s {
-                    for dx in 0..s {
-                        sum += u32::from(big[((y * s + dy) * bw + x * s + dx) * 3 + c]);
-                    }
+    let row = w * s * 3;
+    let n = (s * s) as u32;
+    let mut sums = vec![0u32; w * 3];
+    for (y, out_row) in small.chunks_exact_mut(w * 3).enumerate() {
+        sums.iter_mut().for_each(|v| *v = 0);
+        for big_row in big[y * s * row..(y + 1) * s * row].chunks_exact(row) {
+            for (x, px) in big_row.chunks_exact(3 * s).enumerate() {
+                for sub in px.chunks_exact(3) {
+                    sums[3 * x] += u32::from(sub[0]);
+                    sums[3 * x + 1] += u32::from(sub[1]);
+                    sums[3 * x + 2] += u32::from(sub[2]);
                 }
-                let n = (s * s) as u32;
-                small[(y * w + x) * 3 + c] = ((sum + n / 2) / n) as u8;
             }
+        }
+        for (o, &v) in out_row.iter_mut().zip(&sums) {
+            *o = ((v + n / 2) / n) as u8;
         }
     }
     Ok(small)
@@ -196,9 +204,35 @@ where
         if pts.len() < 2 {
             return Ok(());
         }
-        let v: Vec<(i32, i32)> = pts.iter().map(|&p| self.px(p)).collect();
+        let w = self.width(width);
+        if self.svg || w == 1 || pts.len() == 2 {
+            let v: Vec<(i32, i32)> = pts.iter().map(|&p| self.px(p)).collect();
+            return self
+                .area
+                .draw(&PathElement::new(v, color.stroke_width(w)))
+                .map_err(draw_err);
+        }
+        // plotters strokes a wide bitmap path as one polygon with unlimited
+        // miter joins: split it at sharp turns and round those joins instead.
+        let mut start = 0;
+        for i in 1..pts.len() - 1 {
+            let (a, b, c) = (pts[i - 1], pts[i], pts[i + 1]);
+            let (d1, d2) = ((b.0 - a.0, b.1 - a.1), (c.0 - b.0, c.1 - b.1));
+            let n = (d1.0.hypot(d1.1) * d2.0.hypot(d2.1)).max(1e-12);
+            if (d1.0 * d2.0 + d1.1 * d2.1) / n < 0.82 {
+                let v: Vec<(i32, i32)> = pts[start..=i].iter().map(|&p| self.px(p)).collect();
+                self.area
+                    .draw(&PathElement::new(v, color.stroke_width(w)))
+                    .map_err(draw_err)?;
+                self.area
+                    .draw(&Circle::new(self.px(b), (w / 2) as i32, color.filled()))
+                    .map_err(draw_err)?;
+                start = i;
+            }
+        }
+        let v: Vec<(i32, i32)> = pts[start..].iter().map(|&p| self.px(p)).collect();
         self.area
-            .draw(&PathElement::new(v, color.stroke_width(self.width(width))))
+            .draw(&PathElement::new(v, color.stroke_width(w)))
             .map_err(draw_err)
     }
 
@@ -290,7 +324,6 @@ where
                     .map_err(draw_err)?;
             }
             adv += w;
-            let _ = Script::Normal;
         }
         Ok(())
     }
@@ -362,9 +395,14 @@ where
                 let l2 = layout(&second.panel, right, Fonts::scaled(1.0));
                 draw_panel(c, &second.panel, &l2, None)?;
             }
-            Placement::Inset { x, y, w: fw, h: fh } => {
+            Placement::Inset { .. } | Placement::InsetAuto { .. } => {
                 let l = layout(&spec.panel, full, Fonts::scaled(1.0));
                 let a = l.plot;
+                let (x, y, fw, fh) = match second.placement {
+                    Placement::Inset { x, y, w, h } => (x, y, w, h),
+                    Placement::InsetAuto { w, h } => auto_inset(&spec.panel, &l, w, h),
+                    Placement::SideBySide => unreachable!("handled above"),
+                };
                 let inset = Rect {
                     x0: a.x0 + x * (a.x1 - a.x0),
                     y0: a.y0 + y * (a.y1 - a.y0),
@@ -388,6 +426,41 @@ where
     Ok(())
 }
 
+/// The corner (as fractions x, y, w, h of the plotting area) where an inset
+/// of size w x h hides the fewest data marks of the main panel.
+fn auto_inset(panel: &Panel, l: &Layout, w: f64, h: f64) -> (f64, f64, f64, f64) {
+    let geoms: Vec<Geometry> = panel.series.iter().map(|s| geometry(s, l)).collect();
+    let m = 0.02;
+    let a = l.plot;
+    let mut best = (f64::INFINITY, (1.0 - m - w, m));
+    for (x, y) in [
+        (1.0 - m - w, m),
+        (m, m),
+        (1.0 - m - w, 1.0 - m - h),
+        (m, 1.0 - m - h),
+    ] {
+        let r = Rect {
+            x0: a.x0 + x * (a.x1 - a.x0),
+            y0: a.y0 + y * (a.y1 - a.y0),
+            x1: a.x0 + (x + w) * (a.x1 - a.x0),
+            y1: a.y0 + (y + h) * (a.y1 - a.y0),
+        };
+        let mut cost = legend_cost(&r, &geoms, None);
+        // an explicitly placed legend is not covered
+        if panel.legend != Legend::Auto {
+            if let Some(b) = legend_box(panel, l, panel.legend) {
+                if b.overlaps(&r) {
+                    cost += 1e6;
+                }
+            }
+        }
+        if cost < best.0 {
+            best = (cost, (x, y));
+        }
+    }
+    (best.1 .0, best.1 .1, w, h)
+}
+
 /// Where a panel's parts go.
 struct Layout {
     region: Rect,
@@ -407,23 +480,28 @@ impl Layout {
     }
 }
 
+/// The values that set automatic ranges: drawable points (both coordinates
+/// drawable on their scales) and their error-bar ends; guides are left out
+/// unless a panel has nothing else.
 fn range_data(panel: &Panel) -> (Vec<f64>, Vec<f64>) {
     let any_non_guide = panel.series.iter().any(|s| s.kind != SeriesKind::Guide);
+    let (sx, sy) = (panel.x.scale, panel.y.scale);
     let mut xs = Vec::new();
     let mut ys = Vec::new();
     for s in &panel.series {
         if any_non_guide && s.kind == SeriesKind::Guide {
             continue;
         }
-        xs.extend_from_slice(&s.x);
-        ys.extend_from_slice(&s.y);
-        if let Some(e) = &s.yerr {
-            for (y, e) in s.y.iter().zip(e) {
-                if e.is_finite() && *e > 0.0 && y.is_finite() {
+        for (i, (&x, &y)) in s.x.iter().zip(&s.y).enumerate() {
+            if axis::to_axis(sx, x).is_none() || axis::to_axis(sy, y).is_none() {
+                continue;
+            }
+            xs.push(x);
+            ys.push(y);
+            if let Some(e) = s.yerr.as_ref().map(|e| e[i]) {
+                if e.is_finite() && e > 0.0 {
                     ys.push(y + e);
-                    if panel.y.scale == Scale::Linear || y - e > 0.0 {
-                        ys.push(y - e);
-                    }
+                    ys.push(y - e);
                 }
             }
         }
@@ -724,6 +802,35 @@ where
 }
 
 const DEFAULT_MARKER: f64 = 6.0;
+
+fn draw_series<DB: DrawingBackend>(
+    c: &Canvas<DB>,
+    s: &Series,
+    g: &Geometry,
+    f: Fonts,
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    let col = series_color(s.color);
+    for line in &g.lines {
+        draw_line(c, line, s.kind, col)?;
+    }
+    for &(x, yt, yb, ct, cb) in &g.bars {
+        c.polyline(&[(x, yt), (x, yb)], col, 1.5)?;
+        if ct {
+            c.polyline(&[(x - CAP, yt), (x + CAP, yt)], col, 1.5)?;
+        }
+        if cb {
+            c.polyline(&[(x - CAP, yb), (x + CAP, yb)], col, 1.5)?;
+        }
+    }
+    let rad = s.marker_size.unwrap_or(DEFAULT_MARKER) * f.label / 24.0;
+    for &p in &g.markers {
+        draw_marker(c, p, s.marker, rad, col)?;
+    }
+    Ok(())
+}
 const CAP: f64 = 4.5;
 
 fn draw_panel<DB: DrawingBackend>(
@@ -758,30 +865,19 @@ where
         let y = l.map((l.x.lo, t.at)).1;
         c.polyline(&[(r.x0, y), (r.x1, y)], GRID_MAJOR, 1.0)?;
     }
-    // data: lines first, then error bars, then markers
+    // data: dense data curves first, then theory lines and guides over them,
+    // then sparse points (error bars, markers) on top
     let geoms: Vec<Geometry> = panel.series.iter().map(|s| geometry(s, l)).collect();
-    for (s, g) in panel.series.iter().zip(&geoms) {
-        for line in &g.lines {
-            draw_line(c, line, s.kind, series_color(s.color))?;
-        }
-    }
-    for (s, g) in panel.series.iter().zip(&geoms) {
-        let col = series_color(s.color);
-        for &(x, yt, yb, ct, cb) in &g.bars {
-            c.polyline(&[(x, yt), (x, yb)], col, 1.5)?;
-            if ct {
-                c.polyline(&[(x - CAP, yt), (x + CAP, yt)], col, 1.5)?;
+    let layers: [&dyn Fn(SeriesKind) -> bool; 3] = [
+        &|k| k == SeriesKind::LineMarkers,
+        &|k| matches!(k, SeriesKind::Line | SeriesKind::Dashed | SeriesKind::Guide),
+        &|k| k == SeriesKind::Points,
+    ];
+    for in_layer in layers {
+        for (s, g) in panel.series.iter().zip(&geoms) {
+            if in_layer(s.kind) {
+                draw_series(c, s, g, f)?;
             }
-            if cb {
-                c.polyline(&[(x - CAP, yb), (x + CAP, yb)], col, 1.5)?;
-            }
-        }
-    }
-    for (s, g) in panel.series.iter().zip(&geoms) {
-        let col = series_color(s.color);
-        let rad = s.marker_size.unwrap_or(DEFAULT_MARKER) * f.label / 24.0;
-        for &p in &g.markers {
-            draw_marker(c, p, s.marker, rad, col)?;
         }
     }
     // frame and ticks (inward, on all four sides)
@@ -947,6 +1043,29 @@ fn legend_cost(b: &Rect, geoms: &[Geometry], avoid: Option<Rect>) -> f64 {
     cost
 }
 
+/// The legend position: the panel's, or for `Auto` the corner that hides the
+/// least data (ties go to upper right, upper left, lower right, lower left).
+fn choose_legend(panel: &Panel, l: &Layout, geoms: &[Geometry], avoid: Option<Rect>) -> Legend {
+    if panel.legend != Legend::Auto {
+        return panel.legend;
+    }
+    let mut best = (f64::INFINITY, Legend::UpperRight);
+    for cand in [
+        Legend::UpperRight,
+        Legend::UpperLeft,
+        Legend::LowerRight,
+        Legend::LowerLeft,
+    ] {
+        if let Some(b) = legend_box(panel, l, cand) {
+            let cost = legend_cost(&b, geoms, avoid);
+            if cost < best.0 {
+                best = (cost, cand);
+            }
+        }
+    }
+    best.1
+}
+
 fn draw_legend<DB: DrawingBackend>(
     c: &Canvas<DB>,
     panel: &Panel,
@@ -957,25 +1076,7 @@ fn draw_legend<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let pos = if panel.legend == Legend::Auto {
-        let mut best = (f64::INFINITY, Legend::UpperRight);
-        for cand in [
-            Legend::UpperRight,
-            Legend::UpperLeft,
-            Legend::LowerRight,
-            Legend::LowerLeft,
-        ] {
-            if let Some(b) = legend_box(panel, l, cand) {
-                let cost = legend_cost(&b, geoms, avoid);
-                if cost < best.0 {
-                    best = (cost, cand);
-                }
-            }
-        }
-        best.1
-    } else {
-        panel.legend
-    };
+    let pos = choose_legend(panel, l, geoms, avoid);
     let Some(b) = legend_box(panel, l, pos) else {
         return Ok(());
     };
@@ -1036,6 +1137,93 @@ mod tests {
             Some(((0.0, 5.0), (10.0, 5.0)))
         );
         assert_eq!(clip_segment((-5.0, -5.0), (-1.0, 20.0), &r), None);
+    }
+
+    fn full() -> Rect {
+        Rect {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 1000.0,
+            y1: 750.0,
+        }
+    }
+
+    #[test]
+    fn log_error_bars_below_zero_are_clipped_at_the_frame() {
+        use crate::spec::Axis;
+        let panel = Panel::new(
+            Axis::linear("", "x", ""),
+            Axis::log("", "y", "").range(0.1, 10.0),
+        )
+        .series(Series::points(
+            "p",
+            vec![1.0, 2.0, 3.0, 4.0],
+            vec![1.0, 0.0, -1.0, 1.0],
+            Some(vec![2.0, 1.0, 1.0, 0.5]),
+        ));
+        let l = layout(&panel, full(), Fonts::scaled(1.0));
+        let g = geometry(&panel.series[0], &l);
+        // points with y <= 0 are dropped, with their error bars
+        assert_eq!(g.markers.len(), 2);
+        assert_eq!(g.bars.len(), 2);
+        // y - yerr < 0: the bar runs to the bottom of the frame, without a cap
+        let (_, _, yb, _, cap_bottom) = g.bars[0];
+        assert_eq!(yb, l.plot.y1);
+        assert!(!cap_bottom);
+        // y - yerr > 0: an ordinary bar with both caps
+        let (_, yt, yb, ct, cb) = g.bars[1];
+        assert!(ct && cb && yt < yb && yb < l.plot.y1);
+    }
+
+    #[test]
+    fn lines_break_at_undrawable_points_and_are_clipped() {
+        use crate::spec::Axis;
+        let panel = Panel::new(
+            Axis::log("", "x", "").range(1.0, 100.0),
+            Axis::linear("", "y", "").range(0.0, 1.0),
+        )
+        .series(Series::line(
+            "l",
+            vec![0.5, 2.0, 3.0, 0.0, 4.0, 5.0, 1e6],
+            vec![0.5, 0.5, 0.5, 0.5, 0.5, f64::NAN, 0.5],
+        ));
+        let l = layout(&panel, full(), Fonts::scaled(1.0));
+        let g = geometry(&panel.series[0], &l);
+        // 0.5 -> 2 -> 3 (clipped at x = 1), then a break at x = 0; 4 alone; 5 is NaN
+        assert_eq!(g.lines.len(), 1, "{:?}", g.lines);
+        assert_eq!(g.lines[0].len(), 3);
+        assert!((g.lines[0][0].0 - l.plot.x0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn auto_legend_avoids_the_data() {
+        use crate::spec::Axis;
+        // data crowd the upper half: the legend goes to a lower corner
+        let xs: Vec<f64> = (0..50).map(|i| i as f64 / 49.0).collect();
+        let panel = Panel::new(
+            Axis::linear("", "x", ""),
+            Axis::linear("", "y", "").range(0.0, 1.0),
+        )
+        .series(Series::points("upper", xs.clone(), vec![0.9; 50], None))
+        .series(Series::line("theory", xs, vec![0.8; 50]));
+        let l = layout(&panel, full(), Fonts::scaled(1.0));
+        let geoms: Vec<Geometry> = panel.series.iter().map(|s| geometry(s, &l)).collect();
+        let pos = choose_legend(&panel, &l, &geoms, None);
+        assert!(
+            matches!(pos, Legend::LowerRight | Legend::LowerLeft),
+            "{pos:?}"
+        );
+        // an inset in the lower right pushes it to the lower left
+        let inset = Rect {
+            x0: 600.0,
+            y0: 400.0,
+            x1: l.plot.x1,
+            y1: l.plot.y1,
+        };
+        assert_eq!(
+            choose_legend(&panel, &l, &geoms, Some(inset)),
+            Legend::LowerLeft
+        );
     }
 
     #[test]

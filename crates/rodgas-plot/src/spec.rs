@@ -59,6 +59,9 @@ pub enum Placement {
     /// An inset drawn over the main panel's plotting area. `x`, `y` (upper-left
     /// corner), `w`, `h` are fractions of that area, measured from its upper left.
     Inset { x: f64, y: f64, w: f64, h: f64 },
+    /// An inset of size `w` x `h` (fractions of the main plotting area) in the
+    /// corner of the main panel where it hides the fewest data marks.
+    InsetAuto { w: f64, h: f64 },
 }
 
 /// One set of axes with its series and legend.
@@ -201,7 +204,7 @@ impl Axis {
         self
     }
 
-    /// The label drawn along the axis: "name symbol (unit)" (markup).
+    /// The label drawn along the axis: "name  symbol [unit]" (markup).
     pub fn label(&self) -> String {
         let mut s = self.name.clone();
         if !self.symbol.is_empty() {
@@ -211,7 +214,7 @@ impl Axis {
             s.push_str(&self.symbol);
         }
         if !self.unit.is_empty() {
-            s.push_str(&format!(" ({})", self.unit));
+            s.push_str(&format!(" [{}]", self.unit));
         }
         s
     }
@@ -387,6 +390,16 @@ impl FigureSpec {
         self
     }
 
+    /// Adds an inset of size `w` x `h` (fractions of the main plotting area) in
+    /// the corner where it hides the least data.
+    pub fn inset_auto(mut self, panel: Panel, w: f64, h: f64) -> FigureSpec {
+        self.second = Some(SecondPanel {
+            placement: Placement::InsetAuto { w, h },
+            panel,
+        });
+        self
+    }
+
     /// Adds a second panel to the right of the main one.
     pub fn side_by_side(mut self, panel: Panel) -> FigureSpec {
         self.second = Some(SecondPanel {
@@ -464,6 +477,21 @@ impl FigureSpec {
             if !ok {
                 return bad(format!(
                     "inset must lie inside the plotting area (fractions x, y >= 0, w, h >= 0.1, x + w <= 1, y + h <= 1), got x={x}, y={y}, w={w}, h={h}"
+                ));
+            }
+        }
+        if let Some(SecondPanel {
+            placement: Placement::InsetAuto { w, h },
+            ..
+        }) = &self.second
+        {
+            if !(w.is_finite()
+                && h.is_finite()
+                && (0.1..=0.9).contains(w)
+                && (0.1..=0.9).contains(h))
+            {
+                return bad(format!(
+                    "inset size must lie in [0.1, 0.9] of the plotting area, got w={w}, h={h}"
                 ));
             }
         }
