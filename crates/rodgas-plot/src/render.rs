@@ -41,6 +41,15 @@ const OKABE_ITO: [RGBColor; 8] = [
     RGBColor(0xF0, 0xE4, 0x42),
 ];
 
+/// Pixels per logical pixel: fonts, lines and markers are sized for a
+/// 1000 x 750 figure and scale with the figure (within limits, so that small
+/// figures keep legible text).
+fn zoom(spec: &FigureSpec) -> f64 {
+    (f64::from(spec.width) / f64::from(crate::spec::DEFAULT_WIDTH))
+        .min(f64::from(spec.height) / f64::from(crate::spec::DEFAULT_HEIGHT))
+        .clamp(0.6, 4.0)
+}
+
 /// Supersampling factor of the PNG.
 const SUPERSAMPLE: u32 = 2;
 
@@ -66,7 +75,7 @@ pub fn render_svg(spec: &FigureSpec) -> Result<String, PlotError> {
         let em = font::em_per_size();
         let canvas = Canvas {
             area: &root,
-            k: 1.0,
+            k: zoom(spec),
             svg: true,
             size_factor: 1.24 * em,
             baseline_offset: 0.76 * em,
@@ -96,7 +105,7 @@ pub fn render_rgb(spec: &FigureSpec) -> Result<Vec<u8>, PlotError> {
         .into_drawing_area();
         let canvas = Canvas {
             area: &root,
-            k: f64::from(SUPERSAMPLE),
+            k: f64::from(SUPERSAMPLE) * zoom(spec),
             svg: false,
             size_factor: 1.0,
             baseline_offset: 0.5,
@@ -356,7 +365,9 @@ where
     DB::ErrorType: 'static,
 {
     c.area.fill(&WHITE).map_err(draw_err)?;
-    let (w, h) = (f64::from(spec.width), f64::from(spec.height));
+    // logical size: the layout is made for about 1000 x 750 and zoomed
+    let z = zoom(spec);
+    let (w, h) = (f64::from(spec.width) / z, f64::from(spec.height) / z);
     let mut y0 = 0.0;
     if !spec.title.trim().is_empty() {
         c.text(

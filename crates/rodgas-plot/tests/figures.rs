@@ -68,6 +68,7 @@ fn rich_figure() -> FigureSpec {
     FigureSpec::new("rich", "A figure, with ⟨v^2⟩ & <markup>", main)
         .inset_auto(inset, 0.4, 0.4)
         .caption("Claims: T_g falls.\n\nMeasured: it does.")
+        .size(600, 450) // small: debug-build tests stay fast
 }
 
 fn decode_png(bytes: &[u8]) -> (u32, u32, Vec<u8>) {
@@ -88,7 +89,7 @@ fn png_is_valid_and_shows_the_data() {
     let bytes = render_png(&fig).unwrap();
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
     let (w, h, px) = decode_png(&bytes);
-    assert_eq!((w, h), (DEFAULT_WIDTH, DEFAULT_HEIGHT));
+    assert_eq!((w, h), (600, 450));
     assert_eq!(px.len(), (w * h * 3) as usize);
     // white background in the corner
     assert_eq!(&px[..3], &[255, 255, 255]);
@@ -97,15 +98,19 @@ fn png_is_valid_and_shows_the_data() {
         .chunks(3)
         .filter(|p| p[0] > 190 && (70..120).contains(&p[1]) && p[2] < 40)
         .count();
-    assert!(vermillion > 300, "only {vermillion} vermillion pixels");
+    assert!(vermillion > 150, "only {vermillion} vermillion pixels");
     // and the same pixels as render_rgb
     assert_eq!(px, render_rgb(&fig).unwrap());
 }
 
 #[test]
 fn png_follows_the_requested_size() {
-    let fig = rich_figure().size(640, 480);
+    let mut fig = rich_figure();
+    fig.second = None;
+    let fig = fig.size(DEFAULT_WIDTH, DEFAULT_HEIGHT);
     let (w, h, _) = decode_png(&render_png(&fig).unwrap());
+    assert_eq!((w, h), (1000, 750));
+    let (w, h, _) = decode_png(&render_png(&fig.size(640, 480)).unwrap());
     assert_eq!((w, h), (640, 480));
 }
 
@@ -139,9 +144,7 @@ fn svg_is_well_formed_and_names_the_series() {
     let svg = render_svg(&fig).unwrap();
     assert!(svg.starts_with("<svg"), "{}", &svg[..50]);
     assert!(svg.trim_end().ends_with("</svg>"));
-    assert!(svg.contains(&format!(
-        "width=\"{DEFAULT_WIDTH}\" height=\"{DEFAULT_HEIGHT}\""
-    )));
+    assert!(svg.contains("width=\"600\" height=\"450\""));
     assert_balanced_tags(&svg);
     let text = svg.replace('\u{a0}', " ");
     for label in [
@@ -163,8 +166,8 @@ fn svg_is_well_formed_and_names_the_series() {
 #[test]
 fn rendering_is_deterministic() {
     let fig = rich_figure();
-    assert_eq!(render_svg(&fig).unwrap(), render_svg(&fig).unwrap());
-    assert_eq!(render_png(&fig).unwrap(), render_png(&fig).unwrap());
+    assert!(render_svg(&fig).unwrap() == render_svg(&fig).unwrap());
+    assert!(render_png(&fig).unwrap() == render_png(&fig).unwrap());
 }
 
 #[test]
@@ -187,10 +190,11 @@ fn log_axes_with_zeros_and_nothing_drawable_do_not_panic() {
                     Some(vec![1.0; xs.len()]),
                 ))
                 .series(Series::line("l", xs, ys)),
-        );
+        )
+        .size(400, 300);
         render_svg(&fig).unwrap();
         let (w, h, _) = decode_png(&render_png(&fig).unwrap());
-        assert_eq!((w, h), (DEFAULT_WIDTH, DEFAULT_HEIGHT));
+        assert_eq!((w, h), (400, 300));
     }
 }
 
@@ -219,16 +223,16 @@ fn csv_round_trip_renders_the_same_files() {
         }
 
         let back = read_figure(&dir, "rich").unwrap();
-        assert_eq!(
-            render_svg(&back).unwrap(),
-            std::fs::read_to_string(dir.join("rich.svg")).unwrap()
-        );
+        let same =
+            render_svg(&back).unwrap() == std::fs::read_to_string(dir.join("rich.svg")).unwrap();
+        assert!(same, "SVG re-rendered from CSV + JSON differs");
         let png_back = render_png(&back).unwrap();
-        assert_eq!(
-            decode_png(&png_back).2,
-            decode_png(&std::fs::read(dir.join("rich.png")).unwrap()).2
+        let png_file = std::fs::read(dir.join("rich.png")).unwrap();
+        assert!(
+            decode_png(&png_back).2 == decode_png(&png_file).2,
+            "PNG pixels differ"
         );
-        assert_eq!(png_back, std::fs::read(dir.join("rich.png")).unwrap());
+        assert!(png_back == png_file, "PNG bytes differ");
         // the data come back bit for bit (NaN compared as NaN)
         for ((_, a), (_, b)) in fig.panels().into_iter().zip(back.panels()) {
             for (sa, sb) in a.series.iter().zip(&b.series) {
