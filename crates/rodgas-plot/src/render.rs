@@ -305,16 +305,20 @@ where
         for span in &spans {
             let s = rich::span_size(span.script, size);
             let top = rich::span_shift(span.script, size) - self.baseline_offset * s;
+            // SVG viewers drop leading white space: skip it by position, and
+            // keep inner runs of spaces with no-break spaces
+            let body = span.text.trim_start();
+            let lead = font::text_width(&span.text[..span.text.len() - body.len()], s);
             let pos = if rotated {
-                (x + top, y - adv)
+                (x + top, y - adv - lead)
             } else {
-                (x + adv, y + top)
+                (x + adv + lead, y + top)
             };
             let w = font::text_width(&span.text, s);
             let text = if self.svg {
-                span.text.replace(' ', "\u{a0}")
+                body.replace(' ', "\u{a0}")
             } else {
-                span.text.clone()
+                body.to_string()
             };
             let mut font = FontDesc::new(
                 FontFamily::Name(FONT_FAMILY),

@@ -145,8 +145,8 @@ pub struct ReportMeta {
     pub parameters: Vec<(String, String)>,
 }
 
-/// A number for the table: 4 significant digits, "—" when not finite.
-fn fmt_sig(v: f64) -> String {
+/// A number for the table with `digits` significant digits, "—" when not finite.
+fn fmt_sig(v: f64, digits: i32) -> String {
     if !v.is_finite() {
         return "—".into();
     }
@@ -155,10 +155,10 @@ fn fmt_sig(v: f64) -> String {
     }
     let a = v.abs();
     let s = if (1e-3..1e5).contains(&a) {
-        let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
+        let decimals = (digits - 1 - a.log10().floor() as i32).max(0) as usize;
         format!("{:.*}", decimals, v)
     } else {
-        format!("{v:.3e}")
+        format!("{:.*e}", (digits - 1) as usize, v)
     };
     s.replace('-', "\u{2212}")
 }
@@ -211,9 +211,9 @@ fn checks_table(out: &mut String, checks: &[&Check], with_figure: bool) {
         let _ = writeln!(
             out,
             "<td class=\"kind-{kind}\">{kind}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"{}\">{}</td><td>{}</td></tr>",
-            fmt_sig(c.value),
-            fmt_sig(c.stderr),
-            fmt_sig(c.theory),
+            fmt_sig(c.value, 4),
+            fmt_sig(c.stderr, 2),
+            fmt_sig(c.theory, 4),
             if c.z.is_finite() { format!("{:.2}", c.z).replace('-', "\u{2212}") } else { "—".into() },
             if c.pass { "pass" } else { "fail" },
             if c.pass { "pass" } else { "FAIL" },
@@ -272,7 +272,7 @@ pub fn index_html(figures: &[RenderedFigure], checks: &[Check], meta: &ReportMet
         let _ = writeln!(
             out,
             "<tr><td>{}</td><td>{}</td></tr>",
-            escape_html(k),
+            to_html(k),
             to_html(v)
         );
     }
@@ -375,9 +375,10 @@ mod tests {
 
     #[test]
     fn numbers_are_formatted_for_people() {
-        assert_eq!(fmt_sig(1.23456), "1.235");
-        assert_eq!(fmt_sig(-0.012345), "\u{2212}0.01235");
-        assert_eq!(fmt_sig(1.5e-6), "1.500e\u{2212}6");
-        assert_eq!(fmt_sig(f64::NAN), "—");
+        assert_eq!(fmt_sig(1.23456, 4), "1.235");
+        assert_eq!(fmt_sig(-0.012345, 4), "\u{2212}0.01235");
+        assert_eq!(fmt_sig(1.5e-6, 4), "1.500e\u{2212}6");
+        assert_eq!(fmt_sig(0.003, 2), "0.0030");
+        assert_eq!(fmt_sig(f64::NAN, 4), "—");
     }
 }
