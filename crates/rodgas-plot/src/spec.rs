@@ -426,6 +426,25 @@ impl FigureSpec {
         v
     }
 
+    /// Characters of the figure's drawn text (title, axis labels, legend
+    /// labels, tick-free) that the embedded font cannot draw; empty when all is
+    /// well. The caption is not drawn, so it is not checked.
+    pub fn missing_glyphs(&self) -> Vec<char> {
+        let mut text = crate::rich::plain(&self.title);
+        for (_, p) in self.panels() {
+            for t in [&p.title, &p.x.label(), &p.y.label()] {
+                text.push_str(&crate::rich::plain(t));
+            }
+            for s in &p.series {
+                text.push_str(&crate::rich::plain(&s.label));
+            }
+        }
+        let mut missing = crate::font::missing_glyphs(&text);
+        missing.sort_unstable();
+        missing.dedup();
+        missing
+    }
+
     /// The figure without its data: what `NAME.json` holds next to `NAME.csv`.
     pub fn without_data(&self) -> FigureSpec {
         let mut s = self.clone();

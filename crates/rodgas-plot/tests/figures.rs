@@ -377,6 +377,10 @@ fn the_font_covers_the_symbols_of_the_paper() {
     let used = "ρσχγλπτδ⟨⟩−×±√∝ΔΣ²½ T_g k^{-1/2}";
     assert_eq!(font::missing_glyphs(used), Vec::<char>::new());
     assert_eq!(font::missing_glyphs("a\u{10FFFD}"), vec!['\u{10FFFD}']);
+    assert_eq!(rich_figure().missing_glyphs(), Vec::<char>::new());
+    let mut fig = rich_figure();
+    fig.panel.x.unit = "漢".into();
+    assert_eq!(fig.missing_glyphs(), vec!['漢']);
 }
 
 fn sample_checks() -> Vec<Check> {
