@@ -38,17 +38,23 @@ fn main() {
         time: 1e9,
         ..Controls::default()
     };
-    let mut e = Engine::new(&p, &c).unwrap();
+    let (el, k, dt) = if std::env::var("QUEUE").as_deref() == Ok("heap") {
+        time(Engine::with_queue(&p, &c, rodgas::queue::HeapQueue::default()).unwrap(), steps)
+    } else {
+        time(Engine::new(&p, &c).unwrap(), steps)
+    };
+    println!(
+        "dt {:.3e}: {:.3e} rod-steps/s, {:.3e} collisions/s, {k:?} elapsed {el:.3}",
+        dt,
+        (steps * p.n as u64) as f64 / el,
+        k.collisions as f64 / el
+    );
+}
+
+fn time<Q: rodgas::queue::EventQueue + Default + Send>(mut e: Engine<Q>, steps: u64) -> (f64, rodgas::Counters, f64) {
     let t0 = std::time::Instant::now();
     for _ in 0..steps {
         e.step().unwrap();
     }
-    let el = t0.elapsed().as_secs_f64();
-    let k = e.counters();
-    println!(
-        "dt {:.3e}: {:.3e} rod-steps/s, {:.3e} collisions/s, {k:?} elapsed {el:.3}",
-        e.dt(),
-        (steps * p.n as u64) as f64 / el,
-        k.collisions as f64 / el
-    );
+    (t0.elapsed().as_secs_f64(), e.counters(), e.dt())
 }
