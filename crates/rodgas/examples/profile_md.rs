@@ -1,6 +1,20 @@
-//! Profiling driver: `cargo run --release --example profile_md -- POINT STEPS`
-//! with POINT one of md, paper, dense, big.
-use rodgas::{Controls, Engine, Params};
+//! Profiling driver for the engine (issue 5), for `perf record` or
+//! `valgrind --tool=callgrind`:
+//!
+//! `cargo run --release --example profile_md -- POINT STEPS [DT]`
+//!
+//! POINT is one of `md` (elastic event-driven MD without bath, N = 4096,
+//! rho sigma = 0.5), `paper` (N = 1000, L = 1000, r = 0.6), `dense`
+//! (N = 160, L = 40, r = 0.6), `big` (the paper point at N = 10^6). The
+//! system is warmed up for WARMUP bath steps (environment, default 0) before
+//! the timed STEPS. `QUEUE=heap` uses the binary-heap queue; `BATH=andersen`
+//! or `BATH=kicks` change the bath, `FREE=1` switches collisions off. The last line is
+//! a fingerprint of the final state and counters, to check that a change
+//! meant to be exact leaves every number as it was.
+use rodgas::queue::EventQueue;
+use rodgas::{Controls, Counters, Engine, Params};
+use std::hash::{Hash, Hasher};
+
 fn main() {
     let a: Vec<String> = std::env::args().collect();
     let paper = Params {
@@ -30,31 +44,66 @@ fn main() {
         },
         _ => paper,
     };
+    // Variants for checks: BATH=andersen|kicks, FREE=1 (no collisions).
+    let p = Params {
+        bath: match std::env::var("BATH").as_deref() {
+            Ok("andersen") => rodgas::BathKind::Andersen,
+            Ok("kicks") => rodgas::BathKind::Kicks,
+            _ => p.bath,
+        },
+        andersen_rate: 0.5,
+        collisions: std::env::var("FREE").is_err(),
+        ..p
+    };
     let steps: u64 = a.get(2).map(|s| s.parse().unwrap()).unwrap_or(1000);
     let dt = a.get(3).map(|s| s.parse().unwrap());
+    let warmup: u64 = std::env::var("WARMUP")
+        .ok()
+        .map(|s| s.parse().unwrap())
+        .unwrap_or(0);
     let c = Controls {
         dt,
         warmup: 0.0,
         time: 1e9,
         ..Controls::default()
     };
-    let (el, k, dt) = if std::env::var("QUEUE").as_deref() == Ok("heap") {
-        time(Engine::with_queue(&p, &c, rodgas::queue::HeapQueue::default()).unwrap(), steps)
+    if std::env::var("QUEUE").as_deref() == Ok("heap") {
+        let q = rodgas::queue::HeapQueue::default();
+        report(Engine::with_queue(&p, &c, q).unwrap(), warmup, steps);
     } else {
-        time(Engine::new(&p, &c).unwrap(), steps)
-    };
-    println!(
-        "dt {:.3e}: {:.3e} rod-steps/s, {:.3e} collisions/s, {k:?} elapsed {el:.3}",
-        dt,
-        (steps * p.n as u64) as f64 / el,
-        k.collisions as f64 / el
-    );
+        report(Engine::new(&p, &c).unwrap(), warmup, steps);
+    }
 }
 
-fn time<Q: rodgas::queue::EventQueue + Default + Send>(mut e: Engine<Q>, steps: u64) -> (f64, rodgas::Counters, f64) {
+fn report<Q: EventQueue + Default + Send>(mut e: Engine<Q>, warmup: u64, steps: u64) {
+    for _ in 0..warmup {
+        e.step().unwrap();
+    }
+    let before = e.counters();
     let t0 = std::time::Instant::now();
     for _ in 0..steps {
         e.step().unwrap();
     }
-    (t0.elapsed().as_secs_f64(), e.counters(), e.dt())
+    let el = t0.elapsed().as_secs_f64();
+    let k = e.counters();
+    let n = e.state().n() as u64;
+    println!(
+        "dt {:.3e}: {:.3e} rod-steps/s, {:.3e} collisions/s, {} collisions, {} stale, elapsed {el:.3} s",
+        e.dt(),
+        (steps * n) as f64 / el,
+        (k.collisions - before.collisions) as f64 / el,
+        k.collisions - before.collisions,
+        k.stale_events - before.stale_events,
+    );
+    println!("fingerprint {:016x}", fingerprint(&e, &k));
+}
+
+fn fingerprint<Q: EventQueue + Default + Send>(e: &Engine<Q>, k: &Counters) -> u64 {
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    for (x, v) in e.state().x.iter().zip(&e.state().v) {
+        x.to_bits().hash(&mut h);
+        v.to_bits().hash(&mut h);
+    }
+    (k.collisions, k.guard_triggers, k.fast_collisions).hash(&mut h);
+    h.finish()
 }

@@ -7,9 +7,23 @@
 //! resulting 64-bit value seeds a short SplitMix64 stream for that
 //! (step, rod, purpose), from which Gaussians are drawn by the ziggurat of
 //! `rand_distr::StandardNormal` and exponentials by `rand_distr::Exp1`.
+//!
+//! **Speed.** One Gaussian per rod and bath step is the floor of the
+//! engine's cost, so [`Stream::gaussian`] inlines the ziggurat's fast path
+//! (taken by about 99% of draws: one 64-bit output, one table load, one
+//! multiply, one compare) and leaves the wedges and the tail to a cold
+//! function. It is the same algorithm on the same bits and tables as
+//! `rand_distr::StandardNormal` (Marsaglia & Tsang, J. Stat. Softw. 5(8),
+//! 2000; 256 layers, the layer index from the low 8 bits and the abscissa
+//! from the high 52), so it returns bit for bit the same numbers; a test
+//! checks that over millions of keys.
 
-use rand::RngCore;
+mod ziggurat_tables;
+
+use rand::distr::Open01;
+use rand::{Rng, RngCore};
 use rand_distr::{Distribution, Exp1, StandardNormal};
+use ziggurat_tables::{ZIG_NORM_F, ZIG_NORM_R, ZIG_NORM_X};
 
 const GOLDEN: u64 = 0x9E37_79B9_7F4A_7C15;
 const K_STEP: u64 = 0xD1B5_4A32_D192_ED03;
@@ -86,9 +100,48 @@ pub struct Stream {
 }
 
 impl Stream {
-    /// One standard normal deviate.
+    /// One standard normal deviate; bit-identical to
+    /// `rand_distr::StandardNormal.sample(self)`.
     #[inline(always)]
     pub fn gaussian(&mut self) -> f64 {
+        let bits = self.next_u64();
+        let layer = (bits & 0xff) as usize;
+        // u uniform in [-1, 1): the high 52 bits as the mantissa of a double
+        // in [2, 4), minus 3 (rand_distr's `into_float_with_exponent(1) - 3`).
+        let u = f64::from_bits((bits >> 12) | (1024u64 << 52)) - 3.0;
+        let x = u * ZIG_NORM_X[layer];
+        // Inside the layer's rectangle under the next one: accept at once.
+        if x.abs() < ZIG_NORM_X[layer + 1] {
+            return x;
+        }
+        self.gaussian_edge(layer, u, x)
+    }
+
+    /// The ziggurat's rare cases, as in `rand_distr`: the base layer's tail
+    /// beyond R (Marsaglia's exponential method), a wedge test against the
+    /// density, or a fresh draw.
+    #[cold]
+    #[inline(never)]
+    fn gaussian_edge(&mut self, layer: usize, u: f64, x: f64) -> f64 {
+        if layer == 0 {
+            let (mut tail, mut y) = (1.0f64, 0.0f64);
+            while -2.0 * y < tail * tail {
+                let a: f64 = self.sample(Open01);
+                let b: f64 = self.sample(Open01);
+                tail = a.ln() / ZIG_NORM_R;
+                y = b.ln();
+            }
+            return if u < 0.0 {
+                tail - ZIG_NORM_R
+            } else {
+                ZIG_NORM_R - tail
+            };
+        }
+        let f_lo = ZIG_NORM_F[layer + 1];
+        if f_lo + (ZIG_NORM_F[layer] - f_lo) * self.random::<f64>() < (-x * x / 2.0).exp() {
+            return x;
+        }
+        // Rejected: rand_distr's loop starts over, which is a fresh draw.
         StandardNormal.sample(self)
     }
 
@@ -139,6 +192,26 @@ mod tests {
             a.stream(3, 0, Purpose::Kick).gaussian(),
             Noise::new(8).stream(3, 0, Purpose::Kick).gaussian()
         );
+    }
+
+    /// The inlined ziggurat is rand_distr's, bit for bit, on every path
+    /// (fast path, wedges, tail: 4 million draws visit each many times).
+    #[test]
+    fn gaussian_is_rand_distr_standard_normal() {
+        let noise = Noise::new(99);
+        let mut edges = 0;
+        for step in 0..4000u64 {
+            for rod in 0..1000u64 {
+                let mut a = noise.stream(step, rod, Purpose::Kick);
+                let mut b = a.clone();
+                let g: f64 = StandardNormal.sample(&mut b);
+                assert_eq!(a.gaussian().to_bits(), g.to_bits(), "step {step} rod {rod}");
+                // Both streams consumed the same number of outputs.
+                assert_eq!(a.next_u64(), b.next_u64());
+                edges += (g.abs() > 3.0) as u32;
+            }
+        }
+        assert!(edges > 1000, "tail visited {edges} times");
     }
 
     /// Moments of N(0,1) over (step, rod) keys: mean 0, variance 1, kurtosis 3,
