@@ -8,9 +8,11 @@
 //! (N = 160, L = 40, r = 0.6), `big` (the paper point at N = 10^6). The
 //! system is warmed up for WARMUP bath steps (environment, default 0) before
 //! the timed STEPS. `QUEUE=heap` uses the binary-heap queue; `BATH=andersen`
-//! or `BATH=kicks` change the bath, `FREE=1` switches collisions off. The last line is
+//! or `BATH=kicks` change the bath, `FREE=1` switches collisions off,
+//! `THERMO=1` feeds the scalar observer after every step. The last line is
 //! a fingerprint of the final state and counters, to check that a change
 //! meant to be exact leaves every number as it was.
+use rodgas::observe::{Layout, Observer, StepInfo, Thermo};
 use rodgas::queue::EventQueue;
 use rodgas::{Controls, Counters, Engine, Params};
 use std::hash::{Hash, Hasher};
@@ -79,10 +81,32 @@ fn report<Q: EventQueue + Default + Send>(mut e: Engine<Q>, warmup: u64, steps: 
     for _ in 0..warmup {
         e.step().unwrap();
     }
+    // THERMO=1: feed the scalar observer after every step, as a run does.
+    let mut thermo = std::env::var("THERMO").is_ok().then(|| {
+        Thermo::new(&Layout {
+            dt: e.dt(),
+            warmup_steps: 0,
+            blocks: 4,
+            steps_per_block: steps / 4 + 1,
+        })
+    });
     let before = e.counters();
     let t0 = std::time::Instant::now();
-    for _ in 0..steps {
-        e.step().unwrap();
+    for k in 0..steps {
+        let t = e.step().unwrap();
+        if let Some(o) = thermo.as_mut() {
+            let info = StepInfo {
+                step: k,
+                block: (4 * k / steps) as usize,
+                dt: e.dt(),
+                collisions: &[],
+                n_collisions: t.collisions,
+                n_fast_collisions: t.fast_collisions,
+                impulse_sum: t.impulse_sum,
+                kinetic_integral: t.kinetic_integral,
+            };
+            o.observe(e.state(), &info);
+        }
     }
     let el = t0.elapsed().as_secs_f64();
     let k = e.counters();

@@ -11,25 +11,28 @@
 //! come from one closed form with no per-rod clock.
 //!
 //! **A step** has three phases:
-//! 1. *scan* (O(N), no transcendental): each pair (i-1, i) is a *candidate*
+//! 1. *segments* (no transcendental): each pair (i-1, i) is a *candidate*
 //!    if it closes within the step (g < u phi(tau)), and a *cut* if it cannot
 //!    close whatever collisions happen: collisions mix velocities convexly,
 //!    so velocities stay within [v_min, v_max] of the step start and a gap
 //!    g >= (v_max - v_min) phi(tau) never closes. Cuts split the ring into
-//!    segments that evolve independently during the step.
+//!    segments that evolve independently during the step. The candidates
+//!    were found by the previous step's finish pass; cuts are looked for
+//!    only next to them (in a dilute gas nearly every gap is a cut).
 //! 2. *events*: every segment holding a candidate runs its own event loop —
 //!    a queue with lazy invalidation by per-rod counters, O(log) or O(1) per
 //!    event, the TC collapse guard. Segments are independent, so they run in
 //!    parallel (rayon) and the result does not depend on how they are spread
 //!    over threads. Without any cut the whole ring is one loop.
 //! 3. *finish* (O(N)): end the flights, add the bath kick drawn from the
-//!    counter-based noise keyed by (seed, step, rod).
+//!    counter-based noise keyed by (seed, step, rod), and test every pair for
+//!    the next step's candidates while its rods are at hand.
 //!
 //! Every reduction (sums of impulses, counts) runs in a fixed order (segment
 //! order, tile order), so a run is bit-identical for any number of threads.
 
 use crate::kinematics::{collide, collides_within, flight_distance_factor, time_to_contact};
-use crate::noise::{Noise, Purpose};
+use crate::noise::{Noise, Purpose, StepKey};
 use crate::observe::Collision;
 use crate::params::{BathKind, Controls, ParamError, Params};
 use crate::queue::{BucketQueue, Event, EventKind, EventQueue};
@@ -69,55 +72,6 @@ pub enum EngineError {
     Collapse { step: u64, time: f64, limit: u64 },
     #[error("non-finite contact time for pair ending at rod {rod} in step {step}")]
     NonFinite { step: u64, rod: usize },
-}
-
-/// The scan's running state within a tile: the last cut seen, the last one
-/// recorded, and whether candidates follow the last recorded cut.
-#[derive(Debug, Clone, Copy)]
-struct ScanState {
-    last_cut: u32,
-    pushed_cut: u32,
-    open: bool,
-}
-
-impl Default for ScanState {
-    fn default() -> Self {
-        Self {
-            last_cut: u32::MAX,
-            pushed_cut: u32::MAX,
-            open: false,
-        }
-    }
-}
-
-impl ScanState {
-    #[inline(always)]
-    fn visit(&mut self, marks: &mut Vec<Mark>, i: u32, g: f64, u: f64, phi_dt: f64, cut_gap: f64) {
-        if collides_within(g, u, phi_dt) {
-            if !self.open {
-                if self.last_cut != u32::MAX && self.pushed_cut != self.last_cut {
-                    marks.push(Mark::Cut(self.last_cut));
-                    self.pushed_cut = self.last_cut;
-                }
-                self.open = true;
-            }
-            marks.push(Mark::Candidate(i));
-        } else if g >= cut_gap {
-            if self.open || self.pushed_cut == u32::MAX {
-                // Closing cut, or the tile's first cut.
-                marks.push(Mark::Cut(i));
-                self.pushed_cut = i;
-                self.open = false;
-            }
-            self.last_cut = i;
-        }
-    }
-
-    fn finish(&self, marks: &mut Vec<Mark>) {
-        if self.last_cut != u32::MAX && self.pushed_cut != self.last_cut {
-            marks.push(Mark::Cut(self.last_cut));
-        }
-    }
 }
 
 /// Rods per tile of the O(N) passes. Fixed (not derived from the thread
@@ -213,8 +167,8 @@ struct Segment {
     first: usize,
     len: usize,
     ring: bool,
-    /// Candidate pairs (global indices).
-    candidates: Vec<u32>,
+    /// Its candidate pairs (global indices): a range of `Engine::order`.
+    candidates: std::ops::Range<usize>,
 }
 
 impl Segment {
@@ -419,15 +373,6 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
     }
 }
 
-/// What the scan of one tile of pairs found: candidates and the cuts that
-/// bound them (the first and last cut of the tile, and every cut just
-/// before or after a candidate), in pair order.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Mark {
-    Cut(u32),
-    Candidate(u32),
-}
-
 /// The event-driven engine for one system.
 #[derive(Debug, Clone)]
 pub struct Engine<Q: EventQueue = BucketQueue> {
@@ -449,7 +394,16 @@ pub struct Engine<Q: EventQueue = BucketQueue> {
     counters: Counters,
     expected_events: usize,
     parallel: bool,
-    marks: Vec<Vec<Mark>>,
+    /// Candidate pairs of the current state, in pair order (found by the
+    /// finish pass of the previous step, or by [`Engine::find_candidates`]).
+    candidates: Vec<u32>,
+    /// Whether `candidates` describes the current state (false after an error).
+    candidates_valid: bool,
+    /// Per-tile candidate lists of the finish pass (the first pair of each
+    /// tile, whose rods lie in two tiles, is tested after the pass).
+    tile_candidates: Vec<Vec<u32>>,
+    /// The candidates in segment order (each segment holds a range of it).
+    order: Vec<u32>,
     segments: Vec<Segment>,
 }
 
@@ -464,6 +418,15 @@ pub struct StepTotals {
     pub kinetic_integral: f64,
     /// Number of independent event loops (segments) run in the step.
     pub segments: usize,
+}
+
+/// Whether pair (gap g, approach speed u) closes within the step:
+/// [`crate::kinematics::collides_within`] without the short-circuit, so the
+/// O(N) passes do not branch on the sign of u (random at every pair, which
+/// made the old scan pay a misprediction every other pair).
+#[inline(always)]
+fn closes(g: f64, u: f64, phi_dt: f64) -> bool {
+    (u > 0.0) & (g < u * phi_dt)
 }
 
 impl Engine<BucketQueue> {
@@ -553,7 +516,7 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                 }
             });
         let v_range = velocity_range(&state.v);
-        Ok(Self {
+        let mut engine = Self {
             params: params.clone(),
             c,
             noise,
@@ -568,9 +531,14 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             counters: Counters::default(),
             expected_events: n / 8 + 8,
             parallel: true,
-            marks: Vec::new(),
+            candidates: Vec::new(),
+            candidates_valid: false,
+            tile_candidates: Vec::new(),
+            order: Vec::new(),
             segments: Vec::new(),
-        })
+        };
+        engine.find_candidates();
+        Ok(engine)
     }
 
     pub fn state(&self) -> &State {
@@ -608,22 +576,30 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
     /// Advance the system by one bath step.
     pub fn step(&mut self) -> Result<StepTotals, EngineError> {
         self.collisions.clear();
+        if !self.candidates_valid {
+            self.find_candidates();
+        }
         let mut totals = Totals::default();
-        let mut n_segments = 0;
-        if self.params.collisions && self.c.n > 1 {
-            self.scan();
-            n_segments = self.segments.len();
-            self.run_segments(&mut totals)?;
-        } else if self.andersen.is_some() {
-            // Free rods with Andersen redraws: one loop without pairs.
+        if self.c.collisions {
+            self.build_segments();
+        } else {
             self.segments.clear();
-            self.segments.push(Segment {
-                first: 0,
-                len: self.c.n,
-                ring: true,
-                candidates: Vec::new(),
-            });
-            n_segments = 1;
+            if self.andersen.is_some() {
+                // Free rods with Andersen redraws: one loop without pairs.
+                self.order.clear();
+                self.segments.push(Segment {
+                    first: 0,
+                    len: self.c.n,
+                    ring: true,
+                    candidates: 0..0,
+                });
+            }
+        }
+        let n_segments = self.segments.len();
+        if n_segments > 0 {
+            // The state is mid-step if a loop fails: find the candidates
+            // afresh should anyone step again.
+            self.candidates_valid = false;
             self.run_segments(&mut totals)?;
         }
         let kin = self.finish();
@@ -650,11 +626,53 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
         self.parallel && work >= 2 * TILE && rayon::current_num_threads() > 1
     }
 
-    /// Phase 1: find candidates and cuts, tile by tile, and group the
-    /// candidates into segments.
-    fn scan(&mut self) {
+    /// Phase 1 without a previous finish pass (first step, or after an
+    /// error): the candidate pairs of the current state, in pair order.
+    fn find_candidates(&mut self) {
+        self.candidates.clear();
+        self.candidates_valid = true;
+        if !self.c.collisions {
+            return;
+        }
+        let (x, v) = (&self.state.x, &self.state.v);
+        let c = &self.c;
+        let wrap = x[0] + c.length - x[c.n - 1] - c.sigma;
+        if closes(wrap, v[c.n - 1] - v[0], c.phi_dt) {
+            self.candidates.push(0);
+        }
+        for i in 1..c.n {
+            if closes(x[i] - x[i - 1] - c.sigma, v[i - 1] - v[i], c.phi_dt) {
+                self.candidates.push(i as u32);
+            }
+        }
+    }
+
+    /// Phase 1: group the candidates into segments between cuts.
+    ///
+    /// Cuts are only looked for next to candidates: from each group of
+    /// candidates, walk left and right to the nearest cut. In a dilute gas
+    /// nearly every gap is a cut, so this costs O(candidates) instead of a
+    /// pass over all pairs. To make the ring a line, the walk starts from
+    /// an `origin` cut (the nearest one left of the first candidate) and
+    /// positions are measured from it (`pos` = (pair - origin) mod N, the
+    /// origin being both 0 and N). Segments come out in ring order from
+    /// the origin; the one across the seam, if any, is the first or the last.
+    fn build_segments(&mut self) {
         let c = self.c;
         let n = c.n;
+        self.segments.clear();
+        self.order.clear();
+        if self.candidates.is_empty() {
+            if self.andersen.is_some() {
+                self.segments.push(Segment {
+                    first: 0,
+                    len: n,
+                    ring: true,
+                    candidates: 0..0,
+                });
+            }
+            return;
+        }
         // Andersen redraws leave the velocity range: no cuts, one ring.
         let cut_gap = if self.andersen.is_some() {
             f64::INFINITY
@@ -662,91 +680,67 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             // Rounding margin: relative on the bound, absolute on positions.
             (self.v_range.1 - self.v_range.0) * c.phi_dt * (1.0 + 1e-9) + 1e-12 * c.length
         };
-        let tiles = n.div_ceil(TILE);
-        self.marks.resize_with(tiles, Vec::new);
         let x = &self.state.x;
-        let v = &self.state.v;
-        let scan_tile = |t: usize, marks: &mut Vec<Mark>| {
-            marks.clear();
-            let lo = t * TILE;
-            let hi = ((t + 1) * TILE).min(n);
-            let mut st = ScanState::default();
-            let mut visit =
-                |i: usize, g: f64, u: f64| st.visit(marks, i as u32, g, u, c.phi_dt, cut_gap);
-            if lo == 0 {
-                visit(0, x[0] + c.length - x[n - 1] - c.sigma, v[n - 1] - v[0]);
-            }
-            let start = lo.max(1);
-            if start < hi {
-                let pairs = x[start - 1..hi].windows(2).zip(v[start - 1..hi].windows(2));
-                for (j, (xw, vw)) in pairs.enumerate() {
-                    visit(start + j, xw[1] - xw[0] - c.sigma, vw[0] - vw[1]);
-                }
-            }
-            st.finish(marks);
+        let is_cut = |p: usize| {
+            let g = if p == 0 {
+                x[0] + c.length - x[n - 1] - c.sigma
+            } else {
+                x[p] - x[p - 1] - c.sigma
+            };
+            g >= cut_gap
         };
-        if self.use_threads(n) {
-            self.marks
-                .par_iter_mut()
-                .enumerate()
-                .for_each(|(t, m)| scan_tile(t, m));
-        } else {
-            self.marks
-                .iter_mut()
-                .enumerate()
-                .for_each(|(t, m)| scan_tile(t, m));
-        }
-        // Merge the marks of all tiles into segments.
-        self.segments.clear();
-        let mut start: Option<u32> = None;
-        let mut first_cut: Option<u32> = None;
-        let mut pending: Vec<u32> = Vec::new();
-        let mut leading: Vec<u32> = Vec::new();
-        for m in self.marks.iter().flatten() {
-            match *m {
-                Mark::Candidate(p) => pending.push(p),
-                Mark::Cut(cut) => {
-                    if first_cut.is_none() {
-                        first_cut = Some(cut);
-                    }
-                    if !pending.is_empty() {
-                        match start {
-                            Some(s) => self.segments.push(Segment {
-                                first: s as usize,
-                                len: (cut - s) as usize,
-                                ring: false,
-                                candidates: std::mem::take(&mut pending),
-                            }),
-                            None => leading = std::mem::take(&mut pending),
-                        }
-                    }
-                    start = Some(cut);
-                }
+        let c0 = self.candidates[0] as usize;
+        let origin = (1..=n).map(|k| (c0 + n - k) % n).find(|&p| is_cut(p));
+        let Some(origin) = origin else {
+            self.order.extend_from_slice(&self.candidates);
+            self.segments.push(Segment {
+                first: 0,
+                len: n,
+                ring: true,
+                candidates: 0..self.order.len(),
+            });
+            return;
+        };
+        // Candidates in ring order from the origin.
+        let split = self.candidates.partition_point(|&p| (p as usize) < origin);
+        self.order.extend_from_slice(&self.candidates[split..]);
+        self.order.extend_from_slice(&self.candidates[..split]);
+        let wrap = |pos: usize| {
+            if pos + origin >= n {
+                pos + origin - n
+            } else {
+                pos + origin
             }
-        }
-        match (start, first_cut) {
-            (Some(s), Some(f)) => {
-                pending.extend_from_slice(&leading);
-                if !pending.is_empty() {
-                    // The segment across the seam, from the last cut to the first.
-                    self.segments.push(Segment {
-                        first: s as usize,
-                        len: f as usize + n - s as usize,
-                        ring: false,
-                        candidates: pending,
-                    });
-                }
+        };
+        // Position of the current segment's right cut (0: none yet).
+        let mut right = 0;
+        for j in 0..self.order.len() {
+            let p = self.order[j] as usize;
+            let pos = if p >= origin {
+                p - origin
+            } else {
+                p + n - origin
+            };
+            if pos < right {
+                continue; // inside the current segment
             }
-            _ => {
-                if !pending.is_empty() || self.andersen.is_some() {
-                    self.segments.push(Segment {
-                        first: 0,
-                        len: n,
-                        ring: true,
-                        candidates: pending,
-                    });
-                }
+            if let Some(last) = self.segments.last_mut() {
+                last.candidates.end = j;
             }
+            let mut left = pos - 1;
+            while left > right && !is_cut(wrap(left)) {
+                left -= 1;
+            }
+            right = pos + 1;
+            while right < n && !is_cut(wrap(right)) {
+                right += 1;
+            }
+            self.segments.push(Segment {
+                first: wrap(left),
+                len: right - left,
+                ring: false,
+                candidates: j..self.order.len(),
+            });
         }
     }
 
@@ -768,22 +762,22 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
         let c = self.c;
         let n = c.n;
         let noise = &self.noise;
+        let order = &self.order[..];
         // Segments across the seam (and rings) run on the whole arrays; the
-        // others run on disjoint slices, in parallel when worth it.
-        let (wrapping, inner): (Vec<&Segment>, Vec<&Segment>) =
-            segments.iter().partition(|s| s.wraps(n));
-        let mut results: Vec<(Totals, Vec<Collision>)> = Vec::with_capacity(segments.len());
-        let n_work: usize = inner.iter().map(|s| s.len).sum();
-        let threads = self.use_threads(n_work) && inner.len() > 1;
+        // others run on disjoint slices, in parallel when worth it. Totals
+        // are added segment by segment in this order (inner segments by
+        // position, then the wrapping one), whatever the thread count.
+        let n_work: usize = segments.iter().filter(|s| !s.wraps(n)).map(|s| s.len).sum();
+        let inner = || segments.iter().filter(|s| !s.wraps(n));
+        let threads = self.use_threads(n_work) && inner().nth(1).is_some();
         {
             let mut x = &mut self.state.x[..];
             let mut v = &mut self.state.v[..];
             let mut last = &mut self.last_collision[..];
             let mut version = &mut self.version[..];
             let mut offset = 0;
-            let mut jobs = Vec::with_capacity(inner.len());
-            for seg in &inner {
-                // Slices [seg.first, seg.first + seg.len) of every array.
+            // Slices [seg.first, seg.first + seg.len) of every array, in order.
+            let mut slices = inner().map(|seg| {
                 let skip = seg.first - offset;
                 let (_, rest) = std::mem::take(&mut x).split_at_mut(skip);
                 let (sx, rest) = rest.split_at_mut(seg.len);
@@ -798,9 +792,10 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                 let (sver, rest) = rest.split_at_mut(seg.len);
                 version = rest;
                 offset = seg.first + seg.len;
-                jobs.push((*seg, sx, sv, sl, sver));
-            }
+                (seg, sx, sv, sl, sver)
+            });
             let work = |queue: &mut Q,
+                        collisions: &mut Vec<Collision>,
                         (seg, x, v, last, version): (
                 &Segment,
                 &mut [f64],
@@ -808,8 +803,8 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                 &mut [f64],
                 &mut [u32],
             )| {
-                let mut collisions = Vec::new();
-                queue.begin_step(c.dt, seg.candidates.len());
+                let candidates = &order[seg.candidates.clone()];
+                queue.begin_step(c.dt, candidates.len());
                 let mut lp = EventLoop {
                     c: &c,
                     first: seg.first,
@@ -823,35 +818,47 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                     andersen: None,
                     noise,
                     queue,
-                    collisions: &mut collisions,
+                    collisions,
                     t0,
                     step,
                     totals: Totals::default(),
                 };
-                let r = seg
-                    .candidates
+                candidates
                     .iter()
                     .try_for_each(|&p| lp.schedule(p as usize, 0.0))
-                    .and_then(|_| lp.run());
-                r.map(|_| (lp.totals, collisions))
+                    .and_then(|_| lp.run())
+                    .map(|_| lp.totals)
             };
-            let out: Vec<Result<(Totals, Vec<Collision>), EngineError>> = if threads {
-                jobs.into_par_iter().map_init(Q::default, work).collect()
+            if threads {
+                let jobs: Vec<_> = slices.collect();
+                let out: Vec<Result<(Totals, Vec<Collision>), EngineError>> = jobs
+                    .into_par_iter()
+                    .map_init(Q::default, |q, job| {
+                        let mut coll = Vec::new();
+                        work(q, &mut coll, job).map(|t| (t, coll))
+                    })
+                    .collect();
+                for r in out {
+                    let (t, coll) = r?;
+                    totals.add(&t);
+                    self.collisions.extend_from_slice(&coll);
+                }
             } else {
-                jobs.into_iter().map(|j| work(&mut self.queue, j)).collect()
-            };
-            for r in out {
-                results.push(r?);
+                // In order on this thread: collisions go straight to the list.
+                for job in &mut slices {
+                    let t = work(&mut self.queue, &mut self.collisions, job)?;
+                    totals.add(&t);
+                }
             }
         }
-        for seg in wrapping {
+        for seg in segments.iter().filter(|s| s.wraps(n)) {
+            let candidates = &order[seg.candidates.clone()];
             let expected = if seg.ring {
-                self.expected_events.max(seg.candidates.len())
+                self.expected_events.max(candidates.len())
             } else {
-                seg.candidates.len()
+                candidates.len()
             };
             self.queue.begin_step(c.dt, expected);
-            let mut collisions = Vec::new();
             let mut lp = EventLoop {
                 c: &c,
                 first: seg.first,
@@ -869,25 +876,20 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                 },
                 noise,
                 queue: &mut self.queue,
-                collisions: &mut collisions,
+                collisions: &mut self.collisions,
                 t0,
                 step,
                 totals: Totals::default(),
             };
-            for &p in &seg.candidates {
+            for &p in candidates {
                 lp.schedule(p as usize, 0.0)?;
             }
             if let Some(a) = lp.andersen.as_deref() {
                 let t_end = t0 + c.dt;
-                let due: Vec<(usize, f64)> = a
-                    .next
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, &t)| t < t_end)
-                    .map(|(i, &t)| (i, (t - t0).max(0.0)))
-                    .collect();
-                for (i, t) in due {
-                    lp.queue.push(Event::andersen(t, i as u32));
+                for (i, &t) in a.next.iter().enumerate() {
+                    if t < t_end {
+                        lp.queue.push(Event::andersen((t - t0).max(0.0), i as u32));
+                    }
                 }
             }
             lp.run()?;
@@ -895,74 +897,150 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                 let pushed = lp.totals.events + lp.totals.stale;
                 self.expected_events = (self.expected_events + pushed as usize).div_ceil(2);
             }
-            results.push((lp.totals, collisions));
-        }
-        for (t, coll) in results {
-            totals.add(&t);
-            self.collisions.extend_from_slice(&coll);
+            totals.add(&lp.totals);
         }
         Ok(())
     }
 
     /// Phase 3: end the flights and kick; returns sum_i v0_i^2 (virtual
-    /// velocities, for the kinetic integral) and updates the velocity range.
+    /// velocities, for the kinetic integral), updates the velocity range and
+    /// finds the next step's candidates on the way (the pair (k-1, k) is
+    /// tested as soon as rod k is done, while both are in registers).
     fn finish(&mut self) -> f64 {
         let c = self.c;
-        let key = self.noise.step_key(self.step, Purpose::Kick);
-        let tile = |t: usize, x: &mut [f64], v: &mut [f64]| -> (f64, f64, f64) {
-            let (mut kin, mut lo, mut hi) = (0.0, f64::INFINITY, f64::NEG_INFINITY);
-            let base = t * TILE;
-            if c.kick_sd != 0.0 {
-                for (k, (x, v)) in x.iter_mut().zip(v.iter_mut()).enumerate() {
-                    let v0 = *v;
-                    kin += v0 * v0;
-                    *x += v0 * c.phi_dt;
-                    let w = v0 * c.decay_dt + c.kick_sd * key.rod((base + k) as u64).gaussian();
-                    *v = w;
-                    lo = if w < lo { w } else { lo };
-                    hi = if w > hi { w } else { hi };
-                }
-            } else {
-                for (x, v) in x.iter_mut().zip(v.iter_mut()) {
-                    let v0 = *v;
-                    kin += v0 * v0;
-                    *x += v0 * c.phi_dt;
-                    let w = v0 * c.decay_dt;
-                    *v = w;
-                    lo = if w < lo { w } else { lo };
-                    hi = if w > hi { w } else { hi };
-                }
-            }
-            (kin, lo, hi)
-        };
         let n = c.n;
-        let parts: Vec<(f64, f64, f64)> = if self.use_threads(n) {
-            self.state
-                .x
-                .par_chunks_mut(TILE)
-                .zip(self.state.v.par_chunks_mut(TILE))
-                .enumerate()
-                .map(|(t, (x, v))| tile(t, x, v))
-                .collect()
-        } else {
-            self.state
-                .x
-                .chunks_mut(TILE)
-                .zip(self.state.v.chunks_mut(TILE))
-                .enumerate()
-                .map(|(t, (x, v))| tile(t, x, v))
-                .collect()
+        let key = self.noise.step_key(self.step, Purpose::Kick);
+        let detect = c.collisions;
+        let tiles = n.div_ceil(TILE);
+        self.tile_candidates.resize_with(tiles, Default::default);
+        let kicked = c.kick_sd != 0.0;
+        let tile = |t: usize, x: &mut [f64], v: &mut [f64], found: &mut Vec<u32>| {
+            let base = t * TILE;
+            match (kicked, detect) {
+                (true, true) => finish_tile::<true, true>(&c, key, base, x, v, found),
+                (true, false) => finish_tile::<true, false>(&c, key, base, x, v, found),
+                (false, true) => finish_tile::<false, true>(&c, key, base, x, v, found),
+                (false, false) => finish_tile::<false, false>(&c, key, base, x, v, found),
+            }
         };
+        let x = &mut self.state.x;
+        let v = &mut self.state.v;
+        let found = &mut self.tile_candidates;
         let mut kin = 0.0;
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for (k, l, h) in parts {
+        let mut add = |(k, l, h): (f64, f64, f64)| {
             kin += k;
             lo = if l < lo { l } else { lo };
             hi = if h > hi { h } else { hi };
+        };
+        if tiles == 1 {
+            add(tile(0, x, v, &mut found[0]));
+        } else if self.parallel && n >= 2 * TILE && rayon::current_num_threads() > 1 {
+            let parts: Vec<(f64, f64, f64)> = x
+                .par_chunks_mut(TILE)
+                .zip(v.par_chunks_mut(TILE))
+                .zip(found.par_iter_mut())
+                .enumerate()
+                .map(|(t, ((x, v), f))| tile(t, x, v, f))
+                .collect();
+            parts.into_iter().for_each(add);
+        } else {
+            x.chunks_mut(TILE)
+                .zip(v.chunks_mut(TILE))
+                .zip(found.iter_mut())
+                .enumerate()
+                .for_each(|(t, ((x, v), f))| add(tile(t, x, v, f)));
         }
         self.v_range = (lo, hi);
+        // Merge: pair 0 (across the seam), then each tile's first pair (its
+        // rods lie in two tiles) followed by the tile's own candidates.
+        self.candidates.clear();
+        if detect {
+            let (x, v) = (&self.state.x, &self.state.v);
+            let pair = |p: usize| {
+                let l = if p == 0 { n - 1 } else { p - 1 };
+                let wrap = if p == 0 { c.length } else { 0.0 };
+                closes(x[p] + wrap - x[l] - c.sigma, v[l] - v[p], c.phi_dt)
+            };
+            for (t, f) in self.tile_candidates.iter().enumerate() {
+                if pair(t * TILE) {
+                    self.candidates.push((t * TILE) as u32);
+                }
+                self.candidates.extend_from_slice(f);
+            }
+        }
+        self.candidates_valid = true;
         kin
     }
+}
+
+/// The finish pass over one tile of rods (global index of the first:
+/// `base`), specialised on whether there is a kick and whether candidates
+/// are wanted. Returns (sum of v0^2, min w, max w) over the tile.
+///
+/// The rods go in chunks of 64: first the chunk's kicks are drawn into a
+/// small buffer (a tight loop of hashes and table lookups), then the rods
+/// are moved and kicked (multiply-adds), and each pair (k-1, k) is tested
+/// for the next step while both rods are in registers. The test result is
+/// a bit of a 64-bit mask, turned into pair indices after the chunk: no
+/// branch on the (random) outcome of each pair, and no work per pair
+/// beyond the test itself when candidates are rare.
+#[inline(always)]
+fn finish_tile<const KICK: bool, const DETECT: bool>(
+    c: &Consts,
+    key: StepKey,
+    base: usize,
+    x: &mut [f64],
+    v: &mut [f64],
+    found: &mut Vec<u32>,
+) -> (f64, f64, f64) {
+    // Locals, not loads through `c`: the stores to x and v could alias it
+    // as far as the compiler knows.
+    let (phi_dt, decay_dt, kick_sd, sigma) = (c.phi_dt, c.decay_dt, c.kick_sd, c.sigma);
+    found.clear();
+    let (mut kin, mut lo, mut hi) = (0.0, f64::INFINITY, f64::NEG_INFINITY);
+    let (mut x_prev, mut w_prev) = (f64::NAN, f64::NAN);
+    const CHUNK: usize = 64;
+    let mut kicks = [0.0; CHUNK];
+    for (j, (xc, vc)) in x.chunks_mut(CHUNK).zip(v.chunks_mut(CHUNK)).enumerate() {
+        let first = base + j * CHUNK;
+        let m = xc.len();
+        let (vc, kicks) = (&mut vc[..m], &mut kicks[..m]);
+        if KICK {
+            for (i, g) in kicks.iter_mut().enumerate() {
+                *g = kick_sd * key.gaussian((first + i) as u64);
+            }
+        }
+        let mut mask = 0u64;
+        for i in 0..m {
+            let v0 = vc[i];
+            kin += v0 * v0;
+            let x_end = xc[i] + v0 * phi_dt;
+            let mut w = v0 * decay_dt;
+            if KICK {
+                w += kicks[i];
+            }
+            xc[i] = x_end;
+            vc[i] = w;
+            lo = if w < lo { w } else { lo };
+            hi = if w > hi { w } else { hi };
+            if DETECT {
+                // Pair (k-1, k) closes within the next step. Without the
+                // u > 0 part of `closes`: for g >= 0 it is implied, and a
+                // pair let through by rounding (g < 0, u <= 0) is only a
+                // wasted schedule, which tests it exactly. (NaN at k = 0.)
+                let closing = x_end - x_prev - sigma < (w_prev - w) * phi_dt;
+                mask |= (closing as u64) << i;
+            }
+            x_prev = x_end;
+            w_prev = w;
+        }
+        while mask != 0 {
+            found.push(first as u32 + mask.trailing_zeros());
+            mask &= mask - 1;
+        }
+    }
+    (kin, lo, hi)
 }
 
 fn velocity_range(v: &[f64]) -> (f64, f64) {

@@ -89,6 +89,36 @@ impl StepKey {
             state: self.0 ^ rod.wrapping_mul(K_ROD),
         }
     }
+
+    /// The first Gaussian of rod `rod`'s stream: `self.rod(rod).gaussian()`,
+    /// with the stream kept in registers on the fast path (the finish pass
+    /// draws one per rod and step).
+    #[inline(always)]
+    pub fn gaussian(self, rod: u64) -> f64 {
+        let state = (self.0 ^ rod.wrapping_mul(K_ROD)).wrapping_add(GOLDEN);
+        let bits = mix64(state);
+        match ziggurat_fast(bits) {
+            Ok(x) => x,
+            Err((layer, u, x)) => Stream { state }.gaussian_edge(layer, u, x),
+        }
+    }
+}
+
+/// The ziggurat's fast path on one 64-bit output: the deviate, or what the
+/// rare cases need (layer, u, x).
+#[inline(always)]
+fn ziggurat_fast(bits: u64) -> Result<f64, (usize, f64, f64)> {
+    let layer = (bits & 0xff) as usize;
+    // u uniform in [-1, 1): the high 52 bits as the mantissa of a double
+    // in [2, 4), minus 3 (rand_distr's `into_float_with_exponent(1) - 3`).
+    let u = f64::from_bits((bits >> 12) | (1024u64 << 52)) - 3.0;
+    let x = u * ZIG_NORM_X[layer];
+    // Inside the layer's rectangle under the next one: accept at once.
+    if x.abs() < ZIG_NORM_X[layer + 1] {
+        Ok(x)
+    } else {
+        Err((layer, u, x))
+    }
 }
 
 /// A short SplitMix64 stream (one per step, rod and purpose): the k-th
@@ -104,17 +134,10 @@ impl Stream {
     /// `rand_distr::StandardNormal.sample(self)`.
     #[inline(always)]
     pub fn gaussian(&mut self) -> f64 {
-        let bits = self.next_u64();
-        let layer = (bits & 0xff) as usize;
-        // u uniform in [-1, 1): the high 52 bits as the mantissa of a double
-        // in [2, 4), minus 3 (rand_distr's `into_float_with_exponent(1) - 3`).
-        let u = f64::from_bits((bits >> 12) | (1024u64 << 52)) - 3.0;
-        let x = u * ZIG_NORM_X[layer];
-        // Inside the layer's rectangle under the next one: accept at once.
-        if x.abs() < ZIG_NORM_X[layer + 1] {
-            return x;
+        match ziggurat_fast(self.next_u64()) {
+            Ok(x) => x,
+            Err((layer, u, x)) => self.gaussian_edge(layer, u, x),
         }
-        self.gaussian_edge(layer, u, x)
     }
 
     /// The ziggurat's rare cases, as in `rand_distr`: the base layer's tail
@@ -205,6 +228,8 @@ mod tests {
                 let mut a = noise.stream(step, rod, Purpose::Kick);
                 let mut b = a.clone();
                 let g: f64 = StandardNormal.sample(&mut b);
+                let first = noise.step_key(step, Purpose::Kick).gaussian(rod);
+                assert_eq!(first.to_bits(), g.to_bits(), "step {step} rod {rod}");
                 assert_eq!(a.gaussian().to_bits(), g.to_bits(), "step {step} rod {rod}");
                 // Both streams consumed the same number of outputs.
                 assert_eq!(a.next_u64(), b.next_u64());
