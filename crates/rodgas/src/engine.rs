@@ -31,11 +31,11 @@
 //! Every reduction (sums of impulses, counts) runs in a fixed order (segment
 //! order, tile order), so a run is bit-identical for any number of threads.
 
-use crate::kinematics::{collide, collides_within, flight_distance_factor, time_to_contact};
+use crate::kinematics::{collide, flight_distance_factor};
 use crate::noise::{Noise, Purpose, StepKey};
 use crate::observe::Collision;
 use crate::params::{BathKind, Controls, ParamError, Params};
-use crate::queue::{BucketQueue, Event, EventKind, EventQueue};
+use crate::queue::{BucketQueue, Event, EventKind, EventQueue, LoopPlan};
 use crate::state::State;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -77,18 +77,6 @@ pub enum EngineError {
 /// Rods per tile of the O(N) passes. Fixed (not derived from the thread
 /// count) because partial sums are added tile by tile.
 pub const TILE: usize = 8192;
-
-/// (e^{-gamma t}, phi(t), phi_2(t)) with phi(t) = (1 - e^{-gamma t})/gamma and
-/// phi_2(t) = (1 - e^{-2 gamma t})/(2 gamma), from one `expm1`
-/// (1 - e^{-2x} = (1 - e^{-x})(1 + e^{-x})); exact limits for gamma = 0.
-#[inline(always)]
-fn flight_factors(gamma: f64, t: f64) -> (f64, f64, f64) {
-    if gamma == 0.0 {
-        return (1.0, t, t);
-    }
-    let em1 = (-gamma * t).exp_m1();
-    (1.0 + em1, -em1 / gamma, -em1 * (2.0 + em1) / (2.0 * gamma))
-}
 
 /// Constants of the dynamics shared by all event loops.
 #[derive(Debug, Clone, Copy)]
@@ -182,6 +170,21 @@ impl Segment {
 /// the seam; the segment's first rod otherwise). Rods and pairs carry their
 /// global indices; pair p joins rods p-1 and p (pair 0: rods N-1 and 0,
 /// across the seam).
+///
+/// **Event times are flight factors.** A pair's gap closes as
+/// g(t) = G - U phi(t) (virtual G, U), so it touches at phi(t*) = G/U, and
+/// since phi is increasing, ordering events by s = phi(t) orders them in
+/// time. The loop therefore keys its queue by s: scheduling costs one
+/// division and no logarithm, and a collision needs e^{-gamma t} = 1 - gamma s
+/// and phi_2(t) = s - gamma s^2/2 without an exponential. Only the
+/// absolute time for the TC guard (and for recorded collisions) takes one
+/// `ln_1p` per collision, and none when gamma = 0, where s = t.
+///
+/// **Invalidation per pair.** Every call of `schedule(p)` (made whenever
+/// one of p's rods changes velocity) bumps pair p's counter, and an event
+/// carries the counter it was pushed with: an event is valid iff its pair
+/// has not been rescheduled since, which is the same test as comparing
+/// both rods' counters, with one counter instead of two.
 struct EventLoop<'a, Q: EventQueue> {
     c: &'a Consts,
     first: usize,
@@ -191,6 +194,7 @@ struct EventLoop<'a, Q: EventQueue> {
     x: &'a mut [f64],
     v: &'a mut [f64],
     last: &'a mut [f64],
+    /// Per-pair schedule counters (pair p at index p - base).
     version: &'a mut [u32],
     andersen: Option<&'a mut Andersen>,
     noise: &'a Noise,
@@ -226,80 +230,82 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
         d >= 1 && d < self.len
     }
 
-    /// Virtual gap G and approach speed U of pair p.
+    /// Queue pair p if it closes before the end of the step, checked from
+    /// flight factor `now` within the step (earlier events of p go stale).
     #[inline(always)]
-    fn pair_gap(&self, p: usize) -> (f64, f64) {
+    fn schedule(&mut self, tot: &mut Totals, p: usize, now: f64) {
+        if !self.c.collisions || !self.is_internal(p) {
+            return;
+        }
         let (l, r) = (self.left_of(p) - self.base, p - self.base);
         let wrap = if p == 0 { self.c.length } else { 0.0 };
-        (
-            self.x[r] + wrap - self.x[l] - self.c.sigma,
-            self.v[l] - self.v[r],
-        )
+        let g = self.x[r] + wrap - self.x[l] - self.c.sigma;
+        let u = self.v[l] - self.v[r];
+        let version = self.version[r].wrapping_add(1);
+        self.version[r] = version;
+        // With g < u phi(tau) and u > 0 the quotient is finite, and below
+        // phi(tau) up to rounding; g <= 0 (touching) gives s = now.
+        let event = closes(g, u, self.c.phi_dt)
+            .then(|| Event::collision((g / u).max(now), p as u32, version));
+        tot.stale += self.queue.reschedule(p as u32, event) as u64;
     }
 
-    /// Queue pair p if it closes before the end of the step, checked from
-    /// time `now` within the step.
-    #[inline]
-    fn schedule(&mut self, p: usize, now: f64) -> Result<(), EngineError> {
-        if !self.c.collisions || !self.is_internal(p) {
-            return Ok(());
-        }
-        let (g, u) = self.pair_gap(p);
-        if !collides_within(g, u, self.c.phi_dt) {
-            return Ok(());
-        }
-        let t = match time_to_contact(self.c.gamma, g, u) {
-            Some(t) => t.max(now),
-            None => return Ok(()),
-        };
-        if !t.is_finite() {
-            return Err(EngineError::NonFinite {
-                step: self.step,
-                rod: p,
-            });
-        }
-        let (l, r) = (self.left_of(p) - self.base, p - self.base);
-        self.queue.push(Event::collision(
-            t,
-            p as u32,
-            self.version[l],
-            self.version[r],
-        ));
-        Ok(())
-    }
-
-    /// Give rod k (slice index) velocity `w` at a time with the given flight
-    /// factors, at position `x_at`: new virtual state and kinetic correction.
+    /// Give rod k (slice index) velocity `w` at flight factor `s` (decay
+    /// e^{-gamma t} = `decay`, its inverse `inv_decay`, phi_2(t) = `phi2`),
+    /// at position `x_at`: new virtual state and kinetic correction.
     #[inline(always)]
-    fn set_velocity(&mut self, k: usize, decay: f64, phi: f64, phi2: f64, x_at: f64, w: f64) {
-        let v0_new = w / decay;
+    #[allow(clippy::too_many_arguments)]
+    fn set_velocity(
+        &mut self,
+        tot: &mut Totals,
+        k: usize,
+        s: f64,
+        inv_decay: f64,
+        phi2: f64,
+        x_at: f64,
+        w: f64,
+    ) {
+        let v0_new = w * inv_decay;
         let v0_old = self.v[k];
-        self.totals.kinetic_correction += (v0_old * v0_old - v0_new * v0_new) * phi2;
+        tot.kinetic_correction += (v0_old * v0_old - v0_new * v0_new) * phi2;
         self.v[k] = v0_new;
-        self.x[k] = x_at - v0_new * phi;
-        self.version[k] = self.version[k].wrapping_add(1);
+        self.x[k] = x_at - v0_new * s;
     }
 
-    fn collide(&mut self, p: usize, t: f64) -> Result<(), EngineError> {
+    /// Contact of pair p at flight factor s.
+    #[inline(always)]
+    fn collide(&mut self, tot: &mut Totals, p: usize, s: f64) {
         let lg = self.left_of(p);
         let (l, r) = (lg - self.base, p - self.base);
-        let (decay, phi, phi2) = flight_factors(self.c.gamma, t);
-        let (xl, xr) = (self.x[l] + self.v[l] * phi, self.x[r] + self.v[r] * phi);
+        let gamma = self.c.gamma;
+        // e^{-gamma t}, phi_2(t) and t itself from s = phi(t).
+        let (decay, phi2, t) = if gamma == 0.0 {
+            (1.0, s, s)
+        } else {
+            let decay = 1.0 - gamma * s;
+            (
+                decay,
+                s - 0.5 * gamma * s * s,
+                -(-gamma * s).ln_1p() / gamma,
+            )
+        };
+        let inv_decay = 1.0 / decay;
+        let (xl, xr) = (self.x[l] + self.v[l] * s, self.x[r] + self.v[r] * s);
         let (wl, wr) = (self.v[l] * decay, self.v[r] * decay);
         let u = wl - wr;
         let abs_t = self.t0 + t;
-        let guarded = abs_t - self.last[l] < self.c.tc || abs_t - self.last[r] < self.c.tc;
+        let guarded = (abs_t - self.last[l] < self.c.tc) | (abs_t - self.last[r] < self.c.tc);
         let rest = if guarded { 1.0 } else { self.c.restitution };
         let (wl2, wr2) = collide(wl, wr, rest);
-        self.set_velocity(l, decay, phi, phi2, xl, wl2);
-        self.set_velocity(r, decay, phi, phi2, xr, wr2);
+        self.set_velocity(tot, l, s, inv_decay, phi2, xl, wl2);
+        self.set_velocity(tot, r, s, inv_decay, phi2, xr, wr2);
         self.last[l] = abs_t;
         self.last[r] = abs_t;
         let impulse = self.c.mass * 0.5 * (1.0 + rest) * u;
-        self.totals.impulse += impulse;
-        self.totals.collisions += 1;
-        self.totals.fast += (u > self.c.fast_speed) as u64;
-        self.totals.guard += guarded as u64;
+        tot.impulse += impulse;
+        tot.collisions += 1;
+        tot.fast += (u > self.c.fast_speed) as u64;
+        tot.guard += guarded as u64;
         if self.c.record {
             self.collisions.push(Collision {
                 time: abs_t,
@@ -310,58 +316,61 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
                 guarded,
             });
         }
-        self.schedule(lg, t)?;
+        self.schedule(tot, lg, s);
         let next = if p + 1 == self.c.n { 0 } else { p + 1 };
-        self.schedule(next, t)
+        self.schedule(tot, next, s);
     }
 
-    /// Andersen redraw of rod k (rings only: base = 0).
-    fn redraw(&mut self, k: usize, t: f64) -> Result<(), EngineError> {
+    /// Andersen redraw of rod k at time t (rings only: base = 0; Andersen
+    /// flights have no friction, so s = t).
+    fn redraw(&mut self, tot: &mut Totals, k: usize, t: f64) {
         let a = self
             .andersen
             .as_deref_mut()
             .expect("Andersen event without Andersen bath");
         let count = a.count[k];
-        let mut s = self.noise.stream(count, k as u64, Purpose::Andersen);
-        let w = a.sd * s.gaussian();
+        let mut st = self.noise.stream(count, k as u64, Purpose::Andersen);
+        let w = a.sd * st.gaussian();
         a.count[k] = count + 1;
-        a.next[k] += s.exponential() / a.rate;
+        a.next[k] += st.exponential() / a.rate;
         let again = a.next[k] < self.t0 + self.c.dt;
         let next_t = a.next[k] - self.t0;
-        // Andersen flights have no friction: phi(t) = t, decay = 1.
         let x_at = self.x[k] + self.v[k] * t;
-        self.set_velocity(k, 1.0, t, t, x_at, w);
-        self.totals.andersen += 1;
-        self.schedule(k, t)?;
+        self.set_velocity(tot, k, t, 1.0, t, x_at, w);
+        tot.andersen += 1;
+        self.schedule(tot, k, t);
         let next = if k + 1 == self.c.n { 0 } else { k + 1 };
-        self.schedule(next, t)?;
+        self.schedule(tot, next, t);
         if again {
             self.queue.push(Event::andersen(next_t.max(t), k as u32));
         }
-        Ok(())
     }
 
-    /// Process every event of the step in time order.
+    /// Process every event of the step in time order. The totals live in
+    /// a local while the loop runs (so in registers, not behind `self`).
     fn run(&mut self) -> Result<(), EngineError> {
+        let mut tot = self.totals;
+        let result = self.run_events(&mut tot);
+        self.totals = tot;
+        result
+    }
+
+    #[inline(always)]
+    fn run_events(&mut self, tot: &mut Totals) -> Result<(), EngineError> {
         while let Some(ev) = self.queue.pop() {
             match ev.kind() {
-                EventKind::Andersen { rod } => self.redraw(rod as usize, ev.time())?,
-                EventKind::Collision {
-                    pair,
-                    version_left,
-                    version_right,
-                } => {
+                EventKind::Andersen { rod } => self.redraw(tot, rod as usize, ev.time()),
+                EventKind::Collision { pair, version } => {
                     let p = pair as usize;
-                    let (l, r) = (self.left_of(p) - self.base, p - self.base);
-                    if self.version[l] != version_left || self.version[r] != version_right {
-                        self.totals.stale += 1;
+                    if self.version[p - self.base] != version {
+                        tot.stale += 1;
                         continue;
                     }
-                    self.collide(p, ev.time())?;
+                    self.collide(tot, p, ev.time());
                 }
             }
-            self.totals.events += 1;
-            if self.totals.events > self.c.max_events {
+            tot.events += 1;
+            if tot.events > self.c.max_events {
                 return Err(EngineError::Collapse {
                     step: self.step,
                     time: self.t0,
@@ -381,7 +390,7 @@ pub struct Engine<Q: EventQueue = BucketQueue> {
     noise: Noise,
     state: State,
     step: u64,
-    /// Per-rod change counters (valid within a step; ring loops only).
+    /// Per-pair schedule counters (lazy invalidation of queued events).
     version: Vec<u32>,
     /// Absolute time of each rod's last collision (for the TC guard).
     last_collision: Vec<f64>,
@@ -690,7 +699,8 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             g >= cut_gap
         };
         let c0 = self.candidates[0] as usize;
-        let origin = (1..=n).map(|k| (c0 + n - k) % n).find(|&p| is_cut(p));
+        // Pairs c0 - 1, c0 - 2, ..., 0, N - 1, ..., c0.
+        let origin = (0..c0).rev().chain((c0..n).rev()).find(|&p| is_cut(p));
         let Some(origin) = origin else {
             self.order.extend_from_slice(&self.candidates);
             self.segments.push(Segment {
@@ -804,7 +814,14 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                 &mut [u32],
             )| {
                 let candidates = &order[seg.candidates.clone()];
-                queue.begin_step(c.dt, candidates.len());
+                queue.begin_step(&LoopPlan {
+                    horizon: c.phi_dt,
+                    expected: candidates.len(),
+                    first_pair: seg.first,
+                    pairs: seg.len,
+                    n,
+                    rods: 0,
+                });
                 let mut lp = EventLoop {
                     c: &c,
                     first: seg.first,
@@ -823,11 +840,12 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                     step,
                     totals: Totals::default(),
                 };
-                candidates
-                    .iter()
-                    .try_for_each(|&p| lp.schedule(p as usize, 0.0))
-                    .and_then(|_| lp.run())
-                    .map(|_| lp.totals)
+                let mut tot = Totals::default();
+                for &p in candidates {
+                    lp.schedule(&mut tot, p as usize, 0.0);
+                }
+                lp.totals = tot;
+                lp.run().map(|_| lp.totals)
             };
             if threads {
                 let jobs: Vec<_> = slices.collect();
@@ -858,7 +876,18 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             } else {
                 candidates.len()
             };
-            self.queue.begin_step(c.dt, expected);
+            self.queue.begin_step(&LoopPlan {
+                horizon: c.phi_dt,
+                expected,
+                first_pair: seg.first,
+                pairs: if seg.ring { n } else { seg.len },
+                n,
+                rods: if seg.ring && self.andersen.is_some() {
+                    n
+                } else {
+                    0
+                },
+            });
             let mut lp = EventLoop {
                 c: &c,
                 first: seg.first,
@@ -881,9 +910,11 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                 step,
                 totals: Totals::default(),
             };
+            let mut tot = Totals::default();
             for &p in candidates {
-                lp.schedule(p as usize, 0.0)?;
+                lp.schedule(&mut tot, p as usize, 0.0);
             }
+            lp.totals = tot;
             if let Some(a) = lp.andersen.as_deref() {
                 let t_end = t0 + c.dt;
                 for (i, &t) in a.next.iter().enumerate() {

@@ -1,11 +1,13 @@
 //! The in-step event queue: a binary heap with lazy invalidation, and a
 //! plain sorted-Vec reference implementation that tests run against it.
 //!
-//! An [`Event`] is 20 bytes of plain integers ordered lexicographically:
-//! the bits of its (non-negative) time, which order like the times
+//! An [`Event`] is 16 bytes of plain integers ordered lexicographically:
+//! the bits of its (non-negative) time key, which order like the keys
 //! themselves, then a tag (pair or rod, with the top bit marking Andersen
-//! events), then the two change counters. Every queue therefore pops the same
-//! sequence, ties included, and comparisons are integer compares.
+//! events), then the pair's schedule counter. Every queue therefore pops the
+//! same sequence, ties included, and comparisons are integer compares. The
+//! engine keys events by flight factor phi(t), which orders like t (see
+//! `engine`); the queues only need a non-negative, finite key.
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -15,24 +17,20 @@ const ANDERSEN_BIT: u32 = 1 << 31;
 /// What an event does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum EventKind {
-    /// Contact of pair `pair` = (pair-1, pair); valid while both rods' change
-    /// counters still equal the ones recorded here.
-    Collision {
-        pair: u32,
-        version_left: u32,
-        version_right: u32,
-    },
+    /// Contact of pair `pair` = (pair-1, pair); valid while the pair's
+    /// schedule counter still equals the one recorded here.
+    Collision { pair: u32, version: u32 },
     /// Andersen redraw of rod `rod` (never invalidated).
     Andersen { rod: u32 },
 }
 
-/// One scheduled event; its time is measured from the start of the bath step.
+/// One scheduled event; its time key is measured from the start of the
+/// bath step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Event {
     time_bits: u64,
     tag: u32,
-    version_left: u32,
-    version_right: u32,
+    version: u32,
 }
 
 #[inline(always)]
@@ -45,13 +43,12 @@ fn time_bits(t: f64) -> u64 {
 impl Event {
     /// Contact of pair (pair-1, pair) at `time` (>= 0); pair < 2^31.
     #[inline(always)]
-    pub fn collision(time: f64, pair: u32, version_left: u32, version_right: u32) -> Self {
+    pub fn collision(time: f64, pair: u32, version: u32) -> Self {
         debug_assert!(pair < ANDERSEN_BIT);
         Self {
             time_bits: time_bits(time),
             tag: pair,
-            version_left,
-            version_right,
+            version,
         }
     }
 
@@ -62,8 +59,23 @@ impl Event {
         Self {
             time_bits: time_bits(time),
             tag: rod | ANDERSEN_BIT,
-            version_left: 0,
-            version_right: 0,
+            version: 0,
+        }
+    }
+
+    /// The event as one 128-bit integer that orders like the event.
+    #[inline(always)]
+    pub fn key(&self) -> u128 {
+        (self.time_bits as u128) << 64 | (self.tag as u128) << 32 | self.version as u128
+    }
+
+    /// Inverse of [`Event::key`].
+    #[inline(always)]
+    pub fn from_key(key: u128) -> Self {
+        Self {
+            time_bits: (key >> 64) as u64,
+            tag: (key >> 32) as u32,
+            version: key as u32,
         }
     }
 
@@ -81,22 +93,72 @@ impl Event {
         } else {
             EventKind::Collision {
                 pair: self.tag,
-                version_left: self.version_left,
-                version_right: self.version_right,
+                version: self.version,
             }
         }
     }
 }
 
+/// What an event loop tells its queue when it starts: the range of keys,
+/// how many pushes to expect, and which pairs and rods events can name.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoopPlan {
+    /// Every event key of the loop lies in [0, horizon).
+    pub horizon: f64,
+    /// How many events will probably be pushed (a hint).
+    pub expected: usize,
+    /// Collision events name pairs `first_pair`, `first_pair + 1`, ...,
+    /// `first_pair + pairs - 1`, counted modulo `n`.
+    pub first_pair: usize,
+    pub pairs: usize,
+    /// Number of rods (and pairs) on the ring.
+    pub n: usize,
+    /// Andersen events name rods 0..`rods` (0: there are none).
+    pub rods: usize,
+}
+
+impl LoopPlan {
+    /// A plan for events on pairs 0..n and rods 0..n of a ring.
+    pub fn ring(horizon: f64, expected: usize, n: usize) -> Self {
+        Self {
+            horizon,
+            expected,
+            first_pair: 0,
+            pairs: n,
+            n,
+            rods: n,
+        }
+    }
+}
+
 /// A priority queue of events, earliest first.
+///
+/// The engine never has two valid events of one pair queued: whenever a
+/// pair's rods change it calls [`EventQueue::reschedule`] for the pair, and
+/// every earlier event of the pair is stale from then on. Lazy queues keep
+/// the stale ones and the engine discards them when they are popped (their
+/// counter no longer matches); a queue with one slot per pair replaces them
+/// and says so, and the engine counts those as stale instead. Either way
+/// every queue pops the same sequence of valid events, and the counts of
+/// stale events agree.
 pub trait EventQueue {
-    /// Empty the queue for a new bath step whose events all lie in
-    /// [0, horizon); `expected` is a hint of how many will be pushed.
-    fn begin_step(&mut self, horizon: f64, expected: usize) {
-        let _ = (horizon, expected);
+    /// Empty the queue for a new event loop.
+    fn begin_step(&mut self, plan: &LoopPlan) {
+        let _ = plan;
         self.clear();
     }
     fn push(&mut self, e: Event);
+    /// Replace pair `pair`'s pending collision by `e` (`None`: by nothing).
+    /// Returns whether a pending event was removed; lazy queues (the
+    /// default) leave it queued and return false.
+    #[inline(always)]
+    fn reschedule(&mut self, pair: u32, e: Option<Event>) -> bool {
+        let _ = pair;
+        if let Some(e) = e {
+            self.push(e);
+        }
+        false
+    }
     fn pop(&mut self) -> Option<Event>;
     fn clear(&mut self);
     fn len(&self) -> usize;
@@ -137,83 +199,388 @@ impl EventQueue for HeapQueue {
 /// the last popped one, so the current bucket only moves forward (cf. the
 /// bounded priority queue of event-driven MD, Marin, Risso & Cordero,
 /// J. Comput. Phys. 109, 306 (1993)).
+///
+/// Details that matter for speed: a bitmap of non-empty buckets, so pop
+/// finds the next one with a `trailing_zeros` instead of a loop over empty
+/// buckets whose length the branch predictor cannot guess; events and
+/// their bucket links in one array (one capacity check per push); events
+/// compared as one 128-bit key.
 #[derive(Debug, Clone, Default)]
 pub struct BucketQueue {
-    /// Every event pushed this step (append-only; popped ones stay).
-    events: Vec<Event>,
-    /// Next event in the same bucket (index into `events`), or NONE.
-    next: Vec<u32>,
-    /// First event of each bucket, or NONE.
+    /// Queued events, each with the index of the next one in its bucket;
+    /// popped slots are chained into a free list and reused, so the array
+    /// stays as small as the queue (and in cache) however long the step.
+    slots: Vec<Slot>,
+    /// First free slot, or NONE.
+    free: u32,
+    /// First slot of each bucket, or NONE.
     heads: Vec<u32>,
+    /// Bit b % 64 of word b / 64 is set iff bucket b is non-empty.
+    occupied: Vec<u64>,
     inv_width: f64,
+    horizon: f64,
+    /// Index of the last bucket, as a double.
+    last_bucket: f64,
     current: usize,
     len: usize,
 }
 
+#[derive(Debug, Clone, Copy)]
+struct Slot {
+    key: u128,
+    next: u32,
+}
+
 const NONE: u32 = u32::MAX;
 
-impl EventQueue for BucketQueue {
-    fn begin_step(&mut self, horizon: f64, expected: usize) {
-        let want = (2 * expected).clamp(8, 1 << 22);
+impl BucketQueue {
+    fn begin(&mut self, horizon: f64, expected: usize) {
+        self.horizon = horizon;
+        self.reset((2 * expected).clamp(64, 1 << 22));
+    }
+
+    /// Empty the queue with about `buckets` buckets over the horizon (a
+    /// multiple of 64: one bitmap word per 64).
+    fn reset(&mut self, buckets: usize) {
+        let nb = buckets.next_multiple_of(64);
         self.heads.clear();
-        self.heads.resize(want, NONE);
-        self.events.clear();
-        self.next.clear();
+        self.heads.resize(nb, NONE);
+        self.occupied.clear();
+        self.occupied.resize(nb / 64, 0);
+        self.slots.clear();
+        self.free = NONE;
         self.current = 0;
         self.len = 0;
-        self.inv_width = if horizon > 0.0 && horizon.is_finite() {
-            want as f64 / horizon
+        self.inv_width = if self.horizon > 0.0 && self.horizon.is_finite() {
+            nb as f64 / self.horizon
         } else {
             0.0
         };
+        self.last_bucket = (nb - 1) as f64;
     }
-    #[inline]
+
+    /// Bucket of key time `t`: round(t / width), clamped to [current, last].
+    /// Rounding by adding 2^52 and keeping the mantissa bits (exact for
+    /// 0 <= y < 2^52) is monotone like the floor, and cheaper than the
+    /// saturating `as usize` conversion.
+    #[inline(always)]
+    fn bucket(&self, t: f64) -> usize {
+        let y = (t * self.inv_width).min(self.last_bucket);
+        let b = ((y + TWO_52).to_bits() & ((1 << 52) - 1)) as usize;
+        b.max(self.current)
+    }
+
+    /// Four times as many buckets, when a pop had to scan a crowded bucket:
+    /// the expected count was far too low, or the events crowd near the
+    /// present (a step much longer than the time between collisions). Keeps
+    /// pops O(1) on average.
+    #[cold]
+    fn grow(&mut self) {
+        let mut live = Vec::with_capacity(self.len);
+        for b in self.current..self.heads.len() {
+            let mut k = self.heads[b];
+            while k != NONE {
+                live.push(self.slots[k as usize].key);
+                k = self.slots[k as usize].next;
+            }
+        }
+        let nb = (4 * self.heads.len()).min(MAX_BUCKETS);
+        self.reset(nb);
+        for key in live {
+            self.push(Event::from_key(key));
+        }
+        self.current = self.occupied.iter().position(|&w| w != 0).unwrap_or(0) * 64;
+    }
+}
+
+/// A pop that scans more events than this in one bucket grows the queue.
+const CROWDED: usize = 16;
+/// At most this many buckets (4 bytes each, plus a bit).
+const MAX_BUCKETS: usize = 1 << 23;
+
+/// 2^52: doubles in [2^52, 2^53) have unit spacing.
+const TWO_52: f64 = 4503599627370496.0;
+
+impl EventQueue for BucketQueue {
+    fn begin_step(&mut self, plan: &LoopPlan) {
+        self.begin(plan.horizon, plan.expected);
+    }
+    #[inline(always)]
     fn push(&mut self, e: Event) {
         if self.heads.is_empty() {
-            self.begin_step(0.0, 0);
+            self.begin(0.0, 0);
         }
-        let b = ((e.time() * self.inv_width) as usize).clamp(self.current, self.heads.len() - 1);
-        let idx = self.events.len() as u32;
-        self.events.push(e);
-        self.next.push(self.heads[b]);
+        let b = self.bucket(e.time());
+        let slot = Slot {
+            key: e.key(),
+            next: self.heads[b],
+        };
+        let idx = if self.free != NONE {
+            let idx = self.free;
+            self.free = self.slots[idx as usize].next;
+            self.slots[idx as usize] = slot;
+            idx
+        } else {
+            self.slots.push(slot);
+            (self.slots.len() - 1) as u32
+        };
         self.heads[b] = idx;
+        self.occupied[b / 64] |= 1 << (b % 64);
         self.len += 1;
     }
-    #[inline]
+    #[inline(always)]
     fn pop(&mut self) -> Option<Event> {
         if self.len == 0 {
             return None;
         }
-        while self.heads[self.current] == NONE {
-            self.current += 1;
+        // The first non-empty bucket at or after the current one.
+        let mut word = self.current / 64;
+        let mut bits = self.occupied[word] & (u64::MAX << (self.current % 64));
+        while bits == 0 {
+            word += 1;
+            bits = self.occupied[word];
         }
-        // Find the minimum of the bucket's list and unlink it.
-        let (mut prev, mut best_prev) = (NONE, NONE);
-        let mut best = self.heads[self.current];
-        let mut k = self.next[best as usize];
-        prev = if k == NONE { prev } else { best };
+        let b = word * 64 + bits.trailing_zeros() as usize;
+        self.current = b;
+        // The minimum of the bucket's list, and the link that points to it.
+        let head = self.heads[b];
+        let (mut best, mut best_prev) = (head, NONE);
+        let (mut prev, mut k) = (head, self.slots[head as usize].next);
+        let mut scanned = 0;
         while k != NONE {
-            if self.events[k as usize] < self.events[best as usize] {
+            if self.slots[k as usize].key < self.slots[best as usize].key {
                 best = k;
                 best_prev = prev;
             }
             prev = k;
-            k = self.next[k as usize];
+            k = self.slots[k as usize].next;
+            scanned += 1;
         }
-        let after = self.next[best as usize];
+        let Slot { key, next: after } = self.slots[best as usize];
         if best_prev == NONE {
-            self.heads[self.current] = after;
+            self.heads[b] = after;
+            if after == NONE {
+                self.occupied[word] &= !(1 << (b % 64));
+            }
         } else {
-            self.next[best_prev as usize] = after;
+            self.slots[best_prev as usize].next = after;
         }
+        self.slots[best as usize].next = self.free;
+        self.free = best;
         self.len -= 1;
-        Some(self.events[best as usize])
+        if scanned > CROWDED && self.heads.len() < MAX_BUCKETS {
+            self.grow();
+        }
+        Some(Event::from_key(key))
     }
     fn clear(&mut self) {
         self.heads.iter_mut().for_each(|h| *h = NONE);
-        self.events.clear();
-        self.next.clear();
+        self.occupied.iter_mut().for_each(|w| *w = 0);
+        self.slots.clear();
+        self.free = NONE;
         self.current = 0;
+        self.len = 0;
+    }
+    fn len(&self) -> usize {
+        self.len
+    }
+}
+
+/// A tournament tree with one leaf per pair of the loop (and one per rod
+/// for Andersen events): each internal node holds the least key of its
+/// subtree, the root the next event. A new event of a pair overwrites the
+/// pair's leaf, so the tree never holds a stale event and the engine needs
+/// no branch on whether a pair was rescheduled (nothing is an overwrite by
+/// an empty key). Push and pop cost one walk from a leaf to the root,
+/// O(log pairs) with a fixed trip count, over a compact array (16 bytes a
+/// node) whose upper levels stay in cache. After a collision the loop
+/// changes three neighbouring leaves (the popped pair and its two
+/// neighbours); the walks are deferred to the next pop and done together,
+/// sharing the path above the point where they meet.
+///
+/// Keys pack (time bits, tag, slot) into a `u128`: they order like the
+/// events (time, then tag), and the slot says whose event it is.
+#[derive(Debug, Clone, Default)]
+pub struct PairTree {
+    /// nodes[1] is the root, node k has children 2k and 2k + 1, the leaves
+    /// are nodes[size..size + slots].
+    nodes: Vec<u128>,
+    /// The schedule counter of each slot's event.
+    versions: Vec<u32>,
+    size: usize,
+    plan: Option<LoopPlan>,
+    /// Leaves changed since the last walk (tree indices).
+    dirty: [usize; 4],
+    n_dirty: usize,
+    /// Whether the inner nodes have been built since `begin_step`: until
+    /// the first pop, pushes only write leaves, and the first pop builds
+    /// the tree bottom-up in O(size) instead of one walk per push.
+    built: bool,
+    len: usize,
+}
+
+const EMPTY: u128 = u128::MAX;
+
+impl PairTree {
+    /// Leaf index (in `nodes`) of an event's slot.
+    #[inline(always)]
+    fn leaf(&self, tag: u32) -> usize {
+        let plan = self.plan.as_ref().expect("PairTree used before begin_step");
+        let slot = if tag & ANDERSEN_BIT != 0 {
+            plan.pairs + (tag & !ANDERSEN_BIT) as usize
+        } else {
+            let d = tag as usize + plan.n - plan.first_pair;
+            if d >= plan.n {
+                d - plan.n
+            } else {
+                d
+            }
+        };
+        debug_assert!(slot < plan.pairs + plan.rods, "tag {tag} outside the loop");
+        self.size + slot
+    }
+
+    /// Write a leaf; returns the key it held.
+    #[inline(always)]
+    fn set(&mut self, leaf: usize, key: u128, version: u32) -> u128 {
+        let old = std::mem::replace(&mut self.nodes[leaf], key);
+        self.versions[leaf - self.size] = version;
+        self.len = self.len + (key != EMPTY) as usize - (old != EMPTY) as usize;
+        if !self.built {
+            return old;
+        }
+        if self.n_dirty == self.dirty.len() {
+            self.flush();
+        }
+        self.dirty[self.n_dirty] = leaf;
+        self.n_dirty += 1;
+        old
+    }
+
+    #[inline(always)]
+    fn key(e: &Event, leaf: usize, size: usize) -> u128 {
+        e.key() & !(u32::MAX as u128) | (leaf - size) as u128
+    }
+
+    /// Recompute the nodes above leaf i.
+    #[inline(always)]
+    fn walk(nodes: &mut [u128], mut i: usize) {
+        let mut cur = nodes[i];
+        while i > 1 {
+            cur = cur.min(nodes[i ^ 1]);
+            i >>= 1;
+            nodes[i] = cur;
+        }
+    }
+
+    /// Recompute the nodes above leaves a < b: two walks until they meet,
+    /// then one.
+    #[inline(always)]
+    fn walk2(nodes: &mut [u128], mut a: usize, mut b: usize) {
+        let (mut ca, mut cb) = (nodes[a], nodes[b]);
+        while a ^ 1 != b {
+            ca = ca.min(nodes[a ^ 1]);
+            a >>= 1;
+            nodes[a] = ca;
+            cb = cb.min(nodes[b ^ 1]);
+            b >>= 1;
+            nodes[b] = cb;
+        }
+        a >>= 1;
+        nodes[a] = ca.min(cb);
+        Self::walk(nodes, a);
+    }
+
+    /// Compute every inner node from the leaves.
+    #[cold]
+    fn build(&mut self) {
+        for k in (1..self.size).rev() {
+            self.nodes[k] = self.nodes[2 * k].min(self.nodes[2 * k + 1]);
+        }
+        self.built = true;
+        self.n_dirty = 0;
+    }
+
+    /// Bring the inner nodes up to date with the leaves.
+    #[inline(always)]
+    fn flush(&mut self) {
+        let d = &mut self.dirty[..self.n_dirty];
+        d.sort_unstable();
+        // A leaf whose sibling is also dirty is covered by the sibling's walk.
+        let mut keep = [0; 4];
+        let mut k = 0;
+        for (j, &leaf) in d.iter().enumerate() {
+            let covered = j + 1 < d.len() && (d[j + 1] == leaf || d[j + 1] == leaf ^ 1);
+            if !covered {
+                keep[k] = leaf;
+                k += 1;
+            }
+        }
+        self.n_dirty = 0;
+        match k {
+            0 => {}
+            1 => Self::walk(&mut self.nodes, keep[0]),
+            2 => Self::walk2(&mut self.nodes, keep[0], keep[1]),
+            _ => keep[..k]
+                .iter()
+                .for_each(|&i| Self::walk(&mut self.nodes, i)),
+        }
+    }
+}
+
+impl EventQueue for PairTree {
+    fn begin_step(&mut self, plan: &LoopPlan) {
+        let slots = plan.pairs + plan.rods;
+        self.size = slots.max(2).next_power_of_two();
+        // Only the leaves need clearing: the first pop builds the rest.
+        self.nodes.resize(2 * self.size, EMPTY);
+        self.nodes[self.size..].fill(EMPTY);
+        self.versions.clear();
+        self.versions.resize(self.size, 0);
+        self.plan = Some(*plan);
+        self.n_dirty = 0;
+        self.built = false;
+        self.len = 0;
+    }
+    #[inline(always)]
+    fn push(&mut self, e: Event) {
+        let leaf = self.leaf(e.tag);
+        let key = Self::key(&e, leaf, self.size);
+        self.set(leaf, key, e.version);
+    }
+    #[inline(always)]
+    fn reschedule(&mut self, pair: u32, e: Option<Event>) -> bool {
+        let leaf = self.leaf(pair);
+        let (key, version) = match e {
+            Some(e) => (Self::key(&e, leaf, self.size), e.version),
+            None => (EMPTY, 0),
+        };
+        self.set(leaf, key, version) != EMPTY
+    }
+    #[inline(always)]
+    fn pop(&mut self) -> Option<Event> {
+        if !self.built {
+            self.build();
+        } else if self.n_dirty > 0 {
+            self.flush();
+        }
+        let root = *self.nodes.get(1)?;
+        if root == EMPTY {
+            return None;
+        }
+        let leaf = self.size + (root as u32) as usize;
+        let version = self.versions[leaf - self.size];
+        self.set(leaf, EMPTY, 0);
+        Some(Event {
+            time_bits: (root >> 64) as u64,
+            tag: (root >> 32) as u32,
+            version,
+        })
+    }
+    fn clear(&mut self) {
+        self.nodes.iter_mut().for_each(|k| *k = EMPTY);
+        self.n_dirty = 0;
+        self.built = false;
         self.len = 0;
     }
     fn len(&self) -> usize {
@@ -252,12 +619,14 @@ mod tests {
     fn bits_order_like_times() {
         let ts = [0.0, 1e-300, 1e-10, 0.5, 0.5000000000000001, 1.0, 7.0];
         for w in ts.windows(2) {
-            assert!(Event::collision(w[0], 9, 0, 0) < Event::collision(w[1], 0, 0, 0));
+            assert!(Event::collision(w[0], 9, 0) < Event::collision(w[1], 0, 0));
         }
-        assert_eq!(
-            Event::collision(-0.0, 1, 0, 0),
-            Event::collision(0.0, 1, 0, 0)
-        );
+        assert_eq!(Event::collision(-0.0, 1, 0), Event::collision(0.0, 1, 0));
+        for e in [Event::collision(0.5, 3, 9), Event::andersen(0.25, 7)] {
+            assert_eq!(Event::from_key(e.key()), e);
+        }
+        let (a, b) = (Event::collision(0.5, 3, 9), Event::collision(0.5, 4, 0));
+        assert!(a < b && a.key() < b.key());
         let a = Event::andersen(0.25, 7);
         assert_eq!(a.kind(), EventKind::Andersen { rod: 7 });
         assert_eq!(a.time(), 0.25);
@@ -270,7 +639,7 @@ mod tests {
             let mut h = HeapQueue::default();
             let mut b = BucketQueue::default();
             let mut s = SortedVecQueue::default();
-            b.begin_step(1.0, expected);
+            b.begin_step(&LoopPlan::ring(1.0, expected, 50));
             let mut now = 0.0f64;
             for (t, id, pop, andersen) in ops {
                 if pop {
@@ -282,7 +651,7 @@ mod tests {
                     // Coarse times make ties frequent; as in a step, never
                     // earlier than the last popped event.
                     let t = now + ((t * 8.0).floor() / 8.0) * (1.0 - now);
-                    let e = if andersen { Event::andersen(t, id) } else { Event::collision(t, id, id / 3, 1) };
+                    let e = if andersen { Event::andersen(t, id) } else { Event::collision(t, id, id / 3) };
                     h.push(e);
                     b.push(e);
                     s.push(e);
@@ -298,6 +667,81 @@ mod tests {
                 last = Some(e);
             }
             prop_assert!(h.is_empty());
+        }
+
+        /// The engine's protocol (reschedule a pair whenever its rods
+        /// change; at most one Andersen event per rod) on every queue: the
+        /// lazy ones, whose stale events are filtered out by their counter
+        /// when popped, and the pair tree, which replaces them, pop the same
+        /// valid events, and the numbers of stale events agree.
+        #[test]
+        fn every_queue_pops_the_same_valid_events(
+            ops in prop::collection::vec((0.0f64..1.0, 0u32..40, 0u8..4, any::<bool>()), 1..400),
+            expected in 0usize..100, first in 0usize..60, wrap in any::<bool>())
+        {
+            let n = 60;
+            // Pairs first, ..., first + 39 (mod n); across the seam or not.
+            let first = if wrap { first.max(30) } else { first.min(20) };
+            let plan = LoopPlan { horizon: 1.0, expected, first_pair: first, pairs: 40, n, rods: 40 };
+            let mut queues: Vec<Box<dyn EventQueue>> = vec![
+                Box::new(SortedVecQueue::default()),
+                Box::new(HeapQueue::default()),
+                Box::new(BucketQueue::default()),
+                Box::new(PairTree::default()),
+            ];
+            for q in queues.iter_mut() { q.begin_step(&plan); }
+            let mut versions = vec![0u32; n];
+            let mut andersen_pending = [false; 40];
+            let mut stale = vec![0u64; queues.len()];
+            let mut now = 0.0f64;
+            let pop_all = |queues: &mut Vec<Box<dyn EventQueue>>, stale: &mut Vec<u64>, versions: &[u32]| {
+                let mut out = Vec::new();
+                for (k, q) in queues.iter_mut().enumerate() {
+                    let valid = loop {
+                        match q.pop() {
+                            None => break None,
+                            Some(e) => match e.kind() {
+                                EventKind::Collision { pair, version } if versions[pair as usize] != version => stale[k] += 1,
+                                _ => break Some(e),
+                            },
+                        }
+                    };
+                    out.push(valid);
+                }
+                out
+            };
+            for (t, id, op, some) in ops {
+                let t = now + ((t * 8.0).floor() / 8.0) * (1.0 - now);
+                match op {
+                    0 => {
+                        let popped = pop_all(&mut queues, &mut stale, &versions);
+                        for e in &popped { prop_assert_eq!(*e, popped[0]); }
+                        if let Some(e) = popped[0] {
+                            now = e.time();
+                            if let EventKind::Andersen { rod } = e.kind() { andersen_pending[rod as usize] = false; }
+                        }
+                    }
+                    1 if !andersen_pending[id as usize] => {
+                        andersen_pending[id as usize] = true;
+                        for q in queues.iter_mut() { q.push(Event::andersen(t, id)); }
+                    }
+                    _ => {
+                        let pair = ((first + id as usize) % n) as u32;
+                        versions[pair as usize] += 1;
+                        let e = some.then(|| Event::collision(t, pair, versions[pair as usize]));
+                        for (k, q) in queues.iter_mut().enumerate() {
+                            stale[k] += q.reschedule(pair, e) as u64;
+                        }
+                    }
+                }
+            }
+            loop {
+                let popped = pop_all(&mut queues, &mut stale, &versions);
+                for e in &popped { prop_assert_eq!(*e, popped[0]); }
+                if popped[0].is_none() { break; }
+            }
+            for s in &stale { prop_assert_eq!(*s, stale[0]); }
+            for q in &queues { prop_assert!(q.is_empty()); }
         }
     }
 }
