@@ -245,8 +245,10 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
         self.version[r] = version;
         // With g < u phi(tau) and u > 0 the quotient is finite, and below
         // phi(tau) up to rounding; g <= 0 (touching) gives s = now.
-        let event = closes(g, u, self.c.phi_dt)
-            .then(|| Event::collision((g / u).max(now), p as u32, version));
+        let event = closes(g, u, self.c.phi_dt).then(|| {
+            let s = g / u;
+            Event::collision(if s > now { s } else { now }, p as u32, version)
+        });
         tot.stale += self.queue.reschedule(p as u32, event) as u64;
     }
 
@@ -274,22 +276,22 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
 
     /// Contact of pair p at flight factor s.
     #[inline(always)]
-    fn collide(&mut self, tot: &mut Totals, p: usize, s: f64) {
+    fn collide<const FRICTION: bool>(&mut self, tot: &mut Totals, p: usize, s: f64) {
         let lg = self.left_of(p);
         let (l, r) = (lg - self.base, p - self.base);
         let gamma = self.c.gamma;
-        // e^{-gamma t}, phi_2(t) and t itself from s = phi(t).
-        let (decay, phi2, t) = if gamma == 0.0 {
-            (1.0, s, s)
+        // e^{-gamma t}, its inverse, phi_2(t) and t itself from s = phi(t).
+        let (decay, inv_decay, phi2, t) = if !FRICTION {
+            (1.0, 1.0, s, s)
         } else {
             let decay = 1.0 - gamma * s;
             (
                 decay,
+                1.0 / decay,
                 s - 0.5 * gamma * s * s,
                 -(-gamma * s).ln_1p() / gamma,
             )
         };
-        let inv_decay = 1.0 / decay;
         let (xl, xr) = (self.x[l] + self.v[l] * s, self.x[r] + self.v[r] * s);
         let (wl, wr) = (self.v[l] * decay, self.v[r] * decay);
         let u = wl - wr;
@@ -348,15 +350,21 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
 
     /// Process every event of the step in time order. The totals live in
     /// a local while the loop runs (so in registers, not behind `self`).
+    /// The loop is compiled twice, with and without friction (gamma = 0:
+    /// s = t, no division and no logarithm per collision).
     fn run(&mut self) -> Result<(), EngineError> {
         let mut tot = self.totals;
-        let result = self.run_events(&mut tot);
+        let result = if self.c.gamma == 0.0 {
+            self.run_events::<false>(&mut tot)
+        } else {
+            self.run_events::<true>(&mut tot)
+        };
         self.totals = tot;
         result
     }
 
     #[inline(always)]
-    fn run_events(&mut self, tot: &mut Totals) -> Result<(), EngineError> {
+    fn run_events<const FRICTION: bool>(&mut self, tot: &mut Totals) -> Result<(), EngineError> {
         while let Some(ev) = self.queue.pop() {
             match ev.kind() {
                 EventKind::Andersen { rod } => self.redraw(tot, rod as usize, ev.time()),
@@ -366,7 +374,7 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
                         tot.stale += 1;
                         continue;
                     }
-                    self.collide(tot, p, ev.time());
+                    self.collide::<FRICTION>(tot, p, ev.time());
                 }
             }
             tot.events += 1;
@@ -379,6 +387,82 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
             }
         }
         Ok(())
+    }
+}
+
+/// Looking for cuts along the ring from a pair: how many pairs in a row
+/// are not cuts. The loops run over plain slices (the pair across the seam
+/// is handled apart), so they cost a few instructions per pair.
+struct Walk<'a> {
+    x: &'a [f64],
+    length: f64,
+    sigma: f64,
+    /// A pair is a cut if its gap is at least this [length].
+    cut_gap: f64,
+}
+
+impl Walk<'_> {
+    fn is_cut(&self, p: usize) -> bool {
+        let x = self.x;
+        let g = if p == 0 {
+            x[0] + self.length - x[x.len() - 1] - self.sigma
+        } else {
+            x[p] - x[p - 1] - self.sigma
+        };
+        g >= self.cut_gap
+    }
+
+    /// The number d <= max of pairs p, p + 1, ..., p + d - 1 (mod N) that
+    /// are not cuts before pair p + d, the first cut (d = max: none found).
+    fn cuts_ahead(&self, p: usize, max: usize) -> usize {
+        let n = self.x.len();
+        let (mut d, mut q) = (0, p);
+        while d < max {
+            if q == 0 {
+                if self.is_cut(0) {
+                    return d;
+                }
+                (d, q) = (d + 1, 1);
+                continue;
+            }
+            let end = n.min(q + (max - d));
+            let (sigma, cut) = (self.sigma, self.cut_gap);
+            match self.x[q - 1..end]
+                .windows(2)
+                .position(|w| w[1] - w[0] - sigma >= cut)
+            {
+                Some(k) => return d + k,
+                None => (d, q) = (d + end - q, if end == n { 0 } else { end }),
+            }
+        }
+        max
+    }
+
+    /// As [`Walk::cuts_ahead`] backwards: pairs p, p - 1, ..., p - d + 1
+    /// are not cuts, pair p - d (mod N) is.
+    fn cuts_back(&self, p: usize, max: usize) -> usize {
+        let n = self.x.len();
+        let (mut d, mut q) = (0, p);
+        while d < max {
+            if q == 0 {
+                if self.is_cut(0) {
+                    return d;
+                }
+                (d, q) = (d + 1, n - 1);
+                continue;
+            }
+            // Pairs q, q - 1, ..., start (start >= 1).
+            let start = 1.max((q + 1).saturating_sub(max - d));
+            let (sigma, cut) = (self.sigma, self.cut_gap);
+            match self.x[start - 1..=q]
+                .windows(2)
+                .rposition(|w| w[1] - w[0] - sigma >= cut)
+            {
+                Some(k) => return d + (q - (start + k)),
+                None => (d, q) = (d + q + 1 - start, start - 1),
+            }
+        }
+        max
     }
 }
 
@@ -689,18 +773,16 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             // Rounding margin: relative on the bound, absolute on positions.
             (self.v_range.1 - self.v_range.0) * c.phi_dt * (1.0 + 1e-9) + 1e-12 * c.length
         };
-        let x = &self.state.x;
-        let is_cut = |p: usize| {
-            let g = if p == 0 {
-                x[0] + c.length - x[n - 1] - c.sigma
-            } else {
-                x[p] - x[p - 1] - c.sigma
-            };
-            g >= cut_gap
+        let walk = Walk {
+            x: &self.state.x,
+            length: c.length,
+            sigma: c.sigma,
+            cut_gap,
         };
         let c0 = self.candidates[0] as usize;
-        // Pairs c0 - 1, c0 - 2, ..., 0, N - 1, ..., c0.
-        let origin = (0..c0).rev().chain((c0..n).rev()).find(|&p| is_cut(p));
+        // The nearest cut left of c0 (pairs c0 - 1, ..., 0, N - 1, ..., c0).
+        let back = walk.cuts_back(if c0 == 0 { n - 1 } else { c0 - 1 }, n);
+        let origin = (back < n).then(|| (c0 + 2 * n - 1 - back) % n);
         let Some(origin) = origin else {
             self.order.extend_from_slice(&self.candidates);
             self.segments.push(Segment {
@@ -737,14 +819,10 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             if let Some(last) = self.segments.last_mut() {
                 last.candidates.end = j;
             }
-            let mut left = pos - 1;
-            while left > right && !is_cut(wrap(left)) {
-                left -= 1;
-            }
-            right = pos + 1;
-            while right < n && !is_cut(wrap(right)) {
-                right += 1;
-            }
+            // Nearest cuts on both sides; the previous segment's right cut
+            // (or the origin) and the origin again bound the walks.
+            let left = pos - 1 - walk.cuts_back(wrap(pos - 1), pos - 1 - right);
+            right = pos + 1 + walk.cuts_ahead(wrap(pos + 1), n - pos - 1);
             self.segments.push(Segment {
                 first: wrap(left),
                 len: right - left,
@@ -1028,6 +1106,8 @@ fn finish_tile<const KICK: bool, const DETECT: bool>(
     // Locals, not loads through `c`: the stores to x and v could alias it
     // as far as the compiler knows.
     let (phi_dt, decay_dt, kick_sd, sigma) = (c.phi_dt, c.decay_dt, c.kick_sd, c.sigma);
+    // Without friction or kick (event-driven MD) velocities stay as they are.
+    let friction = decay_dt != 1.0;
     found.clear();
     let (mut kin, mut lo, mut hi) = (0.0, f64::INFINITY, f64::NEG_INFINITY);
     let (mut x_prev, mut w_prev) = (f64::NAN, f64::NAN);
@@ -1047,12 +1127,17 @@ fn finish_tile<const KICK: bool, const DETECT: bool>(
             let v0 = vc[i];
             kin += v0 * v0;
             let x_end = xc[i] + v0 * phi_dt;
-            let mut w = v0 * decay_dt;
+            let mut w = v0;
+            if KICK || friction {
+                w = v0 * decay_dt;
+            }
             if KICK {
                 w += kicks[i];
             }
             xc[i] = x_end;
-            vc[i] = w;
+            if KICK || friction {
+                vc[i] = w;
+            }
             lo = if w < lo { w } else { lo };
             hi = if w > hi { w } else { hi };
             if DETECT {
