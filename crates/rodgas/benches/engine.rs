@@ -320,7 +320,11 @@ fn comparisons() {
         / (big_steps as f64 * 1e6);
     row(
         "paper point N=1e6 vs N=1e3, Thermo on, 1 thread: cost ratio",
-        format!("{:.2} (N=1e6: {:.3e} rod-steps/s)", t_big / t_small, 1.0 / t_big),
+        format!(
+            "{:.2} (N=1e6: {:.3e} rod-steps/s)",
+            t_big / t_small,
+            1.0 / t_big
+        ),
         "<= 1.5",
         t_big / t_small <= 1.5,
     );
@@ -328,8 +332,12 @@ fn comparisons() {
     // One large system on 2 threads vs 1.
     let t1 = one.install(|| best(3, || big.clone(), |e| advance(e, big_steps, false)));
     let t2 = two.install(|| best(3, || big.clone(), |e| advance(e, big_steps, false)));
-    let same = one.install(|| advance(big.clone(), big_steps, false)).state()
-        == two.install(|| advance(big.clone(), big_steps, false)).state();
+    let same = one
+        .install(|| advance(big.clone(), big_steps, false))
+        .state()
+        == two
+            .install(|| advance(big.clone(), big_steps, false))
+            .state();
     row(
         "one system N=1e6 (paper point): 2 threads vs 1, identical states",
         format!(
@@ -371,7 +379,9 @@ fn comparisons() {
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let only_table = args.iter().any(|a| a == "comparisons");
-    let filtered = args.iter().any(|a| !a.starts_with('-') && a != "comparisons");
+    let filtered = args
+        .iter()
+        .any(|a| !a.starts_with('-') && a != "comparisons");
     if !only_table {
         let mut c = Criterion::default().configure_from_args();
         bench_points(&mut c);

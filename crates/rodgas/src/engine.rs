@@ -25,7 +25,7 @@
 //!    parallel (rayon) and the result does not depend on how they are spread
 //!    over threads. Without any cut the whole ring is one loop.
 //! 3. *finish* (O(N)): end the flights, add the bath kick drawn from the
-//!    counter-based noise keyed by (seed, step, rod), and test every pair for
+//!    counter-based noise keyed by (seed, step, rod) (`StepKey::kick`), and test every pair for
 //!    the next step's candidates while its rods are at hand.
 //!
 //! Every reduction (sums of impulses, counts) runs in a fixed order (segment
@@ -1087,11 +1087,11 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
 /// `base`), specialised on whether there is a kick and whether candidates
 /// are wanted. Returns (sum of v0^2, min w, max w) over the tile.
 ///
-/// The rods go in chunks of 64: first the chunk's kicks are drawn into a
-/// small buffer (a tight loop of hashes and table lookups), then the rods
-/// are moved and kicked (multiply-adds), and each pair (k-1, k) is tested
-/// for the next step while both rods are in registers. The test result is
-/// a bit of a 64-bit mask, turned into pair indices after the chunk: no
+/// The rods go in chunks of 64: first the velocities (the kick, the sum of
+/// v0^2, the range), then the positions and the test of each pair (k-1, k)
+/// for the next step. Two short loops instead of one long one: the
+/// compiler keeps each loop's constants in registers. The test result is a
+/// bit of a 64-bit mask, turned into pair indices after the chunk: no
 /// branch on the (random) outcome of each pair, and no work per pair
 /// beyond the test itself when candidates are rare.
 #[inline(always)]
@@ -1112,44 +1112,47 @@ fn finish_tile<const KICK: bool, const DETECT: bool>(
     let (mut kin, mut lo, mut hi) = (0.0, f64::INFINITY, f64::NEG_INFINITY);
     let (mut x_prev, mut w_prev) = (f64::NAN, f64::NAN);
     const CHUNK: usize = 64;
-    let mut kicks = [0.0; CHUNK];
+    let mut v0s = [0.0; CHUNK];
     for (j, (xc, vc)) in x.chunks_mut(CHUNK).zip(v.chunks_mut(CHUNK)).enumerate() {
         let first = base + j * CHUNK;
         let m = xc.len();
-        let (vc, kicks) = (&mut vc[..m], &mut kicks[..m]);
-        if KICK {
-            for (i, g) in kicks.iter_mut().enumerate() {
-                *g = kick_sd * key.gaussian((first + i) as u64);
-            }
-        }
-        let mut mask = 0u64;
+        let (vc, v0s) = (&mut vc[..m], &mut v0s[..m]);
+        // Velocities: kick, sums, range; the old (virtual) velocity is kept
+        // for the positions. The floating-point work here overlaps the
+        // integer work of the hashes.
         for i in 0..m {
             let v0 = vc[i];
+            v0s[i] = v0;
             kin += v0 * v0;
-            let x_end = xc[i] + v0 * phi_dt;
             let mut w = v0;
             if KICK || friction {
                 w = v0 * decay_dt;
             }
             if KICK {
-                w += kicks[i];
+                w += kick_sd * key.kick((first + i) as u64);
             }
-            xc[i] = x_end;
             if KICK || friction {
                 vc[i] = w;
             }
             lo = if w < lo { w } else { lo };
             hi = if w > hi { w } else { hi };
+        }
+        // Positions, and the pair test for the next step.
+        let mut mask = 0u64;
+        for i in 0..m {
+            let x_end = xc[i] + v0s[i] * phi_dt;
+            xc[i] = x_end;
             if DETECT {
+                let w = vc[i];
                 // Pair (k-1, k) closes within the next step. Without the
                 // u > 0 part of `closes`: for g >= 0 it is implied, and a
                 // pair let through by rounding (g < 0, u <= 0) is only a
                 // wasted schedule, which tests it exactly. (NaN at k = 0.)
                 let closing = x_end - x_prev - sigma < (w_prev - w) * phi_dt;
                 mask |= (closing as u64) << i;
+                w_prev = w;
             }
             x_prev = x_end;
-            w_prev = w;
         }
         while mask != 0 {
             found.push(first as u32 + mask.trailing_zeros());

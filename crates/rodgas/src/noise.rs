@@ -90,18 +90,40 @@ impl StepKey {
         }
     }
 
-    /// The first Gaussian of rod `rod`'s stream: `self.rod(rod).gaussian()`,
-    /// with the stream kept in registers on the fast path (the finish pass
-    /// draws one per rod and step).
+    /// The bath kick of rod `rod` in this step: one standard normal
+    /// deviate, the engine's innermost random number.
+    ///
+    /// Its 64 random bits are the (rod + 1)-th output of wyrand (Wang Yi's
+    /// generator from wyhash, the one of the `fastrand` crate; it passes
+    /// BigCrush and PractRand) seeded with this step's key: with
+    /// s = key + (rod + 1) W, the bits are mum(s, s ^ M), the high and low
+    /// halves of a 64x64 -> 128-bit product xored together. That is a pure
+    /// function of (seed, step, rod) at the cost of one multiply, half the
+    /// instructions of the SplitMix64 finaliser. The bits feed the same
+    /// ziggurat as [`Stream::gaussian`]; its rare wedge and tail cases
+    /// continue with a SplitMix64 stream seeded with them.
     #[inline(always)]
-    pub fn gaussian(self, rod: u64) -> f64 {
-        let state = (self.0 ^ rod.wrapping_mul(K_ROD)).wrapping_add(GOLDEN);
-        let bits = mix64(state);
+    pub fn kick(self, rod: u64) -> f64 {
+        let s = self
+            .0
+            .wrapping_add(rod.wrapping_add(1).wrapping_mul(WY_INC));
+        let bits = mum(s, s ^ WY_XOR);
         match ziggurat_fast(bits) {
             Ok(x) => x,
-            Err((layer, u, x)) => Stream { state }.gaussian_edge(layer, u, x),
+            Err((layer, u, x)) => Stream { state: bits }.gaussian_edge(layer, u, x),
         }
     }
+}
+
+/// wyrand's increment and xor constant (wyhash, public domain).
+const WY_INC: u64 = 0xa076_1d64_78bd_642f;
+const WY_XOR: u64 = 0xe703_7ed1_a0b4_28db;
+
+/// wyhash's "mum": the 128-bit product of a and b, its halves xored.
+#[inline(always)]
+fn mum(a: u64, b: u64) -> u64 {
+    let r = a as u128 * b as u128;
+    (r >> 64) as u64 ^ r as u64
 }
 
 /// The ziggurat's fast path on one 64-bit output: the deviate, or what the
@@ -228,8 +250,6 @@ mod tests {
                 let mut a = noise.stream(step, rod, Purpose::Kick);
                 let mut b = a.clone();
                 let g: f64 = StandardNormal.sample(&mut b);
-                let first = noise.step_key(step, Purpose::Kick).gaussian(rod);
-                assert_eq!(first.to_bits(), g.to_bits(), "step {step} rod {rod}");
                 assert_eq!(a.gaussian().to_bits(), g.to_bits(), "step {step} rod {rod}");
                 // Both streams consumed the same number of outputs.
                 assert_eq!(a.next_u64(), b.next_u64());
@@ -237,6 +257,80 @@ mod tests {
             }
         }
         assert!(edges > 1000, "tail visited {edges} times");
+    }
+
+    /// The kicks' distribution: the fraction of draws below each of a set of
+    /// quantiles of N(0,1) (deep tails included, where the ziggurat's edge
+    /// cases decide), within 5 binomial standard errors.
+    #[test]
+    fn kick_quantiles_are_normal() {
+        // (z, Phi(z)) from the standard normal CDF.
+        let quantiles = [
+            (-4.0, 3.167124183311992e-5),
+            (-3.5, 2.326290790355250e-4),
+            (-2.5, 6.209665325776132e-3),
+            (-1.5, 6.680720126885807e-2),
+            (-0.5, 0.3085375387259869),
+            (0.0, 0.5),
+            (0.7, 0.7580363477769270),
+            (1.9, 0.9712834401839981),
+            (3.0, 0.9986501019683699),
+            (3.8, 0.9999276523289267),
+        ];
+        let noise = Noise::new(2024);
+        let (steps, rods) = (2000u64, 2000u64);
+        let n = (steps * rods) as f64;
+        let mut below = [0u64; 10];
+        for s in 0..steps {
+            let key = noise.step_key(s, Purpose::Kick);
+            for r in 0..rods {
+                let g = key.kick(r);
+                for (b, (z, _)) in below.iter_mut().zip(&quantiles) {
+                    *b += (g < *z) as u64;
+                }
+            }
+        }
+        for (b, (z, p)) in below.iter().zip(&quantiles) {
+            let se = (p * (1.0 - p) / n).sqrt();
+            let f = *b as f64 / n;
+            assert!((f - p).abs() < 5.0 * se, "P(g < {z}) = {f}, expected {p}");
+        }
+    }
+
+    /// Kicks: moments of N(0,1) and no correlation between neighbouring
+    /// rods or steps (of the deviates and of their squares).
+    #[test]
+    fn kick_moments_and_independence() {
+        let noise = Noise::new(777);
+        let (steps, rods) = (500u64, 1000u64);
+        let n = (steps * rods) as f64;
+        let (mut s1, mut s2, mut s4) = (0.0, 0.0, 0.0);
+        let (mut c_rod, mut c_step, mut c2_rod, mut c2_step) = (0.0, 0.0, 0.0, 0.0);
+        for s in 0..steps {
+            let (k, k_next) = (
+                noise.step_key(s, Purpose::Kick),
+                noise.step_key(s + 1, Purpose::Kick),
+            );
+            for r in 0..rods {
+                let (g, g_rod, g_step) = (k.kick(r), k.kick(r + 1), k_next.kick(r));
+                s1 += g;
+                s2 += g * g;
+                s4 += g.powi(4);
+                c_rod += g * g_rod;
+                c_step += g * g_step;
+                c2_rod += (g * g - 1.0) * (g_rod * g_rod - 1.0);
+                c2_step += (g * g - 1.0) * (g_step * g_step - 1.0);
+            }
+        }
+        let se = 1.0 / n.sqrt();
+        assert!((s1 / n).abs() < 5.0 * se);
+        assert!((s2 / n - 1.0).abs() < 5.0 * 2f64.sqrt() * se);
+        assert!((s4 / n - 3.0).abs() < 5.0 * 96f64.sqrt() * se);
+        assert!((c_rod / n).abs() < 5.0 * se);
+        assert!((c_step / n).abs() < 5.0 * se);
+        // Var((g^2 - 1)(h^2 - 1)) = 4 for independent normals.
+        assert!((c2_rod / n).abs() < 5.0 * 2.0 * se);
+        assert!((c2_step / n).abs() < 5.0 * 2.0 * se);
     }
 
     /// Moments of N(0,1) over (step, rod) keys: mean 0, variance 1, kurtosis 3,
