@@ -107,7 +107,9 @@ fn bench_points(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(3))
         .warm_up_time(Duration::from_secs(1));
     let md_dt = elastic_md_long_dt();
-    let points: Vec<(&str, Params, f64, Option<f64>, u64, bool)> = vec![
+    // (name, state point, warm-up time, dt (None: default), steps per batch, Thermo on)
+    type Point = (&'static str, Params, f64, Option<f64>, u64, bool);
+    let points: Vec<Point> = vec![
         (
             "paper_dilute_N1000_r0.6_thermo",
             paper(1000),
