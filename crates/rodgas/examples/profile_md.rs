@@ -7,7 +7,7 @@
 //! rho sigma = 0.5), `paper` (N = 1000, L = 1000, r = 0.6), `dense`
 //! (N = 160, L = 40, r = 0.6), `big` (the paper point at N = 10^6). The
 //! system is warmed up for WARMUP bath steps (environment, default 0) before
-//! the timed STEPS. `QUEUE=heap` uses the binary-heap queue; `BATH=andersen`
+//! the timed STEPS. `QUEUE=heap` or `QUEUE=tree` use the binary heap or the pair tree; `BATH=andersen`
 //! or `BATH=kicks` change the bath, `FREE=1` switches collisions off,
 //! `THERMO=1` feeds the scalar observer after every step. The last line is
 //! a fingerprint of the final state and counters, to check that a change
@@ -71,6 +71,9 @@ fn main() {
     };
     if std::env::var("QUEUE").as_deref() == Ok("heap") {
         let q = rodgas::queue::HeapQueue::default();
+        report(Engine::with_queue(&p, &c, q).unwrap(), warmup, steps);
+    } else if std::env::var("QUEUE").as_deref() == Ok("tree") {
+        let q = rodgas::queue::PairTree::default();
         report(Engine::with_queue(&p, &c, q).unwrap(), warmup, steps);
     } else {
         report(Engine::new(&p, &c).unwrap(), warmup, steps);

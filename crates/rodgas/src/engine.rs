@@ -146,6 +146,51 @@ impl Totals {
     }
 }
 
+/// Contiguous copies of the rods of a segment across the seam (rods
+/// first..N, then 0..end), so that its event loop, like every other, runs
+/// on plain slices.
+#[derive(Debug, Clone, Default)]
+struct Scratch {
+    x: Vec<f64>,
+    v: Vec<f64>,
+    last: Vec<f64>,
+    version: Vec<u32>,
+}
+
+impl Scratch {
+    fn load(&mut self, seg: &Segment, x: &[f64], v: &[f64], last: &[f64], version: &[u32]) {
+        fn copy<T: Copy>(to: &mut Vec<T>, from: &[T], first: usize, end: usize) {
+            to.clear();
+            to.extend_from_slice(&from[first..]);
+            to.extend_from_slice(&from[..end]);
+        }
+        let end = seg.first + seg.len - x.len();
+        copy(&mut self.x, x, seg.first, end);
+        copy(&mut self.v, v, seg.first, end);
+        copy(&mut self.last, last, seg.first, end);
+        copy(&mut self.version, version, seg.first, end);
+    }
+
+    fn store(
+        &self,
+        seg: &Segment,
+        x: &mut [f64],
+        v: &mut [f64],
+        last: &mut [f64],
+        version: &mut [u32],
+    ) {
+        fn copy<T: Copy>(from: &[T], to: &mut [T], first: usize) {
+            let (head, tail) = from.split_at(to.len() - first);
+            to[first..].copy_from_slice(head);
+            to[..tail.len()].copy_from_slice(tail);
+        }
+        copy(&self.x, x, seg.first);
+        copy(&self.v, v, seg.first);
+        copy(&self.last, last, seg.first);
+        copy(&self.version, version, seg.first);
+    }
+}
+
 /// A run of consecutive rods handled by one event loop: rods `first`,
 /// `first + 1`, ..., `first + len - 1` (mod N), so pair `first` (joining
 /// rod first - 1 and rod first) and pair `first + len` are cuts at its
@@ -165,11 +210,15 @@ impl Segment {
     }
 }
 
-/// One event loop over the rods of a segment, on slices of the global
-/// arrays that start at global rod `base` (0 for a ring or a segment across
-/// the seam; the segment's first rod otherwise). Rods and pairs carry their
-/// global indices; pair p joins rods p-1 and p (pair 0: rods N-1 and 0,
-/// across the seam).
+/// One event loop over the rods of a segment, or of the whole ring, on
+/// slices that hold just its rods: local rod k is global rod first + k
+/// (mod N), and local pair j joins local rods j - 1 and j. A segment's
+/// internal pairs are 1..len - 1 (pairs 0 and len are its end cuts); a ring
+/// (len = N) also has pair 0, across the seam, joining rods N - 1 and 0. A
+/// segment across the seam runs on copies of its rods (see
+/// `Engine::run_segments`), so every loop sees contiguous slices and only a
+/// ring has a seam. Events carry global pair indices (ties between equal
+/// times go by global index, as in every queue).
 ///
 /// **Event times are flight factors.** A pair's gap closes as
 /// g(t) = G - U phi(t) (virtual G, U), so it touches at phi(t*) = G/U, and
@@ -180,21 +229,25 @@ impl Segment {
 /// absolute time for the TC guard (and for recorded collisions) takes one
 /// `ln_1p` per collision, and none when gamma = 0, where s = t.
 ///
-/// **Invalidation per pair.** Every call of `schedule(p)` (made whenever
-/// one of p's rods changes velocity) bumps pair p's counter, and an event
+/// **Invalidation per pair.** Every call of `schedule(j)` (made whenever
+/// one of j's rods changes velocity) bumps pair j's counter, and an event
 /// carries the counter it was pushed with: an event is valid iff its pair
 /// has not been rescheduled since, which is the same test as comparing
 /// both rods' counters, with one counter instead of two.
 struct EventLoop<'a, Q: EventQueue> {
     c: &'a Consts,
+    /// Global index of local rod 0.
     first: usize,
+    /// Number of rods (N for a ring).
     len: usize,
     ring: bool,
-    base: usize,
+    /// The local pair across the seam (0 for a ring, N - first for a
+    /// segment across it, usize::MAX for none).
+    seam: usize,
     x: &'a mut [f64],
     v: &'a mut [f64],
     last: &'a mut [f64],
-    /// Per-pair schedule counters (pair p at index p - base).
+    /// Per-pair schedule counters (pair j at index j).
     version: &'a mut [u32],
     andersen: Option<&'a mut Andersen>,
     noise: &'a Noise,
@@ -207,54 +260,63 @@ struct EventLoop<'a, Q: EventQueue> {
 }
 
 impl<Q: EventQueue> EventLoop<'_, Q> {
+    /// Global index of local rod or pair j.
     #[inline(always)]
-    fn left_of(&self, p: usize) -> usize {
-        if p == 0 {
-            self.c.n - 1
+    fn global(&self, j: usize) -> usize {
+        let g = self.first + j;
+        if g >= self.c.n {
+            g - self.c.n
         } else {
-            p - 1
+            g
         }
     }
 
-    /// Whether pair p joins two rods of this loop (the end pairs are cuts).
+    /// Local index of global pair p.
     #[inline(always)]
-    fn is_internal(&self, p: usize) -> bool {
-        if self.ring {
-            return true;
-        }
-        let d = if p >= self.first {
-            p - self.first
+    fn local(&self, p: usize) -> usize {
+        let d = p + self.c.n - self.first;
+        if d >= self.c.n {
+            d - self.c.n
         } else {
-            p + self.c.n - self.first
-        };
-        d >= 1 && d < self.len
+            d
+        }
     }
 
-    /// Queue pair p if it closes before the end of the step, checked from
-    /// flight factor `now` within the step (earlier events of p go stale).
+    /// Queue pair j (0..=len; len and 0 both mean the seam pair of a ring,
+    /// and nothing for a segment) if it closes before the end of the step,
+    /// checked from flight factor `now` (earlier events of j go stale).
     #[inline(always)]
-    fn schedule(&mut self, tot: &mut Totals, p: usize, now: f64) {
-        if !self.c.collisions || !self.is_internal(p) {
+    fn schedule(&mut self, tot: &mut Totals, j: usize, now: f64) {
+        if !self.c.collisions {
             return;
         }
-        let (l, r) = (self.left_of(p) - self.base, p - self.base);
-        let wrap = if p == 0 { self.c.length } else { 0.0 };
-        let g = self.x[r] + wrap - self.x[l] - self.c.sigma;
-        let u = self.v[l] - self.v[r];
-        let version = self.version[r].wrapping_add(1);
-        self.version[r] = version;
+        let (j, l) = if j.wrapping_sub(1) < self.len - 1 {
+            (j, j - 1)
+        } else if self.ring {
+            (0, self.len - 1)
+        } else {
+            return;
+        };
+        // Positions are unwrapped: across the seam the right rod is a ring
+        // length further on.
+        let wrap = if j == self.seam { self.c.length } else { 0.0 };
+        let g = self.x[j] + wrap - self.x[l] - self.c.sigma;
+        let u = self.v[l] - self.v[j];
+        let version = self.version[j].wrapping_add(1);
+        self.version[j] = version;
         // With g < u phi(tau) and u > 0 the quotient is finite, and below
         // phi(tau) up to rounding; g <= 0 (touching) gives s = now.
+        let p = self.global(j) as u32;
         let event = closes(g, u, self.c.phi_dt).then(|| {
             let s = g / u;
-            Event::collision(if s > now { s } else { now }, p as u32, version)
+            Event::collision(if s > now { s } else { now }, p, version)
         });
-        tot.stale += self.queue.reschedule(p as u32, event) as u64;
+        tot.stale += self.queue.reschedule(p, event) as u64;
     }
 
-    /// Give rod k (slice index) velocity `w` at flight factor `s` (decay
-    /// e^{-gamma t} = `decay`, its inverse `inv_decay`, phi_2(t) = `phi2`),
-    /// at position `x_at`: new virtual state and kinetic correction.
+    /// Give rod k velocity `w` at flight factor `s` (1/e^{-gamma t} =
+    /// `inv_decay`, phi_2(t) = `phi2`), at position `x_at`: new virtual
+    /// state and kinetic correction.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn set_velocity(
@@ -274,11 +336,10 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
         self.x[k] = x_at - v0_new * s;
     }
 
-    /// Contact of pair p at flight factor s.
+    /// Contact of local pair j at flight factor s.
     #[inline(always)]
-    fn collide<const FRICTION: bool>(&mut self, tot: &mut Totals, p: usize, s: f64) {
-        let lg = self.left_of(p);
-        let (l, r) = (lg - self.base, p - self.base);
+    fn collide<const FRICTION: bool>(&mut self, tot: &mut Totals, j: usize, s: f64) {
+        let (l, r) = (if j == 0 { self.len - 1 } else { j - 1 }, j);
         let gamma = self.c.gamma;
         // e^{-gamma t}, its inverse, phi_2(t) and t itself from s = phi(t).
         let (decay, inv_decay, phi2, t) = if !FRICTION {
@@ -292,8 +353,9 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
                 -(-gamma * s).ln_1p() / gamma,
             )
         };
-        let (xl, xr) = (self.x[l] + self.v[l] * s, self.x[r] + self.v[r] * s);
-        let (wl, wr) = (self.v[l] * decay, self.v[r] * decay);
+        let (vl, vr) = (self.v[l], self.v[r]);
+        let (xl, xr) = (self.x[l] + vl * s, self.x[r] + vr * s);
+        let (wl, wr) = (vl * decay, vr * decay);
         let u = wl - wr;
         let abs_t = self.t0 + t;
         let guarded = (abs_t - self.last[l] < self.c.tc) | (abs_t - self.last[r] < self.c.tc);
@@ -311,20 +373,19 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
         if self.c.record {
             self.collisions.push(Collision {
                 time: abs_t,
-                left: lg as u32,
-                right: p as u32,
+                left: self.global(l) as u32,
+                right: self.global(r) as u32,
                 approach_speed: u,
                 impulse,
                 guarded,
             });
         }
-        self.schedule(tot, lg, s);
-        let next = if p + 1 == self.c.n { 0 } else { p + 1 };
-        self.schedule(tot, next, s);
+        self.schedule(tot, l, s);
+        self.schedule(tot, j + 1, s);
     }
 
-    /// Andersen redraw of rod k at time t (rings only: base = 0; Andersen
-    /// flights have no friction, so s = t).
+    /// Andersen redraw of rod k at time t (rings only; Andersen flights have
+    /// no friction, so s = t).
     fn redraw(&mut self, tot: &mut Totals, k: usize, t: f64) {
         let a = self
             .andersen
@@ -341,19 +402,33 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
         self.set_velocity(tot, k, t, 1.0, t, x_at, w);
         tot.andersen += 1;
         self.schedule(tot, k, t);
-        let next = if k + 1 == self.c.n { 0 } else { k + 1 };
-        self.schedule(tot, next, t);
+        self.schedule(tot, k + 1, t);
         if again {
             self.queue.push(Event::andersen(next_t.max(t), k as u32));
         }
     }
 
-    /// Process every event of the step in time order. The totals live in
-    /// a local while the loop runs (so in registers, not behind `self`).
-    /// The loop is compiled twice, with and without friction (gamma = 0:
-    /// s = t, no division and no logarithm per collision).
-    fn run(&mut self) -> Result<(), EngineError> {
+    /// Schedule the loop's candidate pairs (global indices), then process
+    /// every event of the step in time order. The loop is compiled twice,
+    /// with and without friction (gamma = 0: s = t, no division and no
+    /// logarithm per collision). The totals live in a local while it runs
+    /// (so in registers, not behind `self`).
+    fn run(&mut self, candidates: &[u32]) -> Result<(), EngineError> {
         let mut tot = self.totals;
+        for &p in candidates {
+            let j = self.local(p as usize);
+            self.schedule(&mut tot, j, 0.0);
+        }
+        if let Some(a) = self.andersen.as_deref() {
+            let t_end = self.t0 + self.c.dt;
+            let t0 = self.t0;
+            for (i, &t) in a.next.iter().enumerate() {
+                if t < t_end {
+                    self.queue
+                        .push(Event::andersen((t - t0).max(0.0), i as u32));
+                }
+            }
+        }
         let result = if self.c.gamma == 0.0 {
             self.run_events::<false>(&mut tot)
         } else {
@@ -369,12 +444,12 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
             match ev.kind() {
                 EventKind::Andersen { rod } => self.redraw(tot, rod as usize, ev.time()),
                 EventKind::Collision { pair, version } => {
-                    let p = pair as usize;
-                    if self.version[p - self.base] != version {
+                    let j = self.local(pair as usize);
+                    if self.version[j] != version {
                         tot.stale += 1;
                         continue;
                     }
-                    self.collide::<FRICTION>(tot, p, ev.time());
+                    self.collide::<FRICTION>(tot, j, ev.time());
                 }
             }
             tot.events += 1;
@@ -487,6 +562,8 @@ pub struct Engine<Q: EventQueue = BucketQueue> {
     counters: Counters,
     expected_events: usize,
     parallel: bool,
+    /// Split the ring at cuts (see [`Engine::set_segments`]).
+    segmented: bool,
     /// Candidate pairs of the current state, in pair order (found by the
     /// finish pass of the previous step, or by [`Engine::find_candidates`]).
     candidates: Vec<u32>,
@@ -498,6 +575,8 @@ pub struct Engine<Q: EventQueue = BucketQueue> {
     /// The candidates in segment order (each segment holds a range of it).
     order: Vec<u32>,
     segments: Vec<Segment>,
+    /// Copies of the rods of a segment across the seam.
+    scratch: Scratch,
 }
 
 /// What one call of [`Engine::step`] reports.
@@ -624,11 +703,13 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             counters: Counters::default(),
             expected_events: n / 8 + 8,
             parallel: true,
+            segmented: true,
             candidates: Vec::new(),
             candidates_valid: false,
             tile_candidates: Vec::new(),
             order: Vec::new(),
             segments: Vec::new(),
+            scratch: Scratch::default(),
         };
         engine.find_candidates();
         Ok(engine)
@@ -664,6 +745,13 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
     /// thread. Results are identical either way.
     pub fn set_parallel(&mut self, on: bool) {
         self.parallel = on;
+    }
+    /// Split the ring into independent segments at the cuts (default) or
+    /// run every step as one loop over the whole ring. The state evolves
+    /// bit for bit the same either way (only the order in which the step's
+    /// sums of impulses are added can differ in the last bits); for tests.
+    pub fn set_segments(&mut self, on: bool) {
+        self.segmented = on;
     }
 
     /// Advance the system by one bath step.
@@ -767,7 +855,7 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             return;
         }
         // Andersen redraws leave the velocity range: no cuts, one ring.
-        let cut_gap = if self.andersen.is_some() {
+        let cut_gap = if self.andersen.is_some() || !self.segmented {
             f64::INFINITY
         } else {
             // Rounding margin: relative on the bound, absolute on positions.
@@ -905,7 +993,7 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                     first: seg.first,
                     len: seg.len,
                     ring: false,
-                    base: seg.first,
+                    seam: usize::MAX,
                     x,
                     v,
                     last,
@@ -918,12 +1006,7 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                     step,
                     totals: Totals::default(),
                 };
-                let mut tot = Totals::default();
-                for &p in candidates {
-                    lp.schedule(&mut tot, p as usize, 0.0);
-                }
-                lp.totals = tot;
-                lp.run().map(|_| lp.totals)
+                lp.run(candidates).map(|_| lp.totals)
             };
             if threads {
                 let jobs: Vec<_> = slices.collect();
@@ -958,7 +1041,7 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                 horizon: c.phi_dt,
                 expected,
                 first_pair: seg.first,
-                pairs: if seg.ring { n } else { seg.len },
+                pairs: seg.len,
                 n,
                 rods: if seg.ring && self.andersen.is_some() {
                     n
@@ -966,16 +1049,42 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                     0
                 },
             });
+            // A segment across the seam runs on contiguous copies of its
+            // rods (and pairs): rods first..N, then 0..end.
+            let scratch = &mut self.scratch;
+            let (x, v, last, version): (&mut [f64], &mut [f64], &mut [f64], &mut [u32]) =
+                if seg.ring {
+                    (
+                        &mut self.state.x,
+                        &mut self.state.v,
+                        &mut self.last_collision,
+                        &mut self.version,
+                    )
+                } else {
+                    scratch.load(
+                        seg,
+                        &self.state.x,
+                        &self.state.v,
+                        &self.last_collision,
+                        &self.version,
+                    );
+                    (
+                        &mut scratch.x,
+                        &mut scratch.v,
+                        &mut scratch.last,
+                        &mut scratch.version,
+                    )
+                };
             let mut lp = EventLoop {
                 c: &c,
                 first: seg.first,
                 len: seg.len,
                 ring: seg.ring,
-                base: 0,
-                x: &mut self.state.x,
-                v: &mut self.state.v,
-                last: &mut self.last_collision,
-                version: &mut self.version,
+                seam: if seg.ring { 0 } else { n - seg.first },
+                x,
+                v,
+                last,
+                version,
                 andersen: if seg.ring {
                     self.andersen.as_mut()
                 } else {
@@ -988,25 +1097,23 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                 step,
                 totals: Totals::default(),
             };
-            let mut tot = Totals::default();
-            for &p in candidates {
-                lp.schedule(&mut tot, p as usize, 0.0);
+            let result = lp.run(candidates);
+            let seg_totals = lp.totals;
+            if !seg.ring {
+                self.scratch.store(
+                    seg,
+                    &mut self.state.x,
+                    &mut self.state.v,
+                    &mut self.last_collision,
+                    &mut self.version,
+                );
             }
-            lp.totals = tot;
-            if let Some(a) = lp.andersen.as_deref() {
-                let t_end = t0 + c.dt;
-                for (i, &t) in a.next.iter().enumerate() {
-                    if t < t_end {
-                        lp.queue.push(Event::andersen((t - t0).max(0.0), i as u32));
-                    }
-                }
-            }
-            lp.run()?;
+            result?;
             if seg.ring {
-                let pushed = lp.totals.events + lp.totals.stale;
+                let pushed = seg_totals.events + seg_totals.stale;
                 self.expected_events = (self.expected_events + pushed as usize).div_ceil(2);
             }
-            totals.add(&lp.totals);
+            totals.add(&seg_totals);
         }
         Ok(())
     }

@@ -270,6 +270,21 @@ impl BucketQueue {
         b.max(self.current)
     }
 
+    /// Whether bucket b's events would spread over several buckets of a
+    /// four times finer grid. Events at one and the same time (a cluster
+    /// of touching rods) would not: growing cannot help them.
+    #[cold]
+    fn splittable(&self, b: usize) -> bool {
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        let mut k = self.heads[b];
+        while k != NONE {
+            let t = Event::from_key(self.slots[k as usize].key).time();
+            (lo, hi) = (lo.min(t), hi.max(t));
+            k = self.slots[k as usize].next;
+        }
+        (hi - lo) * self.inv_width > 0.25
+    }
+
     /// Four times as many buckets, when a pop had to scan a crowded bucket:
     /// the expected count was far too low, or the events crowd near the
     /// present (a step much longer than the time between collisions). Keeps
@@ -368,7 +383,7 @@ impl EventQueue for BucketQueue {
         self.slots[best as usize].next = self.free;
         self.free = best;
         self.len -= 1;
-        if scanned > CROWDED && self.heads.len() < MAX_BUCKETS {
+        if scanned > CROWDED && self.heads.len() < MAX_BUCKETS && self.splittable(b) {
             self.grow();
         }
         Some(Event::from_key(key))

@@ -118,3 +118,38 @@ fn large_ring_all_queues_agree() {
     assert_eq!(run::<BucketQueue>(&p, &c), (h.clone(), ch));
     assert_eq!(run::<PairTree>(&p, &c), (h, ch));
 }
+
+/// Regression (a segment across the seam once ran on copies of its rods
+/// without the ring length added across the seam, and missed or invented
+/// contacts there): splitting the ring into segments changes no number of
+/// the state, at a point with many segments and with one, for every bath.
+#[test]
+fn segments_do_not_change_the_state() {
+    for (bath, gamma, tb, dt) in [
+        (BathKind::Kramers, 0.0, 0.0, 0.05),
+        (BathKind::Kramers, 0.2, 1.0, 0.01),
+        (BathKind::Kicks, 0.5, 1.0, 0.02),
+    ] {
+        let p = Params {
+            n: 300,
+            length: 300.0 * 0.4,
+            restitution: 0.7,
+            gamma,
+            bath_temperature: tb,
+            bath,
+            ..Params::default()
+        };
+        let c = controls(dt, 11);
+        let mut a = Engine::new(&p, &c).unwrap();
+        let mut b = Engine::new(&p, &c).unwrap();
+        b.set_segments(false);
+        let mut most = 0;
+        for _ in 0..400 {
+            most = most.max(a.step().unwrap().segments);
+            assert!(b.step().unwrap().segments <= 1);
+            assert_eq!(a.state(), b.state(), "{bath:?}");
+        }
+        assert!(most > 3, "{bath:?}: at most {most} segments");
+        assert_eq!(a.counters(), b.counters());
+    }
+}
