@@ -31,7 +31,7 @@
 //! Every reduction (sums of impulses, counts) runs in a fixed order (segment
 //! order, tile order), so a run is bit-identical for any number of threads.
 
-use crate::kinematics::{collide, flight_distance_factor};
+use crate::kinematics::{collide as collide_velocities, flight_distance_factor};
 use crate::noise::{Noise, Purpose, StepKey};
 use crate::observe::Collision;
 use crate::params::{BathKind, Controls, ParamError, Params};
@@ -146,51 +146,6 @@ impl Totals {
     }
 }
 
-/// Contiguous copies of the rods of a segment across the seam (rods
-/// first..N, then 0..end), so that its event loop, like every other, runs
-/// on plain slices.
-#[derive(Debug, Clone, Default)]
-struct Scratch {
-    x: Vec<f64>,
-    v: Vec<f64>,
-    last: Vec<f64>,
-    version: Vec<u32>,
-}
-
-impl Scratch {
-    fn load(&mut self, seg: &Segment, x: &[f64], v: &[f64], last: &[f64], version: &[u32]) {
-        fn copy<T: Copy>(to: &mut Vec<T>, from: &[T], first: usize, end: usize) {
-            to.clear();
-            to.extend_from_slice(&from[first..]);
-            to.extend_from_slice(&from[..end]);
-        }
-        let end = seg.first + seg.len - x.len();
-        copy(&mut self.x, x, seg.first, end);
-        copy(&mut self.v, v, seg.first, end);
-        copy(&mut self.last, last, seg.first, end);
-        copy(&mut self.version, version, seg.first, end);
-    }
-
-    fn store(
-        &self,
-        seg: &Segment,
-        x: &mut [f64],
-        v: &mut [f64],
-        last: &mut [f64],
-        version: &mut [u32],
-    ) {
-        fn copy<T: Copy>(from: &[T], to: &mut [T], first: usize) {
-            let (head, tail) = from.split_at(to.len() - first);
-            to[first..].copy_from_slice(head);
-            to[..tail.len()].copy_from_slice(tail);
-        }
-        copy(&self.x, x, seg.first);
-        copy(&self.v, v, seg.first);
-        copy(&self.last, last, seg.first);
-        copy(&self.version, version, seg.first);
-    }
-}
-
 /// A run of consecutive rods handled by one event loop: rods `first`,
 /// `first + 1`, ..., `first + len - 1` (mod N), so pair `first` (joining
 /// rod first - 1 and rod first) and pair `first + len` are cuts at its
@@ -211,14 +166,13 @@ impl Segment {
 }
 
 /// One event loop over the rods of a segment, or of the whole ring, on
-/// slices that hold just its rods: local rod k is global rod first + k
-/// (mod N), and local pair j joins local rods j - 1 and j. A segment's
-/// internal pairs are 1..len - 1 (pairs 0 and len are its end cuts); a ring
-/// (len = N) also has pair 0, across the seam, joining rods N - 1 and 0. A
-/// segment across the seam runs on copies of its rods (see
-/// `Engine::run_segments`), so every loop sees contiguous slices and only a
-/// ring has a seam. Events carry global pair indices (ties between equal
-/// times go by global index, as in every queue).
+/// slices that hold just its rods: local rod k is global rod first + k,
+/// and local pair j joins local rods j - 1 and j. A segment's internal
+/// pairs are 1..len - 1 (pairs 0 and len are its end cuts); a ring
+/// (first = 0, len = N) also has pair 0, across the seam, joining rods
+/// N - 1 and 0. A segment across the seam runs as a ring (see
+/// `Engine::run_segments`). Events carry global pair indices (ties between
+/// equal times go by global index, as in every queue).
 ///
 /// **Event times are flight factors.** A pair's gap closes as
 /// g(t) = G - U phi(t) (virtual G, U), so it touches at phi(t*) = G/U, and
@@ -241,9 +195,6 @@ struct EventLoop<'a, Q: EventQueue> {
     /// Number of rods (N for a ring).
     len: usize,
     ring: bool,
-    /// The local pair across the seam (0 for a ring, N - first for a
-    /// segment across it, usize::MAX for none).
-    seam: usize,
     x: &'a mut [f64],
     v: &'a mut [f64],
     last: &'a mut [f64],
@@ -259,13 +210,38 @@ struct EventLoop<'a, Q: EventQueue> {
     totals: Totals,
 }
 
-impl<Q: EventQueue> EventLoop<'_, Q> {
+/// What an event loop needs at hand, copied into one local value so the
+/// compiler keeps it in registers (fields reached through `self` would be
+/// reloaded from memory after every store to the rods' arrays).
+#[derive(Clone, Copy)]
+struct Frame {
+    /// Global index of local rod 0; rods and pairs of the ring.
+    first: usize,
+    n: usize,
+    /// Rods in the loop.
+    len: usize,
+    ring: bool,
+    length: f64,
+    sigma: f64,
+    phi_dt: f64,
+    gamma: f64,
+    tc: f64,
+    restitution: f64,
+    mass: f64,
+    fast_speed: f64,
+    record: bool,
+    collisions: bool,
+    /// Absolute time at the step start.
+    t0: f64,
+}
+
+impl Frame {
     /// Global index of local rod or pair j.
     #[inline(always)]
     fn global(&self, j: usize) -> usize {
         let g = self.first + j;
-        if g >= self.c.n {
-            g - self.c.n
+        if g >= self.n {
+            g - self.n
         } else {
             g
         }
@@ -274,137 +250,159 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
     /// Local index of global pair p.
     #[inline(always)]
     fn local(&self, p: usize) -> usize {
-        let d = p + self.c.n - self.first;
-        if d >= self.c.n {
-            d - self.c.n
+        let d = p + self.n - self.first;
+        if d >= self.n {
+            d - self.n
         } else {
             d
         }
     }
+}
 
-    /// Queue pair j (0..=len; len and 0 both mean the seam pair of a ring,
-    /// and nothing for a segment) if it closes before the end of the step,
-    /// checked from flight factor `now` (earlier events of j go stale).
-    #[inline(always)]
-    fn schedule(&mut self, tot: &mut Totals, j: usize, now: f64) {
-        if !self.c.collisions {
-            return;
-        }
-        let (j, l) = if j.wrapping_sub(1) < self.len - 1 {
-            (j, j - 1)
-        } else if self.ring {
-            (0, self.len - 1)
-        } else {
-            return;
-        };
-        // Positions are unwrapped: across the seam the right rod is a ring
-        // length further on.
-        let wrap = if j == self.seam { self.c.length } else { 0.0 };
-        let g = self.x[j] + wrap - self.x[l] - self.c.sigma;
-        let u = self.v[l] - self.v[j];
-        let version = self.version[j].wrapping_add(1);
-        self.version[j] = version;
-        // With g < u phi(tau) and u > 0 the quotient is finite, and below
-        // phi(tau) up to rounding; g <= 0 (touching) gives s = now.
-        let p = self.global(j) as u32;
-        let event = closes(g, u, self.c.phi_dt).then(|| {
-            let s = g / u;
-            Event::collision(if s > now { s } else { now }, p, version)
+/// The rods of one loop: equal-length slices (checked once, so that the
+/// compiler can drop the bounds checks of the accesses it proves in range).
+struct Rods<'a> {
+    x: &'a mut [f64],
+    v: &'a mut [f64],
+    last: &'a mut [f64],
+    /// Per-pair schedule counters (pair j at index j).
+    version: &'a mut [u32],
+}
+
+/// Queue pair j (0..=len; len and 0 both mean the seam pair of a ring,
+/// and nothing for a segment) if it closes before the end of the step,
+/// checked from flight factor `now` (earlier events of j go stale).
+#[inline(always)]
+fn schedule<Q: EventQueue>(
+    f: &Frame,
+    r: &mut Rods,
+    queue: &mut Q,
+    tot: &mut Totals,
+    j: usize,
+    now: f64,
+) {
+    if !f.collisions {
+        return;
+    }
+    let (j, l, wrap) = if j.wrapping_sub(1) < f.len - 1 {
+        (j, j - 1, 0.0)
+    } else if f.ring {
+        // Across the seam: positions are unwrapped, so the right rod is a
+        // ring length further on.
+        (0, f.len - 1, f.length)
+    } else {
+        return;
+    };
+    let g = r.x[j] + wrap - r.x[l] - f.sigma;
+    let u = r.v[l] - r.v[j];
+    let version = r.version[j].wrapping_add(1);
+    r.version[j] = version;
+    // With g < u phi(tau) and u > 0 the quotient is finite, and below
+    // phi(tau) up to rounding; g <= 0 (touching) gives s = now.
+    let p = f.global(j) as u32;
+    let event = closes(g, u, f.phi_dt).then(|| {
+        let s = g / u;
+        Event::collision(if s > now { s } else { now }, p, version)
+    });
+    tot.stale += queue.reschedule(p, event) as u64;
+}
+
+/// Give rod k velocity `w` at flight factor `s` (1/e^{-gamma t} =
+/// `inv_decay`, phi_2(t) = `phi2`), at position `x_at`: new virtual state
+/// and kinetic correction.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn set_velocity(
+    r: &mut Rods,
+    tot: &mut Totals,
+    k: usize,
+    s: f64,
+    inv_decay: f64,
+    phi2: f64,
+    x_at: f64,
+    w: f64,
+) {
+    let v0_new = w * inv_decay;
+    let v0_old = r.v[k];
+    tot.kinetic_correction += (v0_old * v0_old - v0_new * v0_new) * phi2;
+    r.v[k] = v0_new;
+    r.x[k] = x_at - v0_new * s;
+}
+
+/// Contact of local pair j at flight factor s.
+#[inline(always)]
+fn collide<const FRICTION: bool, Q: EventQueue>(
+    f: &Frame,
+    r: &mut Rods,
+    queue: &mut Q,
+    tot: &mut Totals,
+    collisions: &mut Vec<Collision>,
+    j: usize,
+    s: f64,
+) {
+    let (l, rr) = (if j == 0 { f.len - 1 } else { j - 1 }, j);
+    // e^{-gamma t}, its inverse, phi_2(t) and t itself from s = phi(t).
+    let (decay, inv_decay, phi2, t) = if !FRICTION {
+        (1.0, 1.0, s, s)
+    } else {
+        let decay = 1.0 - f.gamma * s;
+        (
+            decay,
+            1.0 / decay,
+            s - 0.5 * f.gamma * s * s,
+            -(-f.gamma * s).ln_1p() / f.gamma,
+        )
+    };
+    let (vl, vr) = (r.v[l], r.v[rr]);
+    let (xl, xr) = (r.x[l] + vl * s, r.x[rr] + vr * s);
+    let (wl, wr) = (vl * decay, vr * decay);
+    let u = wl - wr;
+    let abs_t = f.t0 + t;
+    let guarded = (abs_t - r.last[l] < f.tc) | (abs_t - r.last[rr] < f.tc);
+    let rest = if guarded { 1.0 } else { f.restitution };
+    let (wl2, wr2) = collide_velocities(wl, wr, rest);
+    set_velocity(r, tot, l, s, inv_decay, phi2, xl, wl2);
+    set_velocity(r, tot, rr, s, inv_decay, phi2, xr, wr2);
+    r.last[l] = abs_t;
+    r.last[rr] = abs_t;
+    let impulse = f.mass * 0.5 * (1.0 + rest) * u;
+    tot.impulse += impulse;
+    tot.collisions += 1;
+    tot.fast += (u > f.fast_speed) as u64;
+    tot.guard += guarded as u64;
+    if f.record {
+        collisions.push(Collision {
+            time: abs_t,
+            left: f.global(l) as u32,
+            right: f.global(rr) as u32,
+            approach_speed: u,
+            impulse,
+            guarded,
         });
-        tot.stale += self.queue.reschedule(p, event) as u64;
     }
+    schedule(f, r, queue, tot, l, s);
+    schedule(f, r, queue, tot, j + 1, s);
+}
 
-    /// Give rod k velocity `w` at flight factor `s` (1/e^{-gamma t} =
-    /// `inv_decay`, phi_2(t) = `phi2`), at position `x_at`: new virtual
-    /// state and kinetic correction.
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn set_velocity(
-        &mut self,
-        tot: &mut Totals,
-        k: usize,
-        s: f64,
-        inv_decay: f64,
-        phi2: f64,
-        x_at: f64,
-        w: f64,
-    ) {
-        let v0_new = w * inv_decay;
-        let v0_old = self.v[k];
-        tot.kinetic_correction += (v0_old * v0_old - v0_new * v0_new) * phi2;
-        self.v[k] = v0_new;
-        self.x[k] = x_at - v0_new * s;
-    }
-
-    /// Contact of local pair j at flight factor s.
-    #[inline(always)]
-    fn collide<const FRICTION: bool>(&mut self, tot: &mut Totals, j: usize, s: f64) {
-        let (l, r) = (if j == 0 { self.len - 1 } else { j - 1 }, j);
-        let gamma = self.c.gamma;
-        // e^{-gamma t}, its inverse, phi_2(t) and t itself from s = phi(t).
-        let (decay, inv_decay, phi2, t) = if !FRICTION {
-            (1.0, 1.0, s, s)
-        } else {
-            let decay = 1.0 - gamma * s;
-            (
-                decay,
-                1.0 / decay,
-                s - 0.5 * gamma * s * s,
-                -(-gamma * s).ln_1p() / gamma,
-            )
-        };
-        let (vl, vr) = (self.v[l], self.v[r]);
-        let (xl, xr) = (self.x[l] + vl * s, self.x[r] + vr * s);
-        let (wl, wr) = (vl * decay, vr * decay);
-        let u = wl - wr;
-        let abs_t = self.t0 + t;
-        let guarded = (abs_t - self.last[l] < self.c.tc) | (abs_t - self.last[r] < self.c.tc);
-        let rest = if guarded { 1.0 } else { self.c.restitution };
-        let (wl2, wr2) = collide(wl, wr, rest);
-        self.set_velocity(tot, l, s, inv_decay, phi2, xl, wl2);
-        self.set_velocity(tot, r, s, inv_decay, phi2, xr, wr2);
-        self.last[l] = abs_t;
-        self.last[r] = abs_t;
-        let impulse = self.c.mass * 0.5 * (1.0 + rest) * u;
-        tot.impulse += impulse;
-        tot.collisions += 1;
-        tot.fast += (u > self.c.fast_speed) as u64;
-        tot.guard += guarded as u64;
-        if self.c.record {
-            self.collisions.push(Collision {
-                time: abs_t,
-                left: self.global(l) as u32,
-                right: self.global(r) as u32,
-                approach_speed: u,
-                impulse,
-                guarded,
-            });
-        }
-        self.schedule(tot, l, s);
-        self.schedule(tot, j + 1, s);
-    }
-
-    /// Andersen redraw of rod k at time t (rings only; Andersen flights have
-    /// no friction, so s = t).
-    fn redraw(&mut self, tot: &mut Totals, k: usize, t: f64) {
-        let a = self
-            .andersen
-            .as_deref_mut()
-            .expect("Andersen event without Andersen bath");
-        let count = a.count[k];
-        let mut st = self.noise.stream(count, k as u64, Purpose::Andersen);
-        let w = a.sd * st.gaussian();
-        a.count[k] = count + 1;
-        a.next[k] += st.exponential() / a.rate;
-        let again = a.next[k] < self.t0 + self.c.dt;
-        let next_t = a.next[k] - self.t0;
-        let x_at = self.x[k] + self.v[k] * t;
-        self.set_velocity(tot, k, t, 1.0, t, x_at, w);
-        tot.andersen += 1;
-        self.schedule(tot, k, t);
-        self.schedule(tot, k + 1, t);
-        if again {
-            self.queue.push(Event::andersen(next_t.max(t), k as u32));
+impl<Q: EventQueue> EventLoop<'_, Q> {
+    fn frame(&self) -> Frame {
+        let c = self.c;
+        Frame {
+            first: self.first,
+            n: c.n,
+            len: self.len,
+            ring: self.ring,
+            length: c.length,
+            sigma: c.sigma,
+            phi_dt: c.phi_dt,
+            gamma: c.gamma,
+            tc: c.tc,
+            restitution: c.restitution,
+            mass: c.mass,
+            fast_speed: c.fast_speed,
+            record: c.record,
+            collisions: c.collisions,
+            t0: self.t0,
         }
     }
 
@@ -414,54 +412,159 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
     /// logarithm per collision). The totals live in a local while it runs
     /// (so in registers, not behind `self`).
     fn run(&mut self, candidates: &[u32]) -> Result<(), EngineError> {
+        let f = self.frame();
         let mut tot = self.totals;
+        let len = self.len;
+        assert!(
+            self.x.len() == len
+                && self.v.len() == len
+                && self.last.len() == len
+                && self.version.len() == len
+        );
+        let mut rods = Rods {
+            x: &mut *self.x,
+            v: &mut *self.v,
+            last: &mut *self.last,
+            version: &mut *self.version,
+        };
         for &p in candidates {
-            let j = self.local(p as usize);
-            self.schedule(&mut tot, j, 0.0);
+            schedule(
+                &f,
+                &mut rods,
+                &mut *self.queue,
+                &mut tot,
+                f.local(p as usize),
+                0.0,
+            );
         }
         if let Some(a) = self.andersen.as_deref() {
-            let t_end = self.t0 + self.c.dt;
-            let t0 = self.t0;
+            let t_end = f.t0 + self.c.dt;
             for (i, &t) in a.next.iter().enumerate() {
                 if t < t_end {
                     self.queue
-                        .push(Event::andersen((t - t0).max(0.0), i as u32));
+                        .push(Event::andersen((t - f.t0).max(0.0), i as u32));
                 }
             }
         }
-        let result = if self.c.gamma == 0.0 {
-            self.run_events::<false>(&mut tot)
+        let max_events = self.c.max_events;
+        let result = if f.gamma == 0.0 {
+            self.run_events::<false>(&f, &mut tot, max_events)
         } else {
-            self.run_events::<true>(&mut tot)
+            self.run_events::<true>(&f, &mut tot, max_events)
         };
         self.totals = tot;
         result
     }
 
     #[inline(always)]
-    fn run_events<const FRICTION: bool>(&mut self, tot: &mut Totals) -> Result<(), EngineError> {
-        while let Some(ev) = self.queue.pop() {
+    fn run_events<const FRICTION: bool>(
+        &mut self,
+        f: &Frame,
+        tot: &mut Totals,
+        max_events: u64,
+    ) -> Result<(), EngineError> {
+        let f = *f;
+        let mut t = *tot;
+        let EventLoop {
+            x,
+            v,
+            last,
+            version,
+            andersen,
+            noise,
+            queue,
+            collisions,
+            c,
+            step,
+            ..
+        } = self;
+        let len = f.len;
+        let mut rods = Rods {
+            x: &mut x[..len],
+            v: &mut v[..len],
+            last: &mut last[..len],
+            version: &mut version[..len],
+        };
+        let result = loop {
+            let Some(ev) = queue.pop() else {
+                break Ok(());
+            };
             match ev.kind() {
-                EventKind::Andersen { rod } => self.redraw(tot, rod as usize, ev.time()),
+                EventKind::Andersen { rod } => {
+                    let a = andersen
+                        .as_deref_mut()
+                        .expect("Andersen event without Andersen bath");
+                    redraw(
+                        &f,
+                        c.dt,
+                        a,
+                        noise,
+                        &mut rods,
+                        &mut **queue,
+                        &mut t,
+                        rod as usize,
+                        ev.time(),
+                    );
+                }
                 EventKind::Collision { pair, version } => {
-                    let j = self.local(pair as usize);
-                    if self.version[j] != version {
-                        tot.stale += 1;
+                    let j = f.local(pair as usize);
+                    if rods.version[j] != version {
+                        t.stale += 1;
                         continue;
                     }
-                    self.collide::<FRICTION>(tot, j, ev.time());
+                    collide::<FRICTION, Q>(
+                        &f,
+                        &mut rods,
+                        &mut **queue,
+                        &mut t,
+                        collisions,
+                        j,
+                        ev.time(),
+                    );
                 }
             }
-            tot.events += 1;
-            if tot.events > self.c.max_events {
-                return Err(EngineError::Collapse {
-                    step: self.step,
-                    time: self.t0,
-                    limit: self.c.max_events,
+            t.events += 1;
+            if t.events > max_events {
+                break Err(EngineError::Collapse {
+                    step: *step,
+                    time: f.t0,
+                    limit: max_events,
                 });
             }
-        }
-        Ok(())
+        };
+        *tot = t;
+        result
+    }
+}
+
+/// Andersen redraw of rod k at time t (rings only; Andersen flights have no
+/// friction, so s = t).
+#[allow(clippy::too_many_arguments)]
+fn redraw<Q: EventQueue>(
+    f: &Frame,
+    dt: f64,
+    a: &mut Andersen,
+    noise: &Noise,
+    r: &mut Rods,
+    queue: &mut Q,
+    tot: &mut Totals,
+    k: usize,
+    t: f64,
+) {
+    let count = a.count[k];
+    let mut st = noise.stream(count, k as u64, Purpose::Andersen);
+    let w = a.sd * st.gaussian();
+    a.count[k] = count + 1;
+    a.next[k] += st.exponential() / a.rate;
+    let again = a.next[k] < f.t0 + dt;
+    let next_t = a.next[k] - f.t0;
+    let x_at = r.x[k] + r.v[k] * t;
+    set_velocity(r, tot, k, t, 1.0, t, x_at, w);
+    tot.andersen += 1;
+    schedule(f, r, queue, tot, k, t);
+    schedule(f, r, queue, tot, k + 1, t);
+    if again {
+        queue.push(Event::andersen(next_t.max(t), k as u32));
     }
 }
 
@@ -575,8 +678,6 @@ pub struct Engine<Q: EventQueue = BucketQueue> {
     /// The candidates in segment order (each segment holds a range of it).
     order: Vec<u32>,
     segments: Vec<Segment>,
-    /// Copies of the rods of a segment across the seam.
-    scratch: Scratch,
 }
 
 /// What one call of [`Engine::step`] reports.
@@ -593,12 +694,14 @@ pub struct StepTotals {
 }
 
 /// Whether pair (gap g, approach speed u) closes within the step:
-/// [`crate::kinematics::collides_within`] without the short-circuit, so the
-/// O(N) passes do not branch on the sign of u (random at every pair, which
-/// made the old scan pay a misprediction every other pair).
+/// [`crate::kinematics::collides_within`] with the tests the other way
+/// round. The sign of u is random at every pair, so testing it first made
+/// the old scan (and every schedule) pay a misprediction every other
+/// pair; g < u phi(tau) alone already implies u > 0 for g >= 0, so the
+/// second test is almost always true when it is reached.
 #[inline(always)]
 fn closes(g: f64, u: f64, phi_dt: f64) -> bool {
-    (u > 0.0) & (g < u * phi_dt)
+    g < u * phi_dt && u > 0.0
 }
 
 impl Engine<BucketQueue> {
@@ -709,7 +812,6 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             tile_candidates: Vec::new(),
             order: Vec::new(),
             segments: Vec::new(),
-            scratch: Scratch::default(),
         };
         engine.find_candidates();
         Ok(engine)
@@ -993,7 +1095,6 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                     first: seg.first,
                     len: seg.len,
                     ring: false,
-                    seam: usize::MAX,
                     x,
                     v,
                     last,
@@ -1040,8 +1141,8 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             self.queue.begin_step(&LoopPlan {
                 horizon: c.phi_dt,
                 expected,
-                first_pair: seg.first,
-                pairs: seg.len,
+                first_pair: 0,
+                pairs: n,
                 n,
                 rods: if seg.ring && self.andersen.is_some() {
                     n
@@ -1049,42 +1150,19 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                     0
                 },
             });
-            // A segment across the seam runs on contiguous copies of its
-            // rods (and pairs): rods first..N, then 0..end.
-            let scratch = &mut self.scratch;
-            let (x, v, last, version): (&mut [f64], &mut [f64], &mut [f64], &mut [u32]) =
-                if seg.ring {
-                    (
-                        &mut self.state.x,
-                        &mut self.state.v,
-                        &mut self.last_collision,
-                        &mut self.version,
-                    )
-                } else {
-                    scratch.load(
-                        seg,
-                        &self.state.x,
-                        &self.state.v,
-                        &self.last_collision,
-                        &self.version,
-                    );
-                    (
-                        &mut scratch.x,
-                        &mut scratch.v,
-                        &mut scratch.last,
-                        &mut scratch.version,
-                    )
-                };
+            // A segment across the seam runs like a ring, on the whole
+            // arrays: besides its own pairs it only ever tests its two end
+            // pairs, which are cuts and so never enter the queue, so it
+            // reads but never changes the rods of other segments.
             let mut lp = EventLoop {
                 c: &c,
-                first: seg.first,
-                len: seg.len,
-                ring: seg.ring,
-                seam: if seg.ring { 0 } else { n - seg.first },
-                x,
-                v,
-                last,
-                version,
+                first: 0,
+                len: n,
+                ring: true,
+                x: &mut self.state.x,
+                v: &mut self.state.v,
+                last: &mut self.last_collision,
+                version: &mut self.version,
                 andersen: if seg.ring {
                     self.andersen.as_mut()
                 } else {
@@ -1099,15 +1177,6 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             };
             let result = lp.run(candidates);
             let seg_totals = lp.totals;
-            if !seg.ring {
-                self.scratch.store(
-                    seg,
-                    &mut self.state.x,
-                    &mut self.state.v,
-                    &mut self.last_collision,
-                    &mut self.version,
-                );
-            }
             result?;
             if seg.ring {
                 let pushed = seg_totals.events + seg_totals.stale;
