@@ -1047,7 +1047,13 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
         // position, then the wrapping one), whatever the thread count.
         let n_work: usize = segments.iter().filter(|s| !s.wraps(n)).map(|s| s.len).sum();
         let inner = || segments.iter().filter(|s| !s.wraps(n));
-        let threads = self.use_threads(n_work) && inner().nth(1).is_some();
+        // Threads pay off with many rods or many events (the many small
+        // segments of a large dilute gas).
+        let n_candidates: usize = inner().map(|s| s.candidates.len()).sum();
+        let threads = self.parallel
+            && rayon::current_num_threads() > 1
+            && (n_work >= 2 * TILE || n_candidates >= 256)
+            && inner().nth(1).is_some();
         {
             let mut x = &mut self.state.x[..];
             let mut v = &mut self.state.v[..];
@@ -1208,6 +1214,7 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                 (false, false) => finish_tile::<false, false>(&c, key, base, x, v, found),
             }
         };
+        let threads = self.use_threads(n);
         let x = &mut self.state.x;
         let v = &mut self.state.v;
         let found = &mut self.tile_candidates;
@@ -1220,7 +1227,7 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
         };
         if tiles == 1 {
             add(tile(0, x, v, &mut found[0]));
-        } else if self.parallel && n >= 2 * TILE && rayon::current_num_threads() > 1 {
+        } else if threads {
             let parts: Vec<(f64, f64, f64)> = x
                 .par_chunks_mut(TILE)
                 .zip(v.par_chunks_mut(TILE))

@@ -236,17 +236,22 @@ const NONE: u32 = u32::MAX;
 impl BucketQueue {
     fn begin(&mut self, horizon: f64, expected: usize) {
         self.horizon = horizon;
-        self.reset((2 * expected).clamp(64, 1 << 22));
+        self.reset((2 * expected).clamp(8, 1 << 22));
     }
 
-    /// Empty the queue with about `buckets` buckets over the horizon (a
-    /// multiple of 64: one bitmap word per 64).
+    /// Empty the queue with about `buckets` buckets over the horizon (one
+    /// bitmap word per 64; small queues, as for the tiny segments of a
+    /// dilute gas, use a few bits of one word).
     fn reset(&mut self, buckets: usize) {
-        let nb = buckets.next_multiple_of(64);
+        let nb = if buckets <= 64 {
+            buckets.next_power_of_two()
+        } else {
+            buckets.next_multiple_of(64)
+        };
         self.heads.clear();
         self.heads.resize(nb, NONE);
         self.occupied.clear();
-        self.occupied.resize(nb / 64, 0);
+        self.occupied.resize(nb.div_ceil(64), 0);
         self.slots.clear();
         self.free = NONE;
         self.current = 0;
