@@ -193,7 +193,7 @@ impl EventQueue for HeapQueue {
 }
 
 /// A bucket ("calendar") queue over the bath step: [0, horizon) is cut
-/// into equal-width buckets, about two per expected event; push appends to
+/// into equal-width buckets, about four per expected event; push appends to
 /// its bucket in O(1), pop takes the minimum of the current bucket (a few
 /// entries) and moves on when it is empty. Events are never earlier than
 /// the last popped one, so the current bucket only moves forward (cf. the
@@ -236,7 +236,7 @@ const NONE: u32 = u32::MAX;
 impl BucketQueue {
     fn begin(&mut self, horizon: f64, expected: usize) {
         self.horizon = horizon;
-        self.reset((2 * expected).clamp(8, 1 << 22));
+        self.reset((4 * expected).clamp(8, 1 << 22));
     }
 
     /// Empty the queue with about `buckets` buckets over the horizon (one
