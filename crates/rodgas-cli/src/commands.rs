@@ -1,0 +1,422 @@
+//! The subcommands. Each returns `Ok(Outcome)` or an error that `main`
+//! prints on one line as `error: ...` with exit status 2.
+
+use crate::output::{fmt_estimate, fmt_human, fmt_short, render, write_run, Staging, Summary};
+use crate::point::{simulate, PointSpec};
+use crate::progress::Bar;
+use crate::settings::{sweepable_keys, ControlArgs, PhysicsArgs, Settings, Value};
+use crate::sweep::{self, point_seed, Manifest, RunOptions, Shard, POINTS, SWEEP_CSV};
+use crate::theory_adapter;
+use anyhow::{anyhow, bail, Context, Result};
+use clap::{Args, Parser, Subcommand};
+use rodgas::observe::ObserverConfig;
+use std::io::Write;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Exit status of an interrupted run or sweep (128 + SIGINT).
+pub const EXIT_INTERRUPTED: u8 = 130;
+/// Exit status of every error (bad input, unwritable output, failed run).
+pub const EXIT_ERROR: u8 = 2;
+
+/// How a command ended (errors are `Err`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outcome {
+    Done,
+    /// Stopped by Ctrl-C; what was finished is written.
+    Interrupted,
+}
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "rodgas",
+    version,
+    args_override_self = true,
+    about = "Inelastic hard rods on a ring heated by a stochastic bath: simulation, sweeps, theory",
+    after_help = "Exit status: 0 success, 2 bad input or failure (one line `error: ...`), 130 interrupted by Ctrl-C (finished work is written, summary.json says \"complete\": false)."
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Run one state point.
+    Run(RunArgs),
+    /// Run one parameter over a list or range, state points in parallel.
+    Sweep(SweepArgs),
+    /// Print the closed forms (theory) for a state point.
+    Theory(TheoryArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub physics: PhysicsArgs,
+    #[command(flatten)]
+    pub controls: ControlArgs,
+    /// Write summary.json and every table (NAME.csv, NAME.npy) into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub physics: PhysicsArgs,
+    #[command(flatten)]
+    pub controls: ControlArgs,
+    /// Sweep folder: sweep.json, sweep.csv and points/<k>_<key>=<value>/.
+    #[arg(long, value_name = "DIR", required_unless_present = "merge")]
+    pub out: Option<PathBuf>,
+    /// With a swept --n: keep the density N/L of the first point (L scales
+    /// with N) instead of keeping L fixed.
+    #[arg(long)]
+    pub at_fixed_density: bool,
+    /// Worker threads [default: all cores].
+    #[arg(long, value_name = "T")]
+    pub threads: Option<usize>,
+    /// Run only the points with index % M == K - 1 (K in 1..=M), e.g.
+    /// --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT.
+    #[arg(long, value_name = "K/M")]
+    pub shard: Option<String>,
+    /// Run again the points that are already finished (default: skip them).
+    #[arg(long)]
+    pub rerun: bool,
+    /// Assemble DIR/sweep.csv from the point folders of a (sharded) sweep.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "shard", "threads", "rerun", "at_fixed_density"])]
+    pub merge: Option<PathBuf>,
+}
+
+#[derive(Args, Debug)]
+pub struct TheoryArgs {
+    #[command(flatten)]
+    pub physics: PhysicsArgs,
+    /// Print one JSON object {NAME: {"value", "unit", "source", "exact"}},
+    /// NAME as in summary.json's observables.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Print to stdout; a closed pipe (`| head`) is not an error.
+pub fn print_out(s: &str) -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(s.as_bytes()).and_then(|_| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
+        _ => Ok(()),
+    }
+}
+
+/// `rodgas run`.
+pub fn run(args: &RunArgs, stop: &AtomicBool) -> Result<Outcome> {
+    let settings = Settings::gather(&args.physics, Some(&args.controls))?;
+    let spec = settings.resolve(&[], &ObserverConfig::default())?;
+    // Fail fast: the output folder must be writable before the run starts.
+    let staging = args.out.as_deref().map(Staging::new).transpose()?;
+    let lay = rodgas::run::layout(&spec.params, &spec.controls)?;
+    let bar = Bar::new(lay.warmup_steps + lay.production_steps(), true);
+    let mut in_warmup = None;
+    let sim = simulate(&spec.params, &spec.controls, &spec.observers, |p| {
+        bar.set_position(p.steps_done);
+        if in_warmup != Some(p.in_warmup) {
+            in_warmup = Some(p.in_warmup);
+            bar.set_message(if p.in_warmup { "warm-up" } else { "production" });
+        }
+        !stop.load(Ordering::SeqCst)
+    })?;
+    bar.finish();
+    let complete = sim.summary.run.info.complete;
+    let mut text = render(&sim.summary);
+    if let (Some(staging), Some(dir)) = (staging, &args.out) {
+        write_run(staging, &sim.summary, &sim.tables)?;
+        text.push_str(&format!(
+            "\nwrote {} (summary.json{})\n",
+            dir.display(),
+            if sim.tables.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    " and {} tables as .csv + .npy: {}",
+                    sim.tables.len(),
+                    sim.tables
+                        .iter()
+                        .map(|t| t.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            }
+        ));
+    }
+    print_out(&text)?;
+    if complete {
+        Ok(Outcome::Done)
+    } else {
+        eprintln!(
+            "interrupted: results cover the steps done so far (\"complete\": false){}",
+            if args.out.is_some() {
+                " and are written"
+            } else {
+                ""
+            }
+        );
+        Ok(Outcome::Interrupted)
+    }
+}
+
+/// The state points of a sweep from its settings.
+pub fn sweep_points(
+    settings: &Settings,
+    at_fixed_density: bool,
+    default_observers: &ObserverConfig,
+) -> Result<(String, Vec<PointSpec>)> {
+    let listed = settings.listed_keys()?;
+    let key = match listed.as_slice() {
+        [] => bail!(
+            "sweep needs one parameter with a list or range, e.g. --n 10,20,40 or --restitution 0.6:1.0:5 (sweepable: {})",
+            sweepable_keys().join(", ")
+        ),
+        [k] => *k,
+        more => bail!(
+            "sweep varies one parameter at a time, got lists for {}",
+            more.join(" and ")
+        ),
+    };
+    if !sweepable_keys().contains(&key) {
+        bail!(
+            "{key} cannot be swept (sweepable: {})",
+            sweepable_keys().join(", ")
+        );
+    }
+    let values = settings.values(key)?.expect("listed key has values");
+    if at_fixed_density && key != "n" {
+        bail!("at-fixed-density needs a swept n (e.g. --n 10,20,40), got a sweep of {key}");
+    }
+    // N at fixed density: L_k = L n_k / n_0 (unless --density fixes rho anyway).
+    let fixed_density_length = if at_fixed_density && !settings.has("density") {
+        let l = match settings.single("length")? {
+            Some(v) => match v {
+                Value::Real(x) => x,
+                _ => unreachable!(),
+            },
+            None => rodgas::Params::default().length,
+        };
+        let Value::Count(n0) = values[0] else {
+            unreachable!()
+        };
+        if n0 == 0 {
+            bail!("n must be >= 1, got 0");
+        }
+        Some((l, n0 as f64))
+    } else {
+        None
+    };
+    let width = (values.len().saturating_sub(1)).to_string().len();
+    let mut points = Vec::with_capacity(values.len());
+    for (k, v) in values.iter().enumerate() {
+        let mut overrides = vec![(key, *v)];
+        if let (Some((l, n0)), Value::Count(n)) = (fixed_density_length, v) {
+            overrides.push(("length", Value::Real(l * *n as f64 / n0)));
+        }
+        let spec = settings
+            .resolve(&overrides, default_observers)
+            .with_context(|| format!("point {k} ({key}={v})"))?;
+        let mut controls = spec.controls;
+        controls.seed = point_seed(controls.seed, k as u64);
+        points.push(PointSpec {
+            name: format!("{k:0width$}_{key}={v}"),
+            params: spec.params,
+            controls,
+            observers: spec.observers,
+        });
+    }
+    Ok((key.to_string(), points))
+}
+
+/// `rodgas sweep`.
+pub fn sweep(args: &SweepArgs, stop: &AtomicBool) -> Result<Outcome> {
+    if let Some(dir) = &args.merge {
+        return merge(args, dir);
+    }
+    let out = args.out.clone().expect("clap requires --out");
+    let settings = Settings::gather(&args.physics, Some(&args.controls))?;
+    let (key, points) = sweep_points(
+        &settings,
+        args.at_fixed_density,
+        &ObserverConfig::scalars_only(),
+    )?;
+    let master_seed = match settings.single("seed")? {
+        Some(Value::Count(s)) => s,
+        _ => rodgas::Controls::default().seed,
+    };
+    let shard: Option<Shard> = args.shard.as_deref().map(str::parse).transpose()?;
+    if out.exists() && !out.is_dir() {
+        bail!("out must be a directory, {} is a file", out.display());
+    }
+    std::fs::create_dir_all(out.join(POINTS)).map_err(|e| {
+        anyhow!(
+            "out must be a writable directory: cannot create {}: {e}",
+            out.join(POINTS).display()
+        )
+    })?;
+    let manifest = Manifest {
+        swept: key.clone(),
+        at_fixed_density: args.at_fixed_density,
+        master_seed,
+        points: points.clone(),
+    };
+    if Manifest::read(&out).ok().as_ref() != Some(&manifest) {
+        manifest.write(&out)?;
+    }
+    let selected: Vec<PointSpec> = points
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| match shard {
+            None => true,
+            Some(s) => s.contains(*k),
+        })
+        .map(|(_, p)| p.clone())
+        .collect();
+    let opts = RunOptions {
+        threads: args.threads,
+        reuse: !args.rerun,
+        stop,
+        progress: true,
+        verbose: true,
+    };
+    let results = sweep::run_points(&selected, &out.join(POINTS), &opts)?;
+    if stop.load(Ordering::SeqCst) {
+        let done = results
+            .iter()
+            .filter(|r| r.summary.run.info.complete)
+            .count();
+        eprintln!(
+            "interrupted: {done} of {} points finished and written; run the same command again to resume",
+            selected.len()
+        );
+        return Ok(Outcome::Interrupted);
+    }
+    match manifest.collect(&out) {
+        Ok(summaries) => {
+            crate::output::write_atomic(
+                &out.join(SWEEP_CSV),
+                &sweep::sweep_csv(&key, &summaries)?,
+            )?;
+            print_out(&render_sweep(&key, &manifest, &summaries))?;
+            print_out(&format!("\nwrote {}\n", out.join(SWEEP_CSV).display()))?;
+        }
+        Err(e) => {
+            let s = shard.expect("an unsharded sweep has every point");
+            eprintln!(
+                "shard {}/{} done ({} points); sweep.csv is assembled once every shard is done: rodgas sweep --merge {} ({e:#})",
+                s.k,
+                s.m,
+                selected.len(),
+                out.display()
+            );
+        }
+    }
+    Ok(Outcome::Done)
+}
+
+fn merge(args: &SweepArgs, dir: &std::path::Path) -> Result<Outcome> {
+    let given = Settings::gather(&args.physics, Some(&args.controls))?;
+    if given.any() {
+        bail!(
+            "merge takes no physics or control flags: the sweep is read from {}/sweep.json",
+            dir.display()
+        );
+    }
+    let (m, summaries) = sweep::merge(dir)?;
+    print_out(&render_sweep(&m.swept, &m, &summaries))?;
+    print_out(&format!("\nwrote {}\n", dir.join(SWEEP_CSV).display()))?;
+    Ok(Outcome::Done)
+}
+
+fn render_sweep(key: &str, m: &Manifest, summaries: &[Summary]) -> String {
+    let mut names: Vec<&str> = ["temperature", "pressure", "collision_rate"]
+        .into_iter()
+        .filter(|n| summaries.iter().any(|s| s.observables.get(n).is_some()))
+        .collect();
+    if names.is_empty() {
+        if let Some(s) = summaries.first() {
+            names = s.observables.names().take(3).collect();
+        }
+    }
+    let mut s = format!("{:>5}  {:>12}", "point", key);
+    for n in &names {
+        s.push_str(&format!("  {:>26}", n));
+    }
+    s.push('\n');
+    for (k, (p, sum)) in m.points.iter().zip(summaries).enumerate() {
+        let v = p.name.split_once('=').map_or("", |x| x.1);
+        s.push_str(&format!("{k:>5}  {v:>12}"));
+        for n in &names {
+            let cell = sum.observables.get(n).map_or(String::from("-"), |o| {
+                let (m, e) = fmt_estimate(o.mean, o.stderr);
+                format!("{m} ± {e}")
+            });
+            s.push_str(&format!("  {cell:>26}"));
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// `rodgas theory`.
+pub fn theory(args: &TheoryArgs) -> Result<Outcome> {
+    let settings = Settings::gather(&args.physics, None)?;
+    let p = settings.params(&[])?;
+    let values = theory_adapter::summary(&p)?;
+    if args.json {
+        let mut obj = serde_json::Map::new();
+        for v in &values {
+            obj.insert(
+                v.name.clone(),
+                serde_json::json!({
+                    "value": if v.value.is_finite() { serde_json::json!(v.value) } else { serde_json::Value::Null },
+                    "unit": v.unit,
+                    "source": v.source,
+                    "exact": v.exact,
+                }),
+            );
+        }
+        let mut text = serde_json::to_string_pretty(&serde_json::Value::Object(obj))?;
+        text.push('\n');
+        print_out(&text)?;
+    } else {
+        let w = values
+            .iter()
+            .map(|v| v.name.len())
+            .max()
+            .unwrap_or(8)
+            .max(8);
+        let mut s = format!(
+            "N = {}, L = {}, rho sigma = {}, r = {}, gamma = {}, T_b = {}, m = {}, bath {}\n\n",
+            p.n,
+            fmt_short(p.length),
+            fmt_short(p.density() * p.sigma),
+            p.restitution,
+            p.gamma,
+            p.bath_temperature,
+            p.mass,
+            p.bath.name()
+        );
+        s.push_str(&format!(
+            "{:w$}  {:>14}  {:<18}  {:<6}  source\n",
+            "quantity", "value", "unit", "exact"
+        ));
+        for v in &values {
+            s.push_str(&format!(
+                "{:w$}  {:>14}  {:<18}  {:<6}  {}\n",
+                v.name,
+                fmt_human(v.value),
+                v.unit,
+                if v.exact { "yes" } else { "approx" },
+                v.source
+            ));
+        }
+        print_out(&s)?;
+    }
+    Ok(Outcome::Done)
+}

@@ -1,0 +1,21 @@
+//! # rodgas-cli
+//!
+//! The command-line front end of rodgas: `rodgas run` (one state point),
+//! `rodgas sweep` (one parameter over a list or range, points in parallel,
+//! shards, merge, resume) and `rodgas theory` (closed forms). The physics
+//! lives in the `rodgas` library; this crate only parses, validates, calls
+//! the library and writes files.
+//!
+//! - [`settings`]: raw flags and TOML -> validated `Params`/`Controls`/`ObserverConfig`;
+//! - [`point`]: run one state point into a [`output::Summary`] and its tables;
+//! - [`output`]: summary.json, CSV and NPY writers, atomic folder commits, the stdout table;
+//! - [`sweep`]: [`sweep::run_points`] (parallel, reusable, resumable) and sweep.csv;
+//! - [`commands`]: the subcommands and their clap definitions.
+
+pub mod commands;
+pub mod output;
+pub mod point;
+pub mod progress;
+pub mod settings;
+pub mod sweep;
+pub mod theory_adapter;
