@@ -40,11 +40,25 @@ pub struct Cli {
     pub command: Command,
 }
 
+const SWEEP_HELP: &str = "\
+A comma list (--n 10,20,40) or an inclusive range start:stop:count (--restitution 0.6:1.0:5; \
+append :log for geometric spacing) on ONE of n, length, density, sigma, mass, restitution, gamma, \
+bath_temperature, andersen_rate, dt makes it the swept parameter (a config file may give a TOML array). \
+A swept n keeps L fixed unless --density or --at-fixed-density is given.
+
+Point k (0-based) runs with seed = SplitMix64 output k+1 from the master seed (--seed), so results do \
+not depend on --threads or --shard. Points whose summary.json holds a finished run of the same \
+parameters, controls and observers are skipped (--rerun to force). Observers default to none (scalars only).
+
+Output: OUT/sweep.json (manifest), OUT/sweep.csv (one row per point: point, the swept value, the other \
+parameters, then NAME and NAME_stderr for every scalar), OUT/points/<k>_<key>=<value>/ (as `run --out`).";
+
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Run one state point.
     Run(RunArgs),
     /// Run one parameter over a list or range, state points in parallel.
+    #[command(after_help = SWEEP_HELP)]
     Sweep(SweepArgs),
     /// Print the closed forms (theory) for a state point.
     Theory(TheoryArgs),
