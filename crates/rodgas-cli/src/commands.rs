@@ -1,7 +1,9 @@
 //! The subcommands. Each returns `Ok(Outcome)` or an error that `main`
 //! prints on one line as `error: ...` with exit status 2.
 
-use crate::output::{fmt_estimate, fmt_human, fmt_short, render, write_run, Staging, Summary};
+use crate::output::{
+    fmt_estimate, fmt_human, fmt_short, render, write_run, Named, Staging, Summary,
+};
 use crate::point::{simulate, PointSpec};
 use crate::progress::Bar;
 use crate::settings::{sweepable_keys, ControlArgs, PhysicsArgs, Settings, Value};
@@ -383,10 +385,10 @@ pub fn theory(args: &TheoryArgs) -> Result<Outcome> {
     let p = settings.params(&[])?;
     let values = theory_adapter::summary(&p)?;
     if args.json {
-        let mut obj = serde_json::Map::new();
+        let mut obj: Named<serde_json::Value> = Named::default();
         for v in &values {
-            obj.insert(
-                v.name.clone(),
+            obj.push(
+                &v.name,
                 serde_json::json!({
                     "value": if v.value.is_finite() { serde_json::json!(v.value) } else { serde_json::Value::Null },
                     "unit": v.unit,
@@ -395,7 +397,7 @@ pub fn theory(args: &TheoryArgs) -> Result<Outcome> {
                 }),
             );
         }
-        let mut text = serde_json::to_string_pretty(&serde_json::Value::Object(obj))?;
+        let mut text = serde_json::to_string_pretty(&obj)?;
         text.push('\n');
         print_out(&text)?;
     } else {
@@ -406,7 +408,7 @@ pub fn theory(args: &TheoryArgs) -> Result<Outcome> {
             .unwrap_or(8)
             .max(8);
         let mut s = format!(
-            "N = {}, L = {}, rho sigma = {}, r = {}, gamma = {}, T_b = {}, m = {}, bath {}\n\n",
+            "N = {}, L = {}, rho sigma = {}, r = {}, gamma = {}, T_b = {}, m = {}, bath {}{}\n\n",
             p.n,
             fmt_short(p.length),
             fmt_short(p.density() * p.sigma),
@@ -414,7 +416,8 @@ pub fn theory(args: &TheoryArgs) -> Result<Outcome> {
             p.gamma,
             p.bath_temperature,
             p.mass,
-            p.bath.name()
+            p.bath.name(),
+            if p.collisions { "" } else { ", collisions off" }
         );
         s.push_str(&format!(
             "{:w$}  {:>14}  {:<18}  {:<6}  source\n",

@@ -803,3 +803,57 @@ fn numpy_reads_the_npy_files() {
         assert!(st.success(), "{name}");
     }
 }
+
+// ---------------------------------------------------------------- theory
+
+#[test]
+fn theory_json_keys_match_summary_names() {
+    let t = rodgas()
+        .args([
+            "theory",
+            "--n",
+            "20",
+            "--length",
+            "20",
+            "--restitution",
+            "1",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&t.stderr);
+    if stderr.contains("not available in this build") {
+        eprintln!("skipped: rodgas::theory not merged yet");
+        return;
+    }
+    assert!(t.status.success(), "{stderr}");
+    let theory: Value = serde_json::from_slice(&t.stdout).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("r");
+    tiny("run")
+        .args(["--restitution", "1"])
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success();
+    let s = read_json(&out.join("summary.json"));
+    for name in ["temperature", "pressure", "energy_fluctuation"] {
+        assert!(s["observables"].get(name).is_some(), "summary has {name}");
+        let v = &theory[name];
+        assert!(
+            v["value"].as_f64().is_some_and(f64::is_finite),
+            "theory {name}: {v}"
+        );
+        assert!(v["unit"].is_string() && v["source"].is_string() && v["exact"].is_boolean());
+        assert_eq!(
+            v["unit"], s["observables"][name]["unit"],
+            "{name} units agree"
+        );
+    }
+    // the readable table
+    rodgas()
+        .args(["theory", "--n", "20", "--length", "20"])
+        .assert()
+        .success()
+        .stdout(predicates::str::contains("temperature"));
+}
