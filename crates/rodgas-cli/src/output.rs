@@ -263,9 +263,14 @@ pub fn parse_npy_header(bytes: &[u8]) -> Result<((usize, usize), usize)> {
 
 static STAGING_COUNTER: AtomicU64 = AtomicU64::new(0);
 
+/// Unique among threads, processes and (for shards writing to a shared
+/// file system) machines: pid, wall-clock nanoseconds and a counter.
 fn unique_suffix() -> String {
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos());
     format!(
-        "{}-{}",
+        "{}-{nanos:x}-{}",
         std::process::id(),
         STAGING_COUNTER.fetch_add(1, Ordering::Relaxed)
     )

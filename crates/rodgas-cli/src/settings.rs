@@ -672,6 +672,9 @@ fn count_from_f64(key: &str, x: f64, origin: &str) -> Result<Value> {
     }
 }
 
+/// Most values a range may give.
+pub const MAX_POINTS: usize = 100_000;
+
 /// Round to 12 significant digits (range values print cleanly).
 fn round12(x: f64) -> f64 {
     format!("{x:.11e}").parse().unwrap_or(x)
@@ -703,6 +706,9 @@ fn parse_range(key: &str, kind: Kind, t: &str, origin: &str) -> Result<Vec<Value
     })?;
     if count < 2 {
         bail!("{key} range count must be >= 2, got {count}{origin}");
+    }
+    if count > MAX_POINTS {
+        bail!("{key} range count must be <= {MAX_POINTS}, got {count}{origin}");
     }
     let log = match parts.get(3) {
         None | Some(&"lin") => false,
