@@ -822,10 +822,6 @@ fn theory_json_keys_match_summary_names() {
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&t.stderr);
-    if stderr.contains("not available in this build") {
-        eprintln!("skipped: rodgas::theory not merged yet");
-        return;
-    }
     assert!(t.status.success(), "{stderr}");
     let theory: Value = serde_json::from_slice(&t.stdout).unwrap();
     let tmp = tempfile::tempdir().unwrap();
