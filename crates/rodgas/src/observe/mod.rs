@@ -6,25 +6,75 @@
 //! over, [`Observer::report`] turns what it accumulated into a [`Report`]:
 //! scalars with standard errors and tables with standard errors.
 
-use crate::params::Params;
+use crate::params::{ParamError, Params};
 use crate::state::State;
 use crate::stats::Estimate;
 use serde::{Deserialize, Serialize};
 
+pub mod msd;
+pub mod pdf;
+pub mod structure;
 pub mod thermo;
+pub use msd::Msd;
+pub use pdf::{CollisionTimePdf, SpacingPdf, VelocityPdf};
+pub use structure::{DensityModes, StructureFactor, VelocityStructure};
 pub use thermo::Thermo;
 
 /// Which observers a run carries, and their settings. The thermodynamic
-/// scalars ([`Thermo`]) are always on. TOML/JSON keys are the field names.
+/// scalars ([`Thermo`]) are always on. TOML/JSON keys are the field names;
+/// missing keys take the defaults below, unknown keys are an error.
+///
+/// Ranges and sampling intervals default from the state point, in units of
+/// the thermal speed sqrt(T_b/m), the mean free path lambda = F/N (L/N for
+/// free rods) and the mean free time tau_c = lambda sqrt(m/T_b) (T_b is an
+/// upper bound on T_g, so tau_c(T_b) is a lower bound on the real one; T = 1
+/// stands in for T_b = 0). See [`ObserverConfig::validate`] for the rules.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ObserverConfig {
+    /// Velocity histogram P(v) and moments <v^n>, n = 1..4 ([`VelocityPdf`]).
     pub velocity_pdf: bool,
+    /// Centre-to-centre spacing histogram P(dx) ([`SpacingPdf`]).
     pub spacing_pdf: bool,
+    /// Histogram of the times between successive collisions of one rod ([`CollisionTimePdf`]).
     pub collision_time_pdf: bool,
+    /// Static structure factor S(k), k = 2 pi n/L ([`StructureFactor`]).
     pub structure_factor: bool,
+    /// Velocity structure function S_v(k) over labels ([`VelocityStructure`]).
     pub velocity_structure: bool,
+    /// Mean-square displacement R(t), multiple-tau ([`Msd`]).
     pub msd: bool,
+    /// Velocity histogram covers [-a, a), a = `velocity_pdf_range` sqrt(T_b/m). Default 6.
+    pub velocity_pdf_range: f64,
+    /// Bins of the velocity histogram. Default 120.
+    pub velocity_pdf_bins: usize,
+    /// Spacing histogram covers [sigma, sigma + `spacing_pdf_range` lambda)
+    /// ([0, range L/N) for free rods). Default 12.
+    pub spacing_pdf_range: f64,
+    /// Bins of the spacing histogram. Default 150.
+    pub spacing_pdf_bins: usize,
+    /// Collision-time histogram covers [0, `collision_time_pdf_range` tau_c). Default 15.
+    pub collision_time_pdf_range: f64,
+    /// Bins of the collision-time histogram. Default 150.
+    pub collision_time_pdf_bins: usize,
+    /// Bath steps between the snapshots of `velocity_pdf`, `spacing_pdf` and
+    /// `velocity_structure`. Default (None): tau_c/4, at least 1.
+    pub snapshot_every: Option<u64>,
+    /// Bath steps between S(k) samples. Default (None): the larger of
+    /// 2 tau_c and a cost floor that keeps the transform under about 5% of
+    /// the engine's cost (see [`StructureFactor::default_every`]).
+    pub structure_factor_every: Option<u64>,
+    /// Largest mode n_max of S(k) (k = 2 pi n/L, n = 1..n_max). Default
+    /// (None): ceil(2 L/sigma) so that k_max sigma >= 4 pi, at least 2N,
+    /// capped at `structure_factor_max_modes`.
+    pub structure_factor_modes: Option<usize>,
+    /// Cap on the automatic n_max. Default 65536.
+    pub structure_factor_max_modes: usize,
+    /// Base m of the multiple-tau MSD: level l keeps positions every m^l
+    /// samples, and gives lags j m^l samples, j = 1..m-1. Default 8.
+    pub msd_base: usize,
+    /// Bath steps between the finest MSD samples (the shortest lag). Default 1.
+    pub msd_every: u64,
 }
 
 impl Default for ObserverConfig {
@@ -35,6 +85,7 @@ impl Default for ObserverConfig {
 }
 
 impl ObserverConfig {
+    /// Every observer on, default settings.
     pub fn all() -> Self {
         Self {
             velocity_pdf: true,
@@ -43,8 +94,22 @@ impl ObserverConfig {
             structure_factor: true,
             velocity_structure: true,
             msd: true,
+            velocity_pdf_range: 6.0,
+            velocity_pdf_bins: 120,
+            spacing_pdf_range: 12.0,
+            spacing_pdf_bins: 150,
+            collision_time_pdf_range: 15.0,
+            collision_time_pdf_bins: 150,
+            snapshot_every: None,
+            structure_factor_every: None,
+            structure_factor_modes: None,
+            structure_factor_max_modes: 65536,
+            msd_base: 8,
+            msd_every: 1,
         }
     }
+
+    /// Only [`Thermo`], default settings for the rest.
     pub fn scalars_only() -> Self {
         Self {
             velocity_pdf: false,
@@ -53,14 +118,175 @@ impl ObserverConfig {
             structure_factor: false,
             velocity_structure: false,
             msd: false,
+            ..Self::all()
+        }
+    }
+
+    /// Check the settings; the first broken rule is returned. [`build`]
+    /// panics on a configuration that fails this check.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let ranges = [
+            ("velocity_pdf_range", self.velocity_pdf_range),
+            ("spacing_pdf_range", self.spacing_pdf_range),
+            ("collision_time_pdf_range", self.collision_time_pdf_range),
+        ];
+        for (name, x) in ranges {
+            if !(x.is_finite() && x > 0.0) {
+                return Err(ParamError::new(
+                    name,
+                    format!("must be a finite number > 0, got {x}"),
+                ));
+            }
+        }
+        let counts = [
+            ("velocity_pdf_bins", self.velocity_pdf_bins),
+            ("spacing_pdf_bins", self.spacing_pdf_bins),
+            ("collision_time_pdf_bins", self.collision_time_pdf_bins),
+            (
+                "structure_factor_max_modes",
+                self.structure_factor_max_modes,
+            ),
+        ];
+        for (name, x) in counts {
+            if x == 0 {
+                return Err(ParamError::new(name, "must be >= 1, got 0"));
+            }
+        }
+        if self.structure_factor_modes == Some(0) {
+            return Err(ParamError::new(
+                "structure_factor_modes",
+                "must be >= 1, got 0",
+            ));
+        }
+        for (name, x) in [
+            ("snapshot_every", self.snapshot_every),
+            ("structure_factor_every", self.structure_factor_every),
+            ("msd_every", Some(self.msd_every)),
+        ] {
+            if x == Some(0) {
+                return Err(ParamError::new(name, "must be >= 1 (bath steps), got 0"));
+            }
+        }
+        if self.msd_base < 2 {
+            return Err(ParamError::new(
+                "msd_base",
+                format!("must be >= 2, got {}", self.msd_base),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Natural scales of a state point, used for the default ranges and
+/// sampling intervals of the observers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scales {
+    /// Reference temperature T_b (1 when T_b = 0) [energy].
+    pub temperature: f64,
+    /// Thermal speed sqrt(T/m) [length/time].
+    pub thermal_speed: f64,
+    /// Mean free path lambda = F/N (L/N for free rods) [length].
+    pub mean_free_path: f64,
+    /// Mean free time tau_c = lambda sqrt(m/T) [time].
+    pub mean_free_time: f64,
+}
+
+impl Scales {
+    pub fn of(p: &Params) -> Self {
+        let temperature = if p.bath_temperature > 0.0 {
+            p.bath_temperature
+        } else {
+            1.0
+        };
+        let mean_free_path = if p.collisions {
+            p.mean_free_path()
+        } else {
+            p.length / p.n as f64
+        };
+        let thermal_speed = (temperature / p.mass).sqrt();
+        Self {
+            temperature,
+            thermal_speed,
+            mean_free_path,
+            mean_free_time: mean_free_path / thermal_speed,
         }
     }
 }
 
-/// The observers of a run, [`Thermo`] first. The caller owns them and passes
+/// Bath steps closest to a time interval, at least 1.
+fn steps_for(time: f64, dt: f64) -> u64 {
+    ((time / dt).round() as u64).max(1)
+}
+
+/// The observers of a run, [`Thermo`] first, then the enabled ones in the
+/// order of the fields of [`ObserverConfig`]. The caller owns them and passes
 /// `&mut` references to [`crate::run::run`].
-pub fn build(_p: &Params, layout: &Layout, _cfg: &ObserverConfig) -> Vec<Box<dyn Observer + Send>> {
-    let v: Vec<Box<dyn Observer + Send>> = vec![Box::new(Thermo::new(layout))];
+///
+/// # Panics
+/// If `cfg` fails [`ObserverConfig::validate`].
+pub fn build(p: &Params, layout: &Layout, cfg: &ObserverConfig) -> Vec<Box<dyn Observer + Send>> {
+    if let Err(e) = cfg.validate() {
+        panic!("invalid observer configuration: {e}");
+    }
+    let sc = Scales::of(p);
+    let snapshot_every = cfg
+        .snapshot_every
+        .unwrap_or_else(|| steps_for(0.25 * sc.mean_free_time, layout.dt));
+    let mut v: Vec<Box<dyn Observer + Send>> = vec![Box::new(Thermo::new(layout))];
+    if cfg.velocity_pdf {
+        let a = cfg.velocity_pdf_range * sc.thermal_speed;
+        v.push(Box::new(VelocityPdf::new(
+            layout,
+            a,
+            cfg.velocity_pdf_bins,
+            snapshot_every,
+        )));
+    }
+    if cfg.spacing_pdf {
+        let (lo, hi) = if p.collisions {
+            (p.sigma, p.sigma + cfg.spacing_pdf_range * sc.mean_free_path)
+        } else {
+            (0.0, cfg.spacing_pdf_range * sc.mean_free_path)
+        };
+        v.push(Box::new(SpacingPdf::new(
+            layout,
+            lo,
+            hi,
+            cfg.spacing_pdf_bins,
+            snapshot_every,
+            !p.collisions,
+        )));
+    }
+    if cfg.collision_time_pdf {
+        v.push(Box::new(CollisionTimePdf::new(
+            layout,
+            p.n,
+            cfg.collision_time_pdf_range * sc.mean_free_time,
+            cfg.collision_time_pdf_bins,
+        )));
+    }
+    if cfg.structure_factor {
+        let modes = cfg
+            .structure_factor_modes
+            .unwrap_or_else(|| StructureFactor::default_modes(p, cfg.structure_factor_max_modes));
+        let every = cfg.structure_factor_every.unwrap_or_else(|| {
+            steps_for(2.0 * sc.mean_free_time, layout.dt)
+                .max(StructureFactor::default_every(p.n, modes))
+        });
+        v.push(Box::new(StructureFactor::new(
+            layout, p.n, p.length, modes, every,
+        )));
+    }
+    if cfg.velocity_structure {
+        v.push(Box::new(VelocityStructure::new(
+            layout,
+            p.n,
+            snapshot_every,
+        )));
+    }
+    if cfg.msd {
+        v.push(Box::new(Msd::new(layout, p.n, cfg.msd_base, cfg.msd_every)));
+    }
     v
 }
 

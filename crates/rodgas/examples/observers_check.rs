@@ -1,0 +1,233 @@
+//! Observers at the paper's state point (N = 1000, L = 1000, sigma = 0.2,
+//! gamma = 0.2, T_b = 1): the numbers of issue 3's closing note and the
+//! cost of the observers against the bare engine.
+//!
+//! cargo run --release -p rodgas --example observers_check -- [r] [time] [bare|all|both] [csv-dir]
+//!
+//! Defaults: r = 0.6, time = 5000, both. "both" runs the same state point
+//! and seed twice, with Thermo only and with every observer at its defaults,
+//! and prints the CPU-time ratio (Linux: this thread's CPU time from
+//! /proc/thread-self/schedstat, so other jobs on the machine matter less).
+
+use rodgas::observe::{build, Observer, ObserverConfig, Report, Table, Thermo};
+use rodgas::{run, Controls, Estimate, Params};
+use std::f64::consts::PI;
+
+fn cpu_seconds() -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .map(|ns| ns * 1e-9)
+        .unwrap_or_else(|| {
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .unwrap()
+                .as_secs_f64()
+        })
+}
+
+fn table<'a>(reports: &'a [Report], name: &str) -> &'a Table {
+    reports
+        .iter()
+        .flat_map(|r| &r.tables)
+        .find(|t| t.name == name)
+        .unwrap()
+}
+
+fn scalar(reports: &[Report], name: &str) -> Estimate {
+    reports
+        .iter()
+        .flat_map(|r| &r.scalars)
+        .find(|s| s.name == name)
+        .unwrap()
+        .value
+}
+
+fn write_csv(dir: &str, t: &Table) {
+    let mut s = t
+        .columns
+        .iter()
+        .map(|c| c.name.as_str())
+        .collect::<Vec<_>>()
+        .join(",");
+    s.push('\n');
+    for i in 0..t.rows() {
+        let row: Vec<String> = t
+            .columns
+            .iter()
+            .map(|c| format!("{:e}", c.values[i]))
+            .collect();
+        s.push_str(&row.join(","));
+        s.push('\n');
+    }
+    std::fs::write(format!("{dir}/{}.csv", t.name), s).unwrap();
+}
+
+/// Percus's exact S(k) of hard rods (paper Eq. sk_elastic).
+fn percus(k: f64, rho: f64, sigma: f64) -> f64 {
+    let b = 1.0 / (1.0 - rho * sigma);
+    let ks = k * sigma;
+    let h = ks / 2.0;
+    1.0 / (1.0
+        + 2.0 * b * rho * sigma * ks.sin() / ks
+        + (b * rho * sigma).powi(2) * (h.sin() / h).powi(2))
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let r: f64 = args.first().map_or(0.6, |a| a.parse().unwrap());
+    let time: f64 = args.get(1).map_or(5000.0, |a| a.parse().unwrap());
+    let mode = args.get(2).map_or("both", |s| s.as_str());
+    let csv = args.get(3);
+    let p = Params {
+        n: 1000,
+        length: 1000.0,
+        restitution: r,
+        ..Params::default()
+    };
+    let c = Controls {
+        time,
+        seed: 7,
+        ..Controls::default()
+    };
+    let layout = run::layout(&p, &c).unwrap();
+    println!(
+        "N = {}, L = {}, r = {r}, dt = {}, t_obs = {}",
+        p.n,
+        p.length,
+        layout.dt,
+        layout.production_time()
+    );
+    let mut bare_cpu = f64::NAN;
+    if mode == "bare" || mode == "both" {
+        let mut thermo = Thermo::new(&layout);
+        let t0 = cpu_seconds();
+        run::run(&p, &c, &mut [&mut thermo as &mut dyn Observer], |_| true).unwrap();
+        bare_cpu = cpu_seconds() - t0;
+        println!("bare engine (Thermo only): {bare_cpu:.2} s CPU");
+    }
+    if mode == "bare" {
+        return;
+    }
+    let cfg = ObserverConfig::all();
+    let mut obs = build(&p, &layout, &cfg);
+    let t0 = cpu_seconds();
+    let out = {
+        let mut refs: Vec<&mut dyn Observer> = obs
+            .iter_mut()
+            .map(|o| o.as_mut() as &mut dyn Observer)
+            .collect();
+        run::run(&p, &c, &mut refs, |_| true).unwrap()
+    };
+    let all_cpu = cpu_seconds() - t0;
+    println!(
+        "all observers: {all_cpu:.2} s CPU; ratio {:.3}",
+        all_cpu / bare_cpu
+    );
+    let rep = &out.reports;
+    if let Some(dir) = csv {
+        std::fs::create_dir_all(dir).unwrap();
+        for t in rep.iter().flat_map(|r| &r.tables) {
+            write_csv(dir, t);
+        }
+    }
+    let pe = |name: &str| {
+        let e = scalar(rep, name);
+        println!("{name:36} {:.5} ± {:.5}", e.mean, e.stderr);
+        e
+    };
+    let tg = pe("temperature");
+    let m2 = pe("velocity_moment_2");
+    pe("velocity_moment_4");
+    pe("kurtosis");
+    pe("velocity_pdf_outside_fraction");
+    pe("spacing_pdf_outside_fraction");
+    pe("mean_collision_interval");
+    pe("collision_time_pdf_outside_fraction");
+    pe("collision_rate");
+    let _ = m2;
+    let rho = p.density();
+    let lambda = p.mean_free_path();
+    let sk = table(rep, "structure_factor");
+    println!("S(k), smallest k (elastic Percus value alongside):");
+    for i in 0..5 {
+        let k = sk.column("k").unwrap()[i];
+        println!(
+            "  k = {k:.5}: S = {:.4} ± {:.4}   Percus {:.4}",
+            sk.column("s").unwrap()[i],
+            sk.column("stderr").unwrap()[i],
+            percus(k, rho, p.sigma)
+        );
+    }
+    let sv = table(rep, "velocity_structure");
+    println!(
+        "S_v(k), smallest k (elastic: T_b/m = {}; measured <v^2> = {:.4}):",
+        p.bath_temperature, tg.mean
+    );
+    for i in [0, 1, 2, 4, 9, 49, 99, 499] {
+        println!(
+            "  k = {:.5}: S_v = {:.4} ± {:.4}",
+            sv.column("k").unwrap()[i],
+            sv.column("s_v").unwrap()[i],
+            sv.column("stderr").unwrap()[i]
+        );
+    }
+    let sp = table(rep, "spacing_pdf");
+    println!("spacing pdf vs exponential exp(-(dx - sigma)/lambda)/lambda (bin averages), lambda = {lambda}:");
+    let (dx, pdf, err) = (
+        sp.column("dx").unwrap(),
+        sp.column("pdf").unwrap(),
+        sp.column("stderr").unwrap(),
+    );
+    let w = dx[1] - dx[0];
+    for i in [0usize, 1, 2, 5, 12, 25, 50, 75, 100, 125, 149] {
+        let (a, b) = (dx[i] - 0.5 * w - p.sigma, dx[i] + 0.5 * w - p.sigma);
+        let expo = ((-a / lambda).exp() - (-b / lambda).exp()) / w;
+        println!(
+            "  (dx - sigma)/lambda = {:.2}: P = {:.5e} ± {:.1e}   exp {:.5e}   ratio {:.3}",
+            (dx[i] - p.sigma) / lambda,
+            pdf[i],
+            err[i],
+            expo,
+            pdf[i] / expo
+        );
+    }
+    let ct = table(rep, "collision_time_pdf");
+    println!("collision-time pdf (first bins, and at t = 5, 10 tau_c):");
+    for i in [0usize, 1, 2, 50, 100] {
+        println!(
+            "  t = {:.3}: P = {:.4e} ± {:.1e}",
+            ct.column("t").unwrap()[i],
+            ct.column("pdf").unwrap()[i],
+            ct.column("stderr").unwrap()[i]
+        );
+    }
+    let msd = table(rep, "msd");
+    let d0 = p.bath_temperature / (p.mass * p.gamma);
+    println!("R(t) vs elastic single-file 2 lambda sqrt(D0 t/pi) (1 - 1/(4 gamma t)):");
+    let (t, m, e, g) = (
+        msd.column("t").unwrap(),
+        msd.column("msd").unwrap(),
+        msd.column("stderr").unwrap(),
+        msd.column("error_groups").unwrap(),
+    );
+    for i in 0..t.len() {
+        if i % 7 == 0
+            || i + 1 == t.len()
+            || (e[i].is_finite() && !e.get(i + 1).is_some_and(|x| x.is_finite()))
+        {
+            let harris =
+                2.0 * lambda * (d0 * t[i] / PI).sqrt() * (1.0 - 1.0 / (4.0 * p.gamma * t[i]));
+            println!(
+                "  t = {:10.3}: R = {:.5e} ± {:.1e} ({} groups)   Harris {:.5e}   ratio {:.3}",
+                t[i],
+                m[i],
+                e[i],
+                g[i],
+                harris,
+                m[i] / harris
+            );
+        }
+    }
+    println!("counters: {:?}", out.counters);
+}

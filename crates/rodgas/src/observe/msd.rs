@@ -1,0 +1,211 @@
+//! Mean-square displacement R(t) = (1/N) sum_i <(x_i(t) - x_i(0))^2>
+//! (paper Eq. msd) from unwrapped positions, averaged over rods and time
+//! origins, on log-spaced lags, with memory independent of the run length.
+//!
+//! Scheme: the "order-n" algorithm of Frenkel & Smit (Understanding
+//! Molecular Simulation, 2nd ed., §4.4.2, Algorithm 9), kept exact for
+//! displacements: level l stores the positions of every rod at every m^l-th
+//! sample (the last m - 1 of them, per rod), and each new level-l sample is
+//! paired with those, giving the exact displacements at lags j m^l samples,
+//! j = 1..m-1. No coarse-graining (block-averaged positions) is used, so
+//! there is no bias: the result at each lag equals the O(T^2) average over
+//! all origins spaced m^l samples apart. Memory N (m-1) levels; work
+//! N m per sample on average.
+//!
+//! Errors: a (origin, end) pair belongs to the block of the run where it
+//! ends. For lag t the blocks are merged into groups of g = ceil(t / t_block)
+//! consecutive blocks (from the end of the run backwards), so that each
+//! group is at least as long as the lag and the estimates of different
+//! groups share little of the trajectory; the standard error is the
+//! delete-one-group jackknife of the ratio (sum of squared displacements) /
+//! (number of origins) over groups that have origins. It is NaN when fewer
+//! than two groups have origins (lags above about a third of the run): a
+//! single run cannot tell the error there. Rods' spread is not used: in
+//! single file neighbouring rods move together, so it would underestimate.
+
+use super::{Layout, Observer, Report, StepInfo, Table};
+use crate::params::Params;
+use crate::state::State;
+use crate::stats::jackknife;
+
+/// Multiple-tau ("order-n", exact) mean-square displacement.
+///
+/// Table `msd`: `t` [time], `msd` [length^2], `stderr`, `n_origins` (time
+/// origins at that lag, each averaged over all rods), `error_groups`
+/// (groups of blocks behind the stderr).
+#[derive(Debug, Clone)]
+pub struct Msd {
+    n: usize,
+    base: usize,
+    levels: usize,
+    every: u64,
+    dt: f64,
+    blocks: usize,
+    steps_per_block: u64,
+    /// Per level: ring of the last m-1 snapshots, slot-major (slot * N + rod).
+    hist: Vec<Vec<f64>>,
+    /// Per level: next slot to write and number of filled slots.
+    head: Vec<usize>,
+    filled: Vec<usize>,
+    /// Samples taken so far.
+    samples: u64,
+    /// Per (level, j) and block: sum of (1/N) sum_i dx_i^2, and origins.
+    sums: Vec<f64>,
+    counts: Vec<u64>,
+}
+
+/// sum_i (a_i - b_i)^2 with four independent accumulators (vectorisable).
+#[inline]
+fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            let d = x[k] - y[k];
+            acc[k] += d * d;
+        }
+    }
+    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for (x, y) in ra.iter().zip(rb) {
+        let d = x - y;
+        s += d * d;
+    }
+    s
+}
+
+impl Msd {
+    /// For `n` rods; level base `base` (m >= 2); a sample every `every`
+    /// bath steps. Enough levels are made to reach the run length.
+    pub fn new(layout: &Layout, n: usize, base: usize, every: u64) -> Self {
+        assert!(base >= 2 && every > 0 && n > 0);
+        let samples = layout.production_steps().div_ceil(every);
+        // Smallest number of levels whose longest lag (m-1) m^(L-1) covers
+        // samples - 1.
+        let mut levels = 1;
+        let mut longest = (base - 1) as u64;
+        while longest < samples.saturating_sub(1) {
+            levels += 1;
+            longest = longest.saturating_mul(base as u64);
+        }
+        let width = levels * (base - 1);
+        Self {
+            n,
+            base,
+            levels,
+            every,
+            dt: layout.dt,
+            blocks: layout.blocks,
+            steps_per_block: layout.steps_per_block,
+            hist: vec![vec![0.0; n * (base - 1)]; levels],
+            head: vec![0; levels],
+            filled: vec![0; levels],
+            samples: 0,
+            sums: vec![0.0; width * layout.blocks],
+            counts: vec![0; width * layout.blocks],
+        }
+    }
+
+    /// Lags j m^l (in samples) in increasing order, with their (level, j).
+    fn lags(&self) -> Vec<(usize, usize, u64)> {
+        let mut out = Vec::with_capacity(self.levels * (self.base - 1));
+        let mut scale = 1u64;
+        for l in 0..self.levels {
+            for j in 1..self.base {
+                out.push((l, j, j as u64 * scale));
+            }
+            scale = scale.saturating_mul(self.base as u64);
+        }
+        out
+    }
+
+    /// Number of levels in use.
+    pub fn levels(&self) -> usize {
+        self.levels
+    }
+}
+
+impl Observer for Msd {
+    fn name(&self) -> &str {
+        "msd"
+    }
+
+    fn observe(&mut self, state: &State, step: &StepInfo) {
+        if !step.step.is_multiple_of(self.every) {
+            return;
+        }
+        let c = self.samples;
+        self.samples += 1;
+        let n = self.n;
+        let slots = self.base - 1;
+        let inv_n = 1.0 / n as f64;
+        let mut scale = 1u64;
+        for l in 0..self.levels {
+            if !c.is_multiple_of(scale) {
+                break;
+            }
+            let hist = &mut self.hist[l];
+            let head = self.head[l];
+            for j in 1..=self.filled[l] {
+                let slot = (head + slots - j) % slots;
+                let d2 = squared_distance(&state.x, &hist[slot * n..(slot + 1) * n]);
+                let idx = (l * slots + j - 1) * self.blocks + step.block;
+                self.sums[idx] += d2 * inv_n;
+                self.counts[idx] += 1;
+            }
+            hist[head * n..(head + 1) * n].copy_from_slice(&state.x);
+            self.head[l] = (head + 1) % slots;
+            self.filled[l] = (self.filled[l] + 1).min(slots);
+            scale = scale.saturating_mul(self.base as u64);
+        }
+    }
+
+    fn report(&self, _p: &Params, _layout: &Layout) -> Report {
+        let slots = self.base - 1;
+        let (mut t, mut msd, mut err, mut origins, mut groups) =
+            (vec![], vec![], vec![], vec![], vec![]);
+        for (l, j, lag) in self.lags() {
+            let row = (l * slots + j - 1) * self.blocks;
+            let sums = &self.sums[row..row + self.blocks];
+            let counts = &self.counts[row..row + self.blocks];
+            let total: u64 = counts.iter().sum();
+            if total == 0 {
+                continue;
+            }
+            let lag_steps = lag * self.every;
+            let g = (lag_steps.div_ceil(self.steps_per_block) as usize).clamp(1, self.blocks);
+            let mut grouped: Vec<Vec<f64>> = Vec::new();
+            let mut end = self.blocks;
+            while end > 0 {
+                let start = end.saturating_sub(g);
+                let s: f64 = sums[start..end].iter().sum();
+                let c: u64 = counts[start..end].iter().sum();
+                if c > 0 {
+                    grouped.push(vec![s, c as f64]);
+                }
+                end = start;
+            }
+            let value = sums.iter().sum::<f64>() / total as f64;
+            let stderr = if grouped.len() >= 2 {
+                jackknife(&grouped, |m| m[0] / m[1]).stderr
+            } else {
+                f64::NAN
+            };
+            t.push(lag_steps as f64 * self.dt);
+            msd.push(value);
+            err.push(stderr);
+            origins.push(total as f64);
+            groups.push(grouped.len() as f64);
+        }
+        let mut r = Report::default();
+        r.tables.push(
+            Table::new("msd")
+                .with("t", "time", t)
+                .with("msd", "length^2", msd)
+                .with("stderr", "length^2", err)
+                .with("n_origins", "1", origins)
+                .with("error_groups", "1", groups),
+        );
+        r
+    }
+}

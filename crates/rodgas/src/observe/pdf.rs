@@ -1,0 +1,310 @@
+//! Distributions (DESIGN §3): the velocity pdf P(v) with its moments, the
+//! spacing pdf P(dx) and the pdf of the times between successive collisions
+//! of one rod. Each is a [`BlockedHistogram`]: a density per block of the
+//! run, reported as the mean over blocks with its standard error; entries
+//! outside the range count in the normalisation (the pdf integrates to
+//! 1 - outside fraction), and the outside fraction is reported.
+
+use super::{Layout, Observer, Report, StepInfo, Table};
+use crate::params::Params;
+use crate::state::State;
+use crate::stats::{jackknife, BlockAverager, BlockedHistogram, Estimate};
+
+/// Gauss–Legendre nodes and weights on [-1, 1], 5 points (exact for
+/// polynomials of degree 9): used for bin averages of smooth closed forms.
+const GL5: [(f64, f64); 5] = [
+    (0.0, 0.568_888_888_888_888_9),
+    (-0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
+    (0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
+    (-0.906_179_845_938_664, 0.236_926_885_056_189_1),
+    (0.906_179_845_938_664, 0.236_926_885_056_189_1),
+];
+
+/// Average of `f` over [a, b] by 5-point Gauss–Legendre.
+pub fn bin_average(a: f64, b: f64, f: impl Fn(f64) -> f64) -> f64 {
+    let (c, h) = (0.5 * (a + b), 0.5 * (b - a));
+    0.5 * GL5.iter().map(|&(x, w)| w * f(c + h * x)).sum::<f64>()
+}
+
+/// Velocity distribution P(v) [time/length] of single rods, sampled every
+/// `every` bath steps over all rods, and the moments <v^n>, n = 1..4.
+///
+/// Table `velocity_pdf`: `v` (bin centre), `pdf`, `stderr`, `gaussian` =
+/// the Gaussian with the measured mean and variance, averaged over each bin
+/// (5-point Gauss–Legendre), so that it compares with the histogram bin by
+/// bin. Scalars `velocity_moment_1..4` and `velocity_pdf_outside_fraction`.
+#[derive(Debug, Clone)]
+pub struct VelocityPdf {
+    hist: BlockedHistogram,
+    /// Series: (1/N) sum v^n for n = 1..4, fraction outside the range.
+    moments: BlockAverager,
+    max_speed: f64,
+    every: u64,
+}
+
+impl VelocityPdf {
+    /// Histogram on [-max_speed, max_speed) with `bins` bins.
+    pub fn new(layout: &Layout, max_speed: f64, bins: usize, every: u64) -> Self {
+        assert!(max_speed > 0.0 && bins > 0 && every > 0);
+        Self {
+            hist: BlockedHistogram::new(-max_speed, max_speed, bins, layout.blocks),
+            moments: BlockAverager::new(5, layout.blocks),
+            max_speed,
+            every,
+        }
+    }
+}
+
+impl Observer for VelocityPdf {
+    fn name(&self) -> &str {
+        "velocity_pdf"
+    }
+
+    fn observe(&mut self, state: &State, step: &StepInfo) {
+        if !step.step.is_multiple_of(self.every) {
+            return;
+        }
+        let mut s = [0.0; 4];
+        let mut outside = 0u64;
+        for &v in &state.v {
+            self.hist.add(step.block, v, 1.0);
+            let v2 = v * v;
+            s[0] += v;
+            s[1] += v2;
+            s[2] += v2 * v;
+            s[3] += v2 * v2;
+            if !(-self.max_speed..self.max_speed).contains(&v) {
+                outside += 1;
+            }
+        }
+        let n = state.n() as f64;
+        self.moments.push(
+            step.block,
+            &[s[0] / n, s[1] / n, s[2] / n, s[3] / n, outside as f64 / n],
+        );
+    }
+
+    fn report(&self, _p: &Params, _layout: &Layout) -> Report {
+        let mut r = Report::default();
+        let units = [
+            "length/time",
+            "(length/time)^2",
+            "(length/time)^3",
+            "(length/time)^4",
+        ];
+        for (k, unit) in units.iter().enumerate() {
+            r.scalar(
+                &format!("velocity_moment_{}", k + 1),
+                unit,
+                self.moments.mean(k),
+            );
+        }
+        r.scalar("velocity_pdf_outside_fraction", "1", self.moments.mean(4));
+        let d = self.hist.finish();
+        let mean = self.moments.mean(0).mean;
+        let var = self.moments.mean(1).mean - mean * mean;
+        let w = 2.0 * self.max_speed / d.centers.len() as f64;
+        let norm = 1.0 / (2.0 * std::f64::consts::PI * var).sqrt();
+        let gaussian = d
+            .centers
+            .iter()
+            .map(|&c| {
+                bin_average(c - 0.5 * w, c + 0.5 * w, |v| {
+                    norm * (-(v - mean) * (v - mean) / (2.0 * var)).exp()
+                })
+            })
+            .collect();
+        r.tables.push(
+            Table::new("velocity_pdf")
+                .with("v", "length/time", d.centers)
+                .with("pdf", "time/length", d.density)
+                .with("stderr", "time/length", d.stderr)
+                .with("gaussian", "time/length", gaussian),
+        );
+        r
+    }
+}
+
+/// Distribution P(dx) [1/length] of the centre-to-centre spacings
+/// dx_i = x_i - x_{i-1} (i = 0 is the wrap-around pair), all N per
+/// snapshot, every `every` bath steps.
+///
+/// Free rods (no collisions) pass each other, so label neighbours are not
+/// spatial neighbours: with `sort` the spacings are those of the positions
+/// on the ring (x mod L) in increasing order, and may be below sigma.
+///
+/// Table `spacing_pdf`: `dx` (bin centre), `pdf`, `stderr`. Scalar
+/// `spacing_pdf_outside_fraction`.
+#[derive(Debug, Clone)]
+pub struct SpacingPdf {
+    hist: BlockedHistogram,
+    outside: BlockAverager,
+    lo: f64,
+    hi: f64,
+    every: u64,
+    sort: bool,
+    scratch: Vec<f64>,
+}
+
+impl SpacingPdf {
+    /// Histogram on [lo, hi) with `bins` bins.
+    pub fn new(layout: &Layout, lo: f64, hi: f64, bins: usize, every: u64, sort: bool) -> Self {
+        assert!(hi > lo && bins > 0 && every > 0);
+        Self {
+            hist: BlockedHistogram::new(lo, hi, bins, layout.blocks),
+            outside: BlockAverager::new(1, layout.blocks),
+            lo,
+            hi,
+            every,
+            sort,
+            scratch: Vec::new(),
+        }
+    }
+
+    fn add(&mut self, block: usize, dx: f64) -> u64 {
+        self.hist.add(block, dx, 1.0);
+        u64::from(!(self.lo..self.hi).contains(&dx))
+    }
+}
+
+impl Observer for SpacingPdf {
+    fn name(&self) -> &str {
+        "spacing_pdf"
+    }
+
+    fn observe(&mut self, state: &State, step: &StepInfo) {
+        if !step.step.is_multiple_of(self.every) {
+            return;
+        }
+        let n = state.n();
+        let b = step.block;
+        let mut outside = 0;
+        if self.sort {
+            let mut s = std::mem::take(&mut self.scratch);
+            s.clear();
+            s.extend((0..n).map(|i| state.wrapped(i)));
+            s.sort_unstable_by(f64::total_cmp);
+            outside += self.add(b, s[0] + state.length - s[n - 1]);
+            for i in 1..n {
+                outside += self.add(b, s[i] - s[i - 1]);
+            }
+            self.scratch = s;
+        } else {
+            for i in 0..n {
+                outside += self.add(b, state.spacing(i));
+            }
+        }
+        self.outside.push(b, &[outside as f64 / n as f64]);
+    }
+
+    fn report(&self, _p: &Params, _layout: &Layout) -> Report {
+        let mut r = Report::default();
+        r.scalar("spacing_pdf_outside_fraction", "1", self.outside.mean(0));
+        let d = self.hist.finish();
+        r.tables.push(
+            Table::new("spacing_pdf")
+                .with("dx", "length", d.centers)
+                .with("pdf", "1/length", d.density)
+                .with("stderr", "1/length", d.stderr),
+        );
+        r
+    }
+}
+
+/// Distribution P(t) [1/time] of the time between two successive
+/// collisions of the same rod (with either neighbour), from every collision
+/// the engine resolves (guarded ones included). Each rod keeps the time of
+/// its last collision; a rod's first interval starts at its first collision
+/// in production, so intervals straddling the start of production are not
+/// counted. An interval belongs to the block of the step where it ends.
+///
+/// Table `collision_time_pdf`: `t` (bin centre), `pdf`, `stderr`. Scalars
+/// `mean_collision_interval` (all intervals, in range or not; jackknife
+/// over blocks of the ratio sum/count) and `collision_time_pdf_outside_fraction`.
+#[derive(Debug, Clone)]
+pub struct CollisionTimePdf {
+    hist: BlockedHistogram,
+    /// Time of each rod's last collision, NaN before the first one [time].
+    last: Vec<f64>,
+    /// Per block: sum of intervals, number of intervals, number outside.
+    sums: Vec<[f64; 3]>,
+    hi: f64,
+}
+
+impl CollisionTimePdf {
+    /// Histogram on [0, max_time) with `bins` bins, for `n` rods.
+    pub fn new(layout: &Layout, n: usize, max_time: f64, bins: usize) -> Self {
+        assert!(max_time > 0.0 && bins > 0);
+        Self {
+            hist: BlockedHistogram::new(0.0, max_time, bins, layout.blocks),
+            last: vec![f64::NAN; n],
+            sums: vec![[0.0; 3]; layout.blocks],
+            hi: max_time,
+        }
+    }
+
+    #[inline]
+    fn touch(&mut self, block: usize, rod: usize, time: f64) {
+        let last = self.last[rod];
+        self.last[rod] = time;
+        if last.is_nan() {
+            return;
+        }
+        let dt = time - last;
+        self.hist.add(block, dt, 1.0);
+        let s = &mut self.sums[block];
+        s[0] += dt;
+        s[1] += 1.0;
+        if dt >= self.hi {
+            s[2] += 1.0;
+        }
+    }
+}
+
+impl Observer for CollisionTimePdf {
+    fn name(&self) -> &str {
+        "collision_time_pdf"
+    }
+
+    fn wants_collisions(&self) -> bool {
+        true
+    }
+
+    fn observe(&mut self, _state: &State, step: &StepInfo) {
+        for c in step.collisions {
+            self.touch(step.block, c.left as usize, c.time);
+            self.touch(step.block, c.right as usize, c.time);
+        }
+    }
+
+    fn report(&self, _p: &Params, _layout: &Layout) -> Report {
+        let mut r = Report::default();
+        let blocks: Vec<Vec<f64>> = self
+            .sums
+            .iter()
+            .filter(|s| s[1] > 0.0)
+            .map(|s| s.to_vec())
+            .collect();
+        let (mean, outside) = if blocks.is_empty() {
+            (
+                Estimate::new(f64::NAN, f64::NAN),
+                Estimate::new(f64::NAN, f64::NAN),
+            )
+        } else {
+            (
+                jackknife(&blocks, |m| m[0] / m[1]),
+                jackknife(&blocks, |m| m[2] / m[1]),
+            )
+        };
+        r.scalar("mean_collision_interval", "time", mean);
+        r.scalar("collision_time_pdf_outside_fraction", "1", outside);
+        let d = self.hist.finish();
+        r.tables.push(
+            Table::new("collision_time_pdf")
+                .with("t", "time", d.centers)
+                .with("pdf", "1/time", d.density)
+                .with("stderr", "1/time", d.stderr),
+        );
+        r
+    }
+}
