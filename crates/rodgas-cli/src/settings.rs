@@ -493,6 +493,7 @@ impl Settings {
         if let Some(list) = &self.observers_flag {
             cfg = switch_observers(&cfg, list)?;
         }
+        crate::point::validate_observers(&cfg)?;
         Ok(cfg)
     }
 }
