@@ -782,6 +782,26 @@ fn ctrl_c_writes_partial_results_and_exits_130() {
 #[ignore]
 fn numpy_reads_the_npy_files() {
     let tmp = tempfile::tempdir().unwrap();
+    // a synthetic table with awkward values
+    let t = rodgas::observe::Table::new("synthetic")
+        .with("a", "1", vec![0.1, -2.5e-300, f64::NAN])
+        .with("b", "1", vec![1e300, 0.0, -0.0]);
+    std::fs::write(
+        tmp.path().join("synthetic.npy"),
+        rodgas_cli::output::table_npy(&t),
+    )
+    .unwrap();
+    let script = format!(
+        "import numpy; a = numpy.load('{}/synthetic.npy'); \
+         assert a.shape == (3, 2) and a.dtype == numpy.float64 and a.flags['C_CONTIGUOUS']; \
+         assert a[0, 0] == 0.1 and a[1, 0] == -2.5e-300 and numpy.isnan(a[2, 0]) and a[0, 1] == 1e300",
+        tmp.path().display()
+    );
+    let st = std::process::Command::new("python3")
+        .args(["-c", &script])
+        .status()
+        .unwrap();
+    assert!(st.success(), "synthetic");
     let out = tmp.path().join("run");
     tiny("run").arg("--out").arg(&out).assert().success();
     let s = read_json(&out.join("summary.json"));
