@@ -8,24 +8,8 @@ use rodgas::{Controls, Params};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
-/// Fallback for `ObserverConfig::validate` while the observers' settings
-/// are not merged: an inherent `validate` method, once present in the
-/// library, takes precedence over this trait method, so the same call
-/// validates for real after the merge. (Remove this trait then.)
-#[allow(dead_code)]
-trait ValidateFallback {
-    fn validate(&self) -> Result<(), rodgas::ParamError>;
-}
-
-impl ValidateFallback for ObserverConfig {
-    fn validate(&self) -> Result<(), rodgas::ParamError> {
-        Ok(())
-    }
-}
-
 /// Check the observer settings (histogram bins, ranges, ...); the message
 /// names the setting as `observers.<name>`.
-#[allow(unused_imports)]
 pub fn validate_observers(cfg: &ObserverConfig) -> Result<()> {
     cfg.validate().map_err(|e| anyhow::anyhow!("observers.{e}"))
 }

@@ -39,7 +39,10 @@ fn main() {
         ..Controls::default()
     };
     let (el, k, dt) = if std::env::var("QUEUE").as_deref() == Ok("heap") {
-        time(Engine::with_queue(&p, &c, rodgas::queue::HeapQueue::default()).unwrap(), steps)
+        time(
+            Engine::with_queue(&p, &c, rodgas::queue::HeapQueue::default()).unwrap(),
+            steps,
+        )
     } else {
         time(Engine::new(&p, &c).unwrap(), steps)
     };
@@ -51,7 +54,10 @@ fn main() {
     );
 }
 
-fn time<Q: rodgas::queue::EventQueue + Default + Send>(mut e: Engine<Q>, steps: u64) -> (f64, rodgas::Counters, f64) {
+fn time<Q: rodgas::queue::EventQueue + Default + Send>(
+    mut e: Engine<Q>,
+    steps: u64,
+) -> (f64, rodgas::Counters, f64) {
     let t0 = std::time::Instant::now();
     for _ in 0..steps {
         e.step().unwrap();

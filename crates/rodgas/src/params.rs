@@ -288,6 +288,15 @@ impl Controls {
             ));
         }
         let dt = self.resolved_dt(params);
+        if self.warmup / dt > 1e15 {
+            return Err(ParamError::new(
+                "warmup",
+                format!(
+                    "must be at most 1e15 bath steps, got warmup/dt = {:e}",
+                    self.warmup / dt
+                ),
+            ));
+        }
         if self.time / dt > 1e15 {
             return Err(ParamError::new(
                 "time",
