@@ -64,6 +64,8 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Print the closed forms (theory) for a state point.
     Theory(TheoryArgs),
+    /// Every figure of the paper, with theory overlays, checks.json and index.html.
+    Reproduce(crate::reproduce::ReproduceArgs),
 }
 
 #[derive(Args, Debug)]

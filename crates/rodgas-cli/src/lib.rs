@@ -16,6 +16,7 @@ pub mod commands;
 pub mod output;
 pub mod point;
 pub mod progress;
+pub mod reproduce;
 pub mod settings;
 pub mod sweep;
 pub mod theory_adapter;

@@ -26,6 +26,7 @@ fn main() -> ExitCode {
         Command::Run(a) => commands::run(a, &STOP),
         Command::Sweep(a) => commands::sweep(a, &STOP),
         Command::Theory(a) => commands::theory(a),
+        Command::Reproduce(a) => rodgas_cli::reproduce::reproduce(a, &STOP),
     };
     match result {
         Ok(Outcome::Done) => ExitCode::SUCCESS,

@@ -1,0 +1,184 @@
+//! `rodgas reproduce`: every figure of the paper with theory overlays,
+//! error bars, `checks.json` and an `index.html` report.
+//!
+//! The state points of each figure group run in parallel through
+//! [`crate::sweep::run_points`] (finished points are reused on a re-run);
+//! the figures and checks are then functions of the saved results
+//! ([`figures`]), written by `rodgas-plot` as PNG, SVG, CSV and JSON.
+//! `--render-only` re-renders the figures from their CSV and JSON alone.
+//!
+//! Output layout:
+//! ```text
+//! OUT/figNN_<name>.{png,svg,csv,json}   figure, data behind it, its spec
+//! OUT/checks.json                        every simulation-vs-theory comparison
+//! OUT/index.html                         figures, captions, checks table
+//! OUT/points/<point>/                    each state point, as `rodgas run --out`
+//! ```
+
+pub mod figures;
+pub mod plan;
+
+use crate::commands::Outcome;
+use crate::sweep::{run_points, RunOptions};
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use plan::Preset;
+use rodgas_plot::{CheckKind, ReportMeta};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+#[derive(Args, Debug)]
+pub struct ReproduceArgs {
+    /// Output folder [default: out/reproduce-PRESET].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// quick (seconds, for tests), default (<= 10 min on 2 cores), paper (publication statistics, <= 2 h on 2 cores).
+    #[arg(long, default_value = "default")]
+    pub preset: String,
+    /// Figures to make, e.g. 1,4,9 [default: all ten].
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    pub figures: Vec<u32>,
+    /// Worker threads [default: all cores].
+    #[arg(long, value_name = "T")]
+    pub threads: Option<usize>,
+    /// Master seed; each point's seed derives from it and the point's name.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Run every state point again instead of reusing finished ones.
+    #[arg(long)]
+    pub rerun: bool,
+    /// Only re-render the figures of OUT from their saved CSV and JSON.
+    #[arg(long, conflicts_with = "rerun")]
+    pub render_only: bool,
+}
+
+const NAMES: [&str; 10] = [
+    "fig01_temperature",
+    "fig02_pressure",
+    "fig03_compressibility",
+    "fig04_velocity_pdf",
+    "fig05_energy_fluctuations",
+    "fig06_velocity_structure",
+    "fig07_spacing_pdf",
+    "fig08_collision_time_pdf",
+    "fig09_structure_factor",
+    "fig10_msd",
+];
+
+fn selected(args: &ReproduceArgs) -> Result<Vec<u32>> {
+    if let Some(bad) = args.figures.iter().find(|f| !(1..=10).contains(*f)) {
+        bail!("figures must be numbers in 1..=10, got {bad}");
+    }
+    let mut f = if args.figures.is_empty() { (1..=10).collect() } else { args.figures.clone() };
+    f.sort_unstable();
+    f.dedup();
+    Ok(f)
+}
+
+pub fn reproduce(args: &ReproduceArgs, stop: &AtomicBool) -> Result<Outcome> {
+    let figs = selected(args)?;
+    let preset = Preset::named(&args.preset)?;
+    if args.threads == Some(0) {
+        bail!("threads must be >= 1, got 0");
+    }
+    let out = args.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/reproduce-{}", preset.name)));
+    std::fs::create_dir_all(&out).map_err(|e| anyhow::anyhow!("out must be a writable directory: cannot create {}: {e}", out.display()))?;
+    if args.render_only {
+        return render_only(&out, &figs);
+    }
+    let t0 = Instant::now();
+    let (need_density, need_large, need_size) = plan::groups_for(&figs);
+    let mut groups: Vec<(&str, Vec<crate::point::PointSpec>)> = Vec::new();
+    if need_density {
+        groups.push(("figures 1-3 (L = 40, density sweep)", plan::density_points(&preset, args.seed)));
+    }
+    if need_large {
+        groups.push(("figures 4, 6-10 (N = L = large system)", plan::large_points(&preset, args.seed, &figs)));
+    }
+    if need_size {
+        groups.push(("figure 5 (rho = 1, size sweep)", plan::size_points(&preset, args.seed)));
+    }
+    let opts = RunOptions { threads: args.threads, reuse: !args.rerun, stop, progress: true, verbose: false };
+    let mut results = Vec::new();
+    let mut specs = Vec::new();
+    let total: usize = groups.iter().map(|g| g.1.len()).sum();
+    let mut done = 0;
+    for (k, (label, points)) in groups.iter().enumerate() {
+        eprintln!("[{}/{}] {label}: {} state points ({done} of {total} done overall, {:.0} s elapsed)", k + 1, groups.len(), points.len(), t0.elapsed().as_secs_f64());
+        let r = run_points(points, &out.join("points"), &opts)?;
+        if stop.load(Ordering::SeqCst) {
+            eprintln!("interrupted: finished state points are kept in {} and reused on the next run", out.join("points").display());
+            return Ok(Outcome::Interrupted);
+        }
+        // Indices of `r` refer to `points`; shift them into the combined list.
+        let base = specs.len();
+        for mut p in r {
+            p.index += base;
+            results.push(p);
+        }
+        specs.extend(points.iter().cloned());
+        done += points.len();
+    }
+    let sim_time = t0.elapsed().as_secs_f64();
+    let data = figures::Data::new(results, &specs, preset.clone());
+    let mut rendered = Vec::new();
+    let mut checks = Vec::new();
+    for &f in &figs {
+        let (spec, c) = figures::build(&data, f).with_context(|| format!("figure {f}"))?;
+        rendered.push(rodgas_plot::write_figure(&spec, &out).with_context(|| format!("writing figure {f}"))?);
+        checks.extend(c);
+    }
+    checks.extend(figures::extra_checks(&data).unwrap_or_default());
+    rodgas_plot::write_checks_json(&out.join("checks.json"), &checks)?;
+    let wall = t0.elapsed().as_secs_f64();
+    let (pass, fail) = (checks.iter().filter(|c| c.pass).count(), checks.iter().filter(|c| !c.pass).count());
+    let exact_fail = checks.iter().filter(|c| !c.pass && c.kind == CheckKind::Exact).count();
+    let meta = ReportMeta {
+        title: "rodgas: Fluid-like behavior of a one-dimensional granular gas — reproduction".into(),
+        description: format!(
+            "Cecconi, Diotallevi, Marini Bettolo Marconi & Puglisi, inelastic hard rods on a ring in a Kramers bath (σ = γ = 0.2, T_b = m = 1). \
+             Preset \"{}\", master seed {}; {} state points, simulated in {:.0} s, total {:.0} s. Checks: {pass} passed, {fail} failed ({exact_fail} exact failures). \
+             Every number is a block average with its standard error; units: lengths in σ-units as labelled, T in T_b, m = 1.",
+            preset.name, args.seed, specs.len(), sim_time, wall
+        ),
+        generator: format!("rodgas {} (`rodgas reproduce --preset {}`)", env!("CARGO_PKG_VERSION"), preset.name),
+        created: String::new(),
+        wall_time_seconds: Some(wall),
+        parameters: vec![
+            ("preset".into(), preset.name.into()),
+            ("master seed".into(), args.seed.to_string()),
+            ("common parameters".into(), "σ = 0.2, γ = 0.2, T_b = 1, m = 1, Kramers bath, automatic dt".into()),
+            ("Figs. 1-3".into(), format!("L = 40, N = {:?}, production time {}", preset.density_n, preset.density_time)),
+            ("Figs. 4, 6-10".into(), format!("N = L = {}, production time {}", preset.large_n, preset.large_time)),
+            ("Fig. 5".into(), format!("ρ = 1, N = {:?}, production time {}", preset.size_n, preset.size_time)),
+            ("error bars".into(), format!("one standard error from {} blocks", preset.blocks)),
+        ],
+    };
+    rodgas_plot::write_index_html(&out, &rendered, &checks, &meta)?;
+    println!("wrote {} figures (PNG, SVG, CSV, JSON), checks.json and index.html to {}", rendered.len(), out.display());
+    println!("checks: {pass} passed, {fail} failed ({exact_fail} of the exact ones); wall time {wall:.0} s");
+    for c in checks.iter().filter(|c| !c.pass) {
+        println!("  FAIL [{}] {}: {:.5} ± {:.5} vs {:.5} (z = {:.2}) {}", c.figure, c.name, c.value, c.stderr, c.theory, c.z, c.note);
+    }
+    Ok(Outcome::Done)
+}
+
+/// Re-render every selected figure from OUT/NAME.{json,csv}.
+fn render_only(out: &Path, figs: &[u32]) -> Result<Outcome> {
+    let mut n = 0;
+    for &f in figs {
+        let name = NAMES[f as usize - 1];
+        if !out.join(format!("{name}.json")).exists() {
+            continue;
+        }
+        let spec = rodgas_plot::read_figure(out, name)?;
+        rodgas_plot::write_figure(&spec, out)?;
+        n += 1;
+    }
+    if n == 0 {
+        bail!("out holds no figures to render: {} has no figNN_*.json (run `rodgas reproduce` first)", out.display());
+    }
+    println!("re-rendered {n} figures in {} from their CSV and JSON", out.display());
+    Ok(Outcome::Done)
+}

@@ -1,0 +1,190 @@
+//! The state points behind the paper's ten figures (DESIGN §5), per preset.
+//!
+//! Common parameters (paper §III–V): sigma = 0.2, gamma = 0.2, T_b = 1, m = 1.
+//! - group `density` (Figs. 1–3): L = 40, N over rho sigma from 0.02 to 0.8,
+//!   r = 0.6, 0.8 and 1 (the elastic runs check the exact results);
+//! - group `large` (Figs. 4, 6–10): N = L = 1000, r = 1, 0.8, 0.6 with every
+//!   observer, plus free rods (no collisions) for Fig. 10;
+//! - group `size` (Fig. 5): rho = 1, N from 10 to 1000, r = 1, 0.8, 0.6.
+
+use crate::point::PointSpec;
+use crate::sweep::point_seed;
+use anyhow::{bail, Result};
+use rodgas::observe::ObserverConfig;
+use rodgas::{Controls, Params};
+
+/// Run lengths and grids of a preset.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Preset {
+    pub name: &'static str,
+    /// N values at L = 40 (Figs. 1–3).
+    pub density_n: Vec<usize>,
+    pub density_time: f64,
+    /// N = L of the large system (1000 in the paper).
+    pub large_n: usize,
+    pub large_time: f64,
+    /// N values at rho = 1 (Fig. 5).
+    pub size_n: Vec<usize>,
+    pub size_time: f64,
+    pub warmup: f64,
+    pub blocks: usize,
+}
+
+impl Preset {
+    pub fn named(name: &str) -> Result<Preset> {
+        Ok(match name {
+            // Seconds: for the test suite; shapes only roughly visible.
+            "quick" => Preset {
+                name: "quick",
+                density_n: vec![8, 40, 80, 120],
+                density_time: 60.0,
+                large_n: 200,
+                large_time: 80.0,
+                size_n: vec![10, 50, 200],
+                size_time: 100.0,
+                warmup: 10.0,
+                blocks: 16,
+            },
+            // The README's main job: <= 10 minutes on 2 cores.
+            "default" => Preset {
+                name: "default",
+                density_n: vec![4, 8, 16, 24, 32, 40, 60, 80, 100, 120, 140, 160],
+                density_time: 2_500.0,
+                large_n: 1000,
+                large_time: 6_000.0,
+                size_n: vec![10, 20, 50, 100, 200, 500, 1000],
+                size_time: 3_000.0,
+                warmup: 200.0,
+                blocks: 32,
+            },
+            // Publication statistics: <= 2 hours on 2 cores.
+            "paper" => Preset {
+                name: "paper",
+                density_n: vec![4, 8, 12, 16, 20, 24, 32, 40, 50, 60, 70, 80, 90, 100, 110, 120, 130, 140, 150, 160],
+                density_time: 20_000.0,
+                large_n: 1000,
+                large_time: 60_000.0,
+                size_n: vec![10, 20, 50, 100, 200, 500, 1000],
+                size_time: 25_000.0,
+                warmup: 500.0,
+                blocks: 64,
+            },
+            other => bail!("preset must be one of quick, default, paper, got {other:?}"),
+        })
+    }
+}
+
+/// The restitutions of the paper's figures.
+pub const RESTITUTIONS: [f64; 3] = [1.0, 0.8, 0.6];
+/// Figs. 1–3 show r = 0.6 and 0.8 (and the elastic reference).
+pub const DENSITY_L: f64 = 40.0;
+
+/// Base parameters of the paper (sigma = gamma = 0.2, T_b = m = 1).
+pub fn paper_params(n: usize, length: f64, restitution: f64) -> Params {
+    Params { n, length, restitution, ..Params::default() }
+}
+
+/// Point names identify points across runs: the seed derives from the name,
+/// so selecting other figures or presets never changes a point's numbers.
+pub fn density_name(r: f64, n: usize) -> String {
+    format!("density_r{r}_n{n}")
+}
+pub fn large_name(r: Option<f64>) -> String {
+    match r {
+        Some(r) => format!("large_r{r}"),
+        None => "large_free".into(),
+    }
+}
+pub fn size_name(r: f64, n: usize) -> String {
+    format!("size_r{r}_n{n}")
+}
+
+/// FNV-1a hash of a name (stable across platforms and versions).
+fn name_hash(name: &str) -> u64 {
+    name.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3))
+}
+
+fn spec(name: String, params: Params, time: f64, preset: &Preset, seed: u64, observers: ObserverConfig) -> PointSpec {
+    let controls = Controls {
+        warmup: preset.warmup,
+        time,
+        seed: point_seed(seed, name_hash(&name)),
+        blocks: preset.blocks,
+        ..Controls::default()
+    };
+    PointSpec { name, params, controls, observers }
+}
+
+/// Which point groups the selected figures need.
+pub fn groups_for(figures: &[u32]) -> (bool, bool, bool) {
+    let density = figures.iter().any(|f| matches!(f, 1..=3));
+    let size = figures.contains(&5);
+    let large = figures.iter().any(|f| matches!(f, 4 | 6..=10));
+    (density, large, size)
+}
+
+pub fn density_points(p: &Preset, seed: u64) -> Vec<PointSpec> {
+    let mut v = Vec::new();
+    for r in RESTITUTIONS {
+        for &n in &p.density_n {
+            v.push(spec(density_name(r, n), paper_params(n, DENSITY_L, r), p.density_time, p, seed, ObserverConfig::scalars_only()));
+        }
+    }
+    v
+}
+
+pub fn large_points(p: &Preset, seed: u64, figures: &[u32]) -> Vec<PointSpec> {
+    let n = p.large_n;
+    let mut v: Vec<PointSpec> = RESTITUTIONS
+        .iter()
+        .map(|&r| spec(large_name(Some(r)), paper_params(n, n as f64, r), p.large_time, p, seed, ObserverConfig::all()))
+        .collect();
+    if figures.contains(&10) {
+        let free = Params { collisions: false, ..paper_params(n, n as f64, 1.0) };
+        let obs = ObserverConfig { msd: true, ..ObserverConfig::scalars_only() };
+        v.push(spec(large_name(None), free, p.large_time, p, seed, obs));
+    }
+    v
+}
+
+pub fn size_points(p: &Preset, seed: u64) -> Vec<PointSpec> {
+    let mut v = Vec::new();
+    for r in RESTITUTIONS {
+        for &n in &p.size_n {
+            v.push(spec(size_name(r, n), paper_params(n, n as f64, r), p.size_time, p, seed, ObserverConfig::scalars_only()));
+        }
+    }
+    v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_cover_the_paper_ranges() {
+        for name in ["quick", "default", "paper"] {
+            let p = Preset::named(name).unwrap();
+            let rs: Vec<f64> = p.density_n.iter().map(|&n| n as f64 * 0.2 / DENSITY_L).collect();
+            assert!(rs.iter().all(|&x| x < 1.0));
+            if name != "quick" {
+                assert!(rs[0] <= 0.02 + 1e-12 && *rs.last().unwrap() >= 0.8 - 1e-12, "{name}: {rs:?}");
+                assert_eq!(p.large_n, 1000);
+                assert!(p.size_n[0] <= 10 && *p.size_n.last().unwrap() >= 1000);
+            }
+        }
+        assert!(Preset::named("nope").is_err());
+    }
+
+    #[test]
+    fn seeds_depend_on_the_name_only() {
+        let p = Preset::named("quick").unwrap();
+        let a = density_points(&p, 1);
+        let b = density_points(&Preset { density_n: vec![40], ..p.clone() }, 1);
+        let a40 = a.iter().find(|s| s.name == density_name(0.6, 40)).unwrap();
+        let b40 = b.iter().find(|s| s.name == density_name(0.6, 40)).unwrap();
+        assert_eq!(a40.controls.seed, b40.controls.seed);
+        assert_ne!(a[0].controls.seed, a[1].controls.seed);
+        assert_ne!(density_points(&p, 2)[0].controls.seed, a[0].controls.seed);
+    }
+}
