@@ -70,7 +70,11 @@ fn selected(args: &ReproduceArgs) -> Result<Vec<u32>> {
     if let Some(bad) = args.figures.iter().find(|f| !(1..=10).contains(*f)) {
         bail!("figures must be numbers in 1..=10, got {bad}");
     }
-    let mut f = if args.figures.is_empty() { (1..=10).collect() } else { args.figures.clone() };
+    let mut f = if args.figures.is_empty() {
+        (1..=10).collect()
+    } else {
+        args.figures.clone()
+    };
     f.sort_unstable();
     f.dedup();
     Ok(f)
@@ -82,33 +86,65 @@ pub fn reproduce(args: &ReproduceArgs, stop: &AtomicBool) -> Result<Outcome> {
     if args.threads == Some(0) {
         bail!("threads must be >= 1, got 0");
     }
-    let out = args.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/reproduce-{}", preset.name)));
-    std::fs::create_dir_all(&out).map_err(|e| anyhow::anyhow!("out must be a writable directory: cannot create {}: {e}", out.display()))?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("out/reproduce-{}", preset.name)));
     if args.render_only {
         return render_only(&out, &figs);
     }
+    std::fs::create_dir_all(&out).map_err(|e| {
+        anyhow::anyhow!(
+            "out must be a writable directory: cannot create {}: {e}",
+            out.display()
+        )
+    })?;
     let t0 = Instant::now();
     let (need_density, need_large, need_size) = plan::groups_for(&figs);
     let mut groups: Vec<(&str, Vec<crate::point::PointSpec>)> = Vec::new();
     if need_density {
-        groups.push(("figures 1-3 (L = 40, density sweep)", plan::density_points(&preset, args.seed)));
+        groups.push((
+            "figures 1-3 (L = 40, density sweep)",
+            plan::density_points(&preset, args.seed),
+        ));
     }
     if need_large {
-        groups.push(("figures 4, 6-10 (N = L = large system)", plan::large_points(&preset, args.seed, &figs)));
+        groups.push((
+            "figures 4, 6-10 (N = L = large system)",
+            plan::large_points(&preset, args.seed, &figs),
+        ));
     }
     if need_size {
-        groups.push(("figure 5 (rho = 1, size sweep)", plan::size_points(&preset, args.seed)));
+        groups.push((
+            "figure 5 (rho = 1, size sweep)",
+            plan::size_points(&preset, args.seed),
+        ));
     }
-    let opts = RunOptions { threads: args.threads, reuse: !args.rerun, stop, progress: true, verbose: false };
+    let opts = RunOptions {
+        threads: args.threads,
+        reuse: !args.rerun,
+        stop,
+        progress: true,
+        verbose: false,
+    };
     let mut results = Vec::new();
     let mut specs = Vec::new();
     let total: usize = groups.iter().map(|g| g.1.len()).sum();
     let mut done = 0;
     for (k, (label, points)) in groups.iter().enumerate() {
-        eprintln!("[{}/{}] {label}: {} state points ({done} of {total} done overall, {:.0} s elapsed)", k + 1, groups.len(), points.len(), t0.elapsed().as_secs_f64());
+        eprintln!(
+            "[{}/{}] {label}: {} state points ({done} of {total} done overall, {:.0} s elapsed)",
+            k + 1,
+            groups.len(),
+            points.len(),
+            t0.elapsed().as_secs_f64()
+        );
         let r = run_points(points, &out.join("points"), &opts)?;
         if stop.load(Ordering::SeqCst) {
-            eprintln!("interrupted: finished state points are kept in {} and reused on the next run", out.join("points").display());
+            eprintln!(
+                "interrupted: finished state points are kept in {} and reused on the next run",
+                out.join("points").display()
+            );
             return Ok(Outcome::Interrupted);
         }
         // Indices of `r` refer to `points`; shift them into the combined list.
@@ -126,14 +162,23 @@ pub fn reproduce(args: &ReproduceArgs, stop: &AtomicBool) -> Result<Outcome> {
     let mut checks = Vec::new();
     for &f in &figs {
         let (spec, c) = figures::build(&data, f).with_context(|| format!("figure {f}"))?;
-        rendered.push(rodgas_plot::write_figure(&spec, &out).with_context(|| format!("writing figure {f}"))?);
+        rendered.push(
+            rodgas_plot::write_figure(&spec, &out)
+                .with_context(|| format!("writing figure {f}"))?,
+        );
         checks.extend(c);
     }
     checks.extend(figures::extra_checks(&data).unwrap_or_default());
     rodgas_plot::write_checks_json(&out.join("checks.json"), &checks)?;
     let wall = t0.elapsed().as_secs_f64();
-    let (pass, fail) = (checks.iter().filter(|c| c.pass).count(), checks.iter().filter(|c| !c.pass).count());
-    let exact_fail = checks.iter().filter(|c| !c.pass && c.kind == CheckKind::Exact).count();
+    let (pass, fail) = (
+        checks.iter().filter(|c| c.pass).count(),
+        checks.iter().filter(|c| !c.pass).count(),
+    );
+    let exact_fail = checks
+        .iter()
+        .filter(|c| !c.pass && c.kind == CheckKind::Exact)
+        .count();
     let meta = ReportMeta {
         title: "rodgas: Fluid-like behavior of a one-dimensional granular gas — reproduction".into(),
         description: format!(
@@ -156,10 +201,17 @@ pub fn reproduce(args: &ReproduceArgs, stop: &AtomicBool) -> Result<Outcome> {
         ],
     };
     rodgas_plot::write_index_html(&out, &rendered, &checks, &meta)?;
-    println!("wrote {} figures (PNG, SVG, CSV, JSON), checks.json and index.html to {}", rendered.len(), out.display());
+    println!(
+        "wrote {} figures (PNG, SVG, CSV, JSON), checks.json and index.html to {}",
+        rendered.len(),
+        out.display()
+    );
     println!("checks: {pass} passed, {fail} failed ({exact_fail} of the exact ones); wall time {wall:.0} s");
     for c in checks.iter().filter(|c| !c.pass) {
-        println!("  FAIL [{}] {}: {:.5} ± {:.5} vs {:.5} (z = {:.2}) {}", c.figure, c.name, c.value, c.stderr, c.theory, c.z, c.note);
+        println!(
+            "  FAIL [{}] {}: {:.5} ± {:.5} vs {:.5} (z = {:.2}) {}",
+            c.figure, c.name, c.value, c.stderr, c.theory, c.z, c.note
+        );
     }
     Ok(Outcome::Done)
 }
@@ -177,8 +229,14 @@ fn render_only(out: &Path, figs: &[u32]) -> Result<Outcome> {
         n += 1;
     }
     if n == 0 {
-        bail!("out holds no figures to render: {} has no figNN_*.json (run `rodgas reproduce` first)", out.display());
+        bail!(
+            "out holds no figures to render: {} has no figNN_*.json (run `rodgas reproduce` first)",
+            out.display()
+        );
     }
-    println!("re-rendered {n} figures in {} from their CSV and JSON", out.display());
+    println!(
+        "re-rendered {n} figures in {} from their CSV and JSON",
+        out.display()
+    );
     Ok(Outcome::Done)
 }

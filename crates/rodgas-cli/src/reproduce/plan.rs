@@ -37,12 +37,12 @@ impl Preset {
             "quick" => Preset {
                 name: "quick",
                 density_n: vec![8, 40, 80, 120],
-                density_time: 60.0,
+                density_time: 300.0,
                 large_n: 200,
-                large_time: 80.0,
+                large_time: 500.0,
                 size_n: vec![10, 50, 200],
-                size_time: 100.0,
-                warmup: 10.0,
+                size_time: 400.0,
+                warmup: 20.0,
                 blocks: 16,
             },
             // The README's main job: <= 10 minutes on 2 cores.
@@ -60,7 +60,10 @@ impl Preset {
             // Publication statistics: <= 2 hours on 2 cores.
             "paper" => Preset {
                 name: "paper",
-                density_n: vec![4, 8, 12, 16, 20, 24, 32, 40, 50, 60, 70, 80, 90, 100, 110, 120, 130, 140, 150, 160],
+                density_n: vec![
+                    4, 8, 12, 16, 20, 24, 32, 40, 50, 60, 70, 80, 90, 100, 110, 120, 130, 140, 150,
+                    160,
+                ],
                 density_time: 20_000.0,
                 large_n: 1000,
                 large_time: 60_000.0,
@@ -81,7 +84,12 @@ pub const DENSITY_L: f64 = 40.0;
 
 /// Base parameters of the paper (sigma = gamma = 0.2, T_b = m = 1).
 pub fn paper_params(n: usize, length: f64, restitution: f64) -> Params {
-    Params { n, length, restitution, ..Params::default() }
+    Params {
+        n,
+        length,
+        restitution,
+        ..Params::default()
+    }
 }
 
 /// Point names identify points across runs: the seed derives from the name,
@@ -101,10 +109,19 @@ pub fn size_name(r: f64, n: usize) -> String {
 
 /// FNV-1a hash of a name (stable across platforms and versions).
 fn name_hash(name: &str) -> u64 {
-    name.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3))
+    name.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
+    })
 }
 
-fn spec(name: String, params: Params, time: f64, preset: &Preset, seed: u64, observers: ObserverConfig) -> PointSpec {
+fn spec(
+    name: String,
+    params: Params,
+    time: f64,
+    preset: &Preset,
+    seed: u64,
+    observers: ObserverConfig,
+) -> PointSpec {
     let controls = Controls {
         warmup: preset.warmup,
         time,
@@ -112,7 +129,12 @@ fn spec(name: String, params: Params, time: f64, preset: &Preset, seed: u64, obs
         blocks: preset.blocks,
         ..Controls::default()
     };
-    PointSpec { name, params, controls, observers }
+    PointSpec {
+        name,
+        params,
+        controls,
+        observers,
+    }
 }
 
 /// Which point groups the selected figures need.
@@ -127,7 +149,14 @@ pub fn density_points(p: &Preset, seed: u64) -> Vec<PointSpec> {
     let mut v = Vec::new();
     for r in RESTITUTIONS {
         for &n in &p.density_n {
-            v.push(spec(density_name(r, n), paper_params(n, DENSITY_L, r), p.density_time, p, seed, ObserverConfig::scalars_only()));
+            v.push(spec(
+                density_name(r, n),
+                paper_params(n, DENSITY_L, r),
+                p.density_time,
+                p,
+                seed,
+                ObserverConfig::scalars_only(),
+            ));
         }
     }
     v
@@ -137,11 +166,26 @@ pub fn large_points(p: &Preset, seed: u64, figures: &[u32]) -> Vec<PointSpec> {
     let n = p.large_n;
     let mut v: Vec<PointSpec> = RESTITUTIONS
         .iter()
-        .map(|&r| spec(large_name(Some(r)), paper_params(n, n as f64, r), p.large_time, p, seed, ObserverConfig::all()))
+        .map(|&r| {
+            spec(
+                large_name(Some(r)),
+                paper_params(n, n as f64, r),
+                p.large_time,
+                p,
+                seed,
+                ObserverConfig::all(),
+            )
+        })
         .collect();
     if figures.contains(&10) {
-        let free = Params { collisions: false, ..paper_params(n, n as f64, 1.0) };
-        let obs = ObserverConfig { msd: true, ..ObserverConfig::scalars_only() };
+        let free = Params {
+            collisions: false,
+            ..paper_params(n, n as f64, 1.0)
+        };
+        let obs = ObserverConfig {
+            msd: true,
+            ..ObserverConfig::scalars_only()
+        };
         v.push(spec(large_name(None), free, p.large_time, p, seed, obs));
     }
     v
@@ -151,7 +195,14 @@ pub fn size_points(p: &Preset, seed: u64) -> Vec<PointSpec> {
     let mut v = Vec::new();
     for r in RESTITUTIONS {
         for &n in &p.size_n {
-            v.push(spec(size_name(r, n), paper_params(n, n as f64, r), p.size_time, p, seed, ObserverConfig::scalars_only()));
+            v.push(spec(
+                size_name(r, n),
+                paper_params(n, n as f64, r),
+                p.size_time,
+                p,
+                seed,
+                ObserverConfig::scalars_only(),
+            ));
         }
     }
     v
@@ -165,10 +216,17 @@ mod tests {
     fn presets_cover_the_paper_ranges() {
         for name in ["quick", "default", "paper"] {
             let p = Preset::named(name).unwrap();
-            let rs: Vec<f64> = p.density_n.iter().map(|&n| n as f64 * 0.2 / DENSITY_L).collect();
+            let rs: Vec<f64> = p
+                .density_n
+                .iter()
+                .map(|&n| n as f64 * 0.2 / DENSITY_L)
+                .collect();
             assert!(rs.iter().all(|&x| x < 1.0));
             if name != "quick" {
-                assert!(rs[0] <= 0.02 + 1e-12 && *rs.last().unwrap() >= 0.8 - 1e-12, "{name}: {rs:?}");
+                assert!(
+                    rs[0] <= 0.02 + 1e-12 && *rs.last().unwrap() >= 0.8 - 1e-12,
+                    "{name}: {rs:?}"
+                );
                 assert_eq!(p.large_n, 1000);
                 assert!(p.size_n[0] <= 10 && *p.size_n.last().unwrap() >= 1000);
             }
@@ -180,7 +238,13 @@ mod tests {
     fn seeds_depend_on_the_name_only() {
         let p = Preset::named("quick").unwrap();
         let a = density_points(&p, 1);
-        let b = density_points(&Preset { density_n: vec![40], ..p.clone() }, 1);
+        let b = density_points(
+            &Preset {
+                density_n: vec![40],
+                ..p.clone()
+            },
+            1,
+        );
         let a40 = a.iter().find(|s| s.name == density_name(0.6, 40)).unwrap();
         let b40 = b.iter().find(|s| s.name == density_name(0.6, 40)).unwrap();
         assert_eq!(a40.controls.seed, b40.controls.seed);

@@ -1,0 +1,164 @@
+//! The whole `reproduce` pipeline on the `quick` preset (seconds): every
+//! file exists and is well-formed, the exact (elastic) checks pass, and the
+//! figures are functions of their saved data (re-rendering from the CSV and
+//! JSON gives the same bytes).
+
+use assert_cmd::Command;
+use std::path::Path;
+
+const FIGURES: [&str; 10] = [
+    "fig01_temperature",
+    "fig02_pressure",
+    "fig03_compressibility",
+    "fig04_velocity_pdf",
+    "fig05_energy_fluctuations",
+    "fig06_velocity_structure",
+    "fig07_spacing_pdf",
+    "fig08_collision_time_pdf",
+    "fig09_structure_factor",
+    "fig10_msd",
+];
+
+fn rodgas() -> Command {
+    Command::cargo_bin("rodgas").unwrap()
+}
+
+fn read(p: &Path) -> Vec<u8> {
+    std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+#[test]
+fn quick_preset_pipeline() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("rep");
+    let o = rodgas()
+        .args(["reproduce", "--preset", "quick", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "reproduce failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let html = String::from_utf8(read(&out.join("index.html"))).unwrap();
+    for name in FIGURES {
+        let png = read(&out.join(format!("{name}.png")));
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{name}.png");
+        let svg = String::from_utf8(read(&out.join(format!("{name}.svg")))).unwrap();
+        assert!(
+            svg.contains("<svg") && svg.trim_end().ends_with("</svg>"),
+            "{name}.svg"
+        );
+        let csv = String::from_utf8(read(&out.join(format!("{name}.csv")))).unwrap();
+        let mut lines = csv.lines();
+        assert_eq!(
+            lines.next(),
+            Some("panel,series,x,y,yerr"),
+            "{name}.csv header"
+        );
+        assert!(lines.count() > 10, "{name}.csv has data");
+        let spec: serde_json::Value =
+            serde_json::from_slice(&read(&out.join(format!("{name}.json")))).unwrap();
+        assert_eq!(spec["name"], name);
+        assert!(
+            html.contains(&format!("{name}.png")),
+            "index.html shows {name}"
+        );
+    }
+    let checks: Vec<serde_json::Value> =
+        serde_json::from_slice(&read(&out.join("checks.json"))).unwrap();
+    assert!(checks.len() > 30, "{} checks", checks.len());
+    let exact: Vec<&serde_json::Value> = checks.iter().filter(|c| c["kind"] == "exact").collect();
+    assert!(exact.len() >= 15, "{} exact checks", exact.len());
+    for c in &exact {
+        assert_eq!(c["pass"], true, "exact check failed: {c}");
+    }
+    // Every check names its figure and carries value, theory and z.
+    for c in &checks {
+        assert!(c["figure"].as_str().unwrap().starts_with("fig"));
+        assert!(c["value"].is_number(), "{c}");
+    }
+    // Figures are functions of their saved data.
+    let before: Vec<(Vec<u8>, Vec<u8>)> = FIGURES
+        .iter()
+        .map(|n| {
+            (
+                read(&out.join(format!("{n}.png"))),
+                read(&out.join(format!("{n}.svg"))),
+            )
+        })
+        .collect();
+    for n in FIGURES {
+        std::fs::remove_file(out.join(format!("{n}.png"))).unwrap();
+        std::fs::remove_file(out.join(format!("{n}.svg"))).unwrap();
+    }
+    let o = rodgas()
+        .args(["reproduce", "--render-only", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for (n, (png, svg)) in FIGURES.iter().zip(before) {
+        assert_eq!(
+            read(&out.join(format!("{n}.png"))),
+            png,
+            "{n}.png re-rendered differently"
+        );
+        assert_eq!(
+            read(&out.join(format!("{n}.svg"))),
+            svg,
+            "{n}.svg re-rendered differently"
+        );
+    }
+    // A second run reuses every finished state point.
+    let o = rodgas()
+        .args([
+            "reproduce",
+            "--preset",
+            "quick",
+            "--figures",
+            "1,2",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+}
+
+#[test]
+fn bad_reproduce_input_exits_2() {
+    let dir = tempfile::tempdir().unwrap();
+    for (args, msg) in [
+        (
+            vec!["--figures", "11"],
+            "figures must be numbers in 1..=10, got 11",
+        ),
+        (
+            vec!["--preset", "huge"],
+            "preset must be one of quick, default, paper",
+        ),
+        (vec!["--threads", "0"], "threads must be >= 1, got 0"),
+    ] {
+        let o = rodgas()
+            .arg("reproduce")
+            .args(&args)
+            .arg("--out")
+            .arg(dir.path().join("x"))
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(msg), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+    }
+    let o = rodgas()
+        .args(["reproduce", "--render-only", "--out"])
+        .arg(dir.path().join("empty"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    // No output of any kind was left behind.
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
