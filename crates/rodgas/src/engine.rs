@@ -467,7 +467,7 @@ pub struct StepTotals {
 }
 
 impl Engine<BucketQueue> {
-    /// A new system on a lattice with Maxwellian velocities.
+    /// A new system in an equilibrium hard-rod configuration ([`State::equilibrium`]) with Maxwellian velocities.
     pub fn new(params: &Params, controls: &Controls) -> Result<Self, EngineError> {
         Self::with_queue(params, controls, BucketQueue::default())
     }
@@ -479,7 +479,7 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
         params.validate()?;
         controls.validate(params)?;
         let noise = Noise::new(controls.seed);
-        let state = State::lattice(params, &noise);
+        let state = State::equilibrium(params, &noise);
         Self::from_state(params, controls, state, queue)
     }
 

@@ -48,6 +48,33 @@ impl State {
         }
     }
 
+    /// An equilibrium hard-rod configuration with Maxwellian velocities at
+    /// T_b (or T = 1 when T_b = 0): the N gaps g_i = x_i - x_{i-1} - sigma are
+    /// a uniform random partition of the free length F = L - N sigma, drawn
+    /// as F E_i / sum E (E_i independent standard exponentials). This is the
+    /// exact equilibrium of elastic rods (configurational weight uniform on
+    /// the simplex of gaps, DESIGN §4), so long-wavelength density modes,
+    /// which relax in ~ S(0)/(D0 k^2), need no warm-up to build up from a
+    /// lattice. For free rods (sigma is ignored) it is the ideal gas.
+    pub fn equilibrium(p: &Params, noise: &Noise) -> Self {
+        let n = p.n;
+        let sigma = if p.collisions { p.sigma } else { 0.0 };
+        let free = p.length - n as f64 * sigma;
+        let key = noise.step_key(1, Purpose::Init);
+        let e: Vec<f64> = (0..n).map(|i| key.rod(i as u64).exponential()).collect();
+        let total: f64 = e.iter().sum();
+        let mut x = Vec::with_capacity(n);
+        let mut pos = 0.5 * sigma;
+        for g in &e {
+            x.push(pos);
+            // Gap after this rod, so that the seam gap is the last one.
+            pos += sigma + free * g / total;
+        }
+        let mut s = Self::lattice(p, noise);
+        s.x = x;
+        s
+    }
+
     pub fn n(&self) -> usize {
         self.x.len()
     }

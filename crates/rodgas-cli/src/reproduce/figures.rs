@@ -603,7 +603,7 @@ pub fn fig3(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
         .color(color_of(0.6)),
     )
     .series(
-        Series::function("1", SeriesKind::Dashed, 0.0, 0.8, 2, Scale::Linear, |_| 1.0)
+        Series::function("elastic: 1", SeriesKind::Dashed, 0.0, 0.8, 2, Scale::Linear, |_| 1.0)
             .color(color_of(1.0)),
     );
     let mut checks = Vec::new();
@@ -645,7 +645,7 @@ pub fn fig3(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
         "paper: the inelastic gas is more compressible than the elastic one",
     ));
     let caption = format!(
-        "Paper (Fig. 3): the inelastic system (r = 0.6) responds to compression much more than the elastic one; the inset shows the ratio. \
+        "Paper (Fig. 3): the inelastic system (r = 0.6) responds to compression much more than the elastic one; the right panel (the paper's inset) shows the ratio to the elastic χ_T. \
          Measured by central differences of the pressure sweep (errors propagated): χ_T(0.6)/χ_T^el exceeds 1 by more than 2σ at {above} of {} densities, \
          up to {:.2} ± {:.2}.",
         ry.len(),
@@ -657,7 +657,8 @@ pub fn fig3(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
         "Compressibility vs density, r = 0.6",
         fit_log_y(panel),
     )
-    .inset(inset, 0.42, 0.04, 0.55, 0.45)
+    .side_by_side(inset)
+    .size(1400, 650)
     .caption(&caption);
     Ok((fig, checks))
 }
@@ -874,7 +875,7 @@ pub fn fig6(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
         Axis::log("wave number (labels)", "k", ""),
         Axis::log("velocity structure function", "S_v(k)", "T_b/m"),
     )
-    .legend(Legend::UpperRight);
+    .legend(Legend::LowerLeft);
     let mut checks = Vec::new();
     let mut rise = Vec::new();
     for r in RESTITUTIONS {
@@ -936,13 +937,9 @@ pub fn fig6(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
         )
         .series(
             Series::function(
-                "guide ∝ k^{-1/2}",
-                SeriesKind::Guide,
-                0.02,
-                1.0,
-                20,
+                "guide ∝ k^{-1/2}", SeriesKind::Guide, 0.12, 1.5, 20,
                 Scale::Log,
-                |k| 0.12 * k.powf(-0.5),
+                |k| 0.62 * (k / 0.3).powf(-0.5),
             )
             .color(6),
         );
@@ -1141,11 +1138,7 @@ pub fn fig8(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
     }
     right = right.series(
         Series::function(
-            "e^{-x}",
-            SeriesKind::Line,
-            0.0,
-            8.0,
-            100,
+            "e^{-x}", SeriesKind::Line, 0.0, 25.0, 200,
             Scale::Linear,
             |s| (-s).exp(),
         )
@@ -1153,7 +1146,7 @@ pub fn fig8(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
     );
     let caption = format!(
         "Paper (Fig. 8): the distribution of times between collisions stays close to the exponential law for all r, apart from a rescaling with the thermal velocity. \
-         Measured mean intervals ⟨t⟩ = {:.3}, {:.3}, {:.3} (r = 1, 0.8, 0.6); the total-variation distance to e^{{-t/⟨t⟩}}/⟨t⟩ is {:.0}%, {:.0}%, {:.0}% of the probability.",
+         Measured mean intervals ⟨t⟩ = {:.3}, {:.3}, {:.3} (r = 1, 0.8, 0.6); the total-variation distance to e^{{-t/⟨t⟩}}/⟨t⟩ is {:.0}%, {:.0}%, {:.0}% of the probability: close to exponential for r = 1 and 0.8 over the first few ⟨t⟩, but the inelastic gas has clearly more short intervals and a fatter tail beyond 3⟨t⟩ (visible on the log scale), so we confirm the paper's claim only roughly.",
         devs[0].2, devs[1].2, devs[2].2, 100.0 * devs[0].1, 100.0 * devs[1].1, 100.0 * devs[2].1
     );
     Ok((
@@ -1180,6 +1173,7 @@ pub fn fig9(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
     .legend(Legend::UpperRight);
     let mut checks = Vec::new();
     let mut small = Vec::new();
+    let mut k_slow_all: Option<f64> = None;
     for r in RESTITUTIONS {
         let t = d.table(&large(r), "structure_factor")?;
         let (k, s, e) = (col(&t, "k")?, col(&t, "s")?, col(&t, "stderr")?);
@@ -1203,6 +1197,7 @@ pub fn fig9(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
             / d.point(&large(r))?.summary.run.info.blocks as f64;
         let s0 = theory::percus_structure_factor_k0(rho, sigma);
         let k_slow = (10.0 * s0 / (theory::diffusion_coefficient_free(&pt) * t_block)).sqrt();
+        k_slow_all = Some(k_slow);
         let idx: Vec<usize> = (0..k.len())
             .filter(|&i| k[i] > k_slow && k[i] * sigma < 0.1)
             .collect();
@@ -1234,6 +1229,10 @@ pub fn fig9(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
             ));
         }
     }
+    if let Some(ks) = k_slow_all {
+        let (lo, hi) = (0.05, 10.0);
+        panel = panel.series(Series::guide("left of this line: modes slower than t_block/10 (errors unreliable)", vec![ks * sigma, ks * sigma], vec![lo, hi]).color(3));
+    }
     for w in small.windows(2) {
         checks.push(exceeds(
             &format!(
@@ -1261,7 +1260,7 @@ pub fn fig9(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
     );
     let caption = format!(
         "Paper (Fig. 9): S(k) of the elastic gas follows the Percus formula; the inelastic gas has a peak at small k that grows as r decreases (clustering, long-range correlations). \
-         Measured mean S over the small-k window (modes relaxing within a tenth of a block, up to kσ = 0.1): {:.3} ± {:.3} (r = 1; Percus S(0) = {:.3}), {:.3} ± {:.3} (r = 0.8), {:.3} ± {:.3} (r = 0.6). Data averaged in log-spaced k bins for display; the CSV of the run holds every mode.",
+         Measured mean S over the small-k window (modes relaxing within a tenth of a block, up to kσ = 0.1): {:.3} ± {:.3} (r = 1; Percus S(0) = {:.3}), {:.3} ± {:.3} (r = 0.8), {:.3} ± {:.3} (r = 0.6). Modes left of the vertical line relax more slowly than a tenth of a block (in ~S(k)/(D₀k²)), so their error bars are underestimated and the peak there needs the paper preset; data averaged in log-spaced k bins for display (the run's CSV holds every mode).",
         small[0].1.mean, small[0].1.stderr, theory::percus_structure_factor_k0(rho, sigma), small[1].1.mean, small[1].1.stderr, small[2].1.mean, small[2].1.stderr
     );
     Ok((
@@ -1327,9 +1326,12 @@ pub fn fig10(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
         ),
     ] {
         let t = d.table(&name, "msd")?;
-        let (x, y, e) = (col(&t, "t")?, col(&t, "msd")?, col(&t, "stderr")?);
+        let (x, y, e, o) = (col(&t, "t")?, col(&t, "msd")?, col(&t, "stderr")?, col(&t, "n_origins")?);
         // Drop the last lags, seen from too few time origins for an error bar.
+        let keep: Vec<bool> = o.iter().map(|&n| n >= 20.0).collect();
         let (xs, ys, es) = filter3(&x, &y, &e, |_, y, e| e.is_finite() && y > 0.0);
+        let n_ok = keep.iter().take_while(|k| **k).count();
+        let (xs, ys, es) = (xs[..n_ok.min(xs.len())].to_vec(), ys[..n_ok.min(ys.len())].to_vec(), es[..n_ok.min(es.len())].to_vec());
         panel = panel.series(
             Series::line_markers(
                 label,
@@ -1356,8 +1358,8 @@ pub fn fig10(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
             ));
         }
         if name == large(1.0) {
-            // Harris law at the longest lags with an error bar (asymptotic: approximate).
-            let k = xs.len().saturating_sub(3);
+            // Harris law at the longest lag seen from >= 50 origins (asymptotic: approximate).
+            let k = o.iter().take_while(|&&n| n >= 50.0).count().min(xs.len()).saturating_sub(1);
             if k > 0 {
                 let harris = theory::msd_single_file(xs[k], &p1);
                 checks.push(approx(
