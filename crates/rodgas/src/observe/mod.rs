@@ -36,7 +36,8 @@ pub struct ObserverConfig {
     pub velocity_pdf: bool,
     /// Centre-to-centre spacing histogram P(dx) ([`SpacingPdf`]).
     pub spacing_pdf: bool,
-    /// Histogram of the times between successive collisions of one rod ([`CollisionTimePdf`]).
+    /// Histogram of the times between successive collisions of one rod
+    /// ([`CollisionTimePdf`]; runs with collisions and N >= 2 only).
     pub collision_time_pdf: bool,
     /// Static structure factor S(k), k = 2 pi n/L ([`StructureFactor`]).
     pub structure_factor: bool,
@@ -222,6 +223,12 @@ fn steps_for(time: f64, dt: f64) -> u64 {
 /// order of the fields of [`ObserverConfig`]. The caller owns them and passes
 /// `&mut` references to [`crate::run::run`].
 ///
+/// Free rods (`collisions == false`) pass each other: `spacing_pdf` then
+/// uses the sorted ring positions (x mod L) and the range [0, range L/N);
+/// `structure_factor` uses x mod L as always; `velocity_structure` stays
+/// over labels (flat, the rods being independent); `collision_time_pdf` is
+/// left out (there are no collisions), as it is for a single rod.
+///
 /// # Panics
 /// If `cfg` fails [`ObserverConfig::validate`].
 pub fn build(p: &Params, layout: &Layout, cfg: &ObserverConfig) -> Vec<Box<dyn Observer + Send>> {
@@ -257,7 +264,7 @@ pub fn build(p: &Params, layout: &Layout, cfg: &ObserverConfig) -> Vec<Box<dyn O
             !p.collisions,
         )));
     }
-    if cfg.collision_time_pdf {
+    if cfg.collision_time_pdf && p.collisions && p.n >= 2 {
         v.push(Box::new(CollisionTimePdf::new(
             layout,
             p.n,

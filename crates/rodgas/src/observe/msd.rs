@@ -19,14 +19,23 @@
 //! groups share little of the trajectory; the standard error is the
 //! delete-one-group jackknife of the ratio (sum of squared displacements) /
 //! (number of origins) over groups that have origins. It is NaN when fewer
-//! than two groups have origins (lags above about a third of the run): a
-//! single run cannot tell the error there. Rods' spread is not used: in
+//! than [`MIN_ERROR_GROUPS`] groups have origins (lags above about a fifth
+//! of the run with 32 blocks): with so few groups the error of the error
+//! is itself of order one, and a single run cannot tell it. Rods' spread is not used: in
 //! single file neighbouring rods move together, so it would underestimate.
+//! In single file R(t) at lag t is carried by density modes of wavelength
+//! ~ sqrt(D t), which relax in ~ t themselves: the error at long lags is
+//! only as good as the run is long against them, and a lattice start biases
+//! long lags low until the warm-up exceeds the lag (see
+//! [`super::StructureFactor`]).
 
 use super::{Layout, Observer, Report, StepInfo, Table};
 use crate::params::Params;
 use crate::state::State;
 use crate::stats::jackknife;
+
+/// Fewest groups of blocks behind a reported MSD standard error.
+pub const MIN_ERROR_GROUPS: usize = 4;
 
 /// Multiple-tau ("order-n", exact) mean-square displacement.
 ///
@@ -186,7 +195,7 @@ impl Observer for Msd {
                 end = start;
             }
             let value = sums.iter().sum::<f64>() / total as f64;
-            let stderr = if grouped.len() >= 2 {
+            let stderr = if grouped.len() >= MIN_ERROR_GROUPS {
                 jackknife(&grouped, |m| m[0] / m[1]).stderr
             } else {
                 f64::NAN

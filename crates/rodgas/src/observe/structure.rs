@@ -279,6 +279,13 @@ fn block_estimates(sums: &[f64], counts: &[u64], width: usize) -> (Vec<f64>, Vec
 /// block's mean, then mean and standard error over blocks.
 ///
 /// Table `structure_factor`: `k` [1/length], `s`, `stderr`.
+///
+/// The block errors assume blocks longer than the relaxation time of each
+/// mode. Density modes relax diffusively in ~ 1/(D k^2), D = D0/S(0) with
+/// D0 = T/(m gamma): at N = L = 1000 the smallest k takes ~ 3200 time
+/// units, so its error bar is underestimated unless each block is much
+/// longer than that, and a run that starts from the lattice (S = 0 at small
+/// k) needs a warm-up of that order before those modes are populated.
 #[derive(Debug)]
 pub struct StructureFactor {
     modes: DensityModes,
