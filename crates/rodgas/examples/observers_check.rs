@@ -2,9 +2,13 @@
 //! gamma = 0.2, T_b = 1): the numbers of issue 3's closing note and the
 //! cost of the observers against the bare engine.
 //!
-//! cargo run --release -p rodgas --example observers_check -- [r] [time] [bare|all|both] [csv-dir]
+//! cargo run --release -p rodgas --example observers_check -- [r] [time] [warmup] [bare|all|both] [csv-dir]
 //!
-//! Defaults: r = 0.6, time = 5000, both. "both" runs the same state point
+//! Defaults: r = 0.6, time = 5000, warmup = 500, both. The run starts from
+//! the engine's lattice, where S(k) = 0 at small k: at N = L = 1000 the
+//! slowest density modes need a warm-up of several 1/(D k_1^2) ~ 3200
+//! (D = D0/S(0)) before S(k) at the smallest k and R(t) at long lags are
+//! stationary; use warmup = 10000 for those numbers. "both" runs the same state point
 //! and seed twice, with Thermo only and with every observer at its defaults,
 //! and prints the CPU-time ratio (Linux: this thread's CPU time from
 //! /proc/thread-self/schedstat, so other jobs on the machine matter less).
@@ -77,8 +81,9 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let r: f64 = args.first().map_or(0.6, |a| a.parse().unwrap());
     let time: f64 = args.get(1).map_or(5000.0, |a| a.parse().unwrap());
-    let mode = args.get(2).map_or("both", |s| s.as_str());
-    let csv = args.get(3);
+    let warmup: f64 = args.get(2).map_or(500.0, |a| a.parse().unwrap());
+    let mode = args.get(3).map_or("both", |s| s.as_str());
+    let csv = args.get(4);
     let p = Params {
         n: 1000,
         length: 1000.0,
@@ -87,6 +92,7 @@ fn main() {
     };
     let c = Controls {
         time,
+        warmup,
         seed: 7,
         ..Controls::default()
     };
@@ -204,7 +210,13 @@ fn main() {
     }
     let msd = table(rep, "msd");
     let d0 = p.bath_temperature / (p.mass * p.gamma);
-    println!("R(t) vs elastic single-file 2 lambda sqrt(D0 t/pi) (1 - 1/(4 gamma t)):");
+    // Elastic single file with the free OU ghost MSD W(t) (see
+    // tests/observers_physics.rs): 2 lambda sqrt(W/(2 pi)) -> Harris.
+    let ghost = |t: f64| {
+        let w = 2.0 * d0 * (t + (-p.gamma * t).exp_m1() / p.gamma);
+        2.0 * lambda * (w / (2.0 * PI)).sqrt()
+    };
+    println!("R(t) vs elastic single file 2 lambda sqrt(W(t)/(2 pi)), W = free OU MSD:");
     let (t, m, e, g) = (
         msd.column("t").unwrap(),
         msd.column("msd").unwrap(),
@@ -212,20 +224,15 @@ fn main() {
         msd.column("error_groups").unwrap(),
     );
     for i in 0..t.len() {
-        if i % 7 == 0
-            || i + 1 == t.len()
-            || (e[i].is_finite() && !e.get(i + 1).is_some_and(|x| x.is_finite()))
-        {
-            let harris =
-                2.0 * lambda * (d0 * t[i] / PI).sqrt() * (1.0 - 1.0 / (4.0 * p.gamma * t[i]));
+        if t[i] >= 1.0 && (i % 3 == 0 || i + 1 == t.len()) {
             println!(
-                "  t = {:10.3}: R = {:.5e} ± {:.1e} ({} groups)   Harris {:.5e}   ratio {:.3}",
+                "  t = {:10.3}: R = {:.5e} ± {:.1e} ({} groups)   elastic {:.5e}   ratio {:.3}",
                 t[i],
                 m[i],
                 e[i],
                 g[i],
-                harris,
-                m[i] / harris
+                ghost(t[i]),
+                m[i] / ghost(t[i])
             );
         }
     }

@@ -63,19 +63,22 @@ pub struct Msd {
     counts: Vec<u64>,
 }
 
-/// sum_i (a_i - b_i)^2 with four independent accumulators (vectorisable).
+/// sum_i (a_i - b_i)^2, eight rods at a time into eight independent
+/// accumulators (vectorises and hides the latency of the additions).
 #[inline]
 fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0f64; 4];
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let mut acc = [0.0f64; 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
     let (ra, rb) = (ca.remainder(), cb.remainder());
     for (x, y) in ca.zip(cb) {
-        for k in 0..4 {
+        let x: &[f64; 8] = x.try_into().unwrap();
+        let y: &[f64; 8] = y.try_into().unwrap();
+        for k in 0..8 {
             let d = x[k] - y[k];
             acc[k] += d * d;
         }
     }
-    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    let mut s = acc.iter().sum::<f64>();
     for (x, y) in ra.iter().zip(rb) {
         let d = x - y;
         s += d * d;
