@@ -259,11 +259,16 @@ fn check_elastic_distributions(p: &Params, run: &Run, spacing_rel: f64) {
         if want > 0.01 / (2.0 * PI * t / m).sqrt() {
             z.push((pdf[i] - want) / err[i]);
             if v[i].abs() < (t / m).sqrt() {
+                // Central bins: a z-score bound plus a relative bound. Their
+                // errors are ~0.7% here, so the relative bound is a gross-error
+                // guard; a 2% bound was ~3 sigma and failed by chance in one of
+                // ~20 bins for some seeds.
                 assert!(
-                    (pdf[i] / want - 1.0).abs() < 0.02,
-                    "P(v = {}) {} vs {want}",
+                    ((pdf[i] - want) / err[i]).abs() < 5.0 && (pdf[i] / want - 1.0).abs() < 0.05,
+                    "P(v = {}) {} ± {} vs {want}",
                     v[i],
-                    pdf[i]
+                    pdf[i],
+                    err[i]
                 );
             }
         }

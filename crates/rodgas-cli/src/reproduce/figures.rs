@@ -576,10 +576,10 @@ pub fn fig3(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
         .map(|(rs, c)| Estimate::new(c.mean / el(*rs), c.stderr / el(*rs)))
         .collect();
     let inset = Panel::new(
-        Axis::linear("", "ρσ", ""),
-        Axis::linear("", "χ_T/χ_T^el", ""),
+        Axis::linear("packing fraction", "ρσ", ""),
+        Axis::linear("ratio", "χ_T/χ_T^{el}", ""),
     )
-    .legend(Legend::Hidden)
+    .legend(Legend::UpperLeft)
     .series(
         Series::points(
             "simulation ratio",
@@ -603,8 +603,16 @@ pub fn fig3(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
         .color(color_of(0.6)),
     )
     .series(
-        Series::function("elastic: 1", SeriesKind::Dashed, 0.0, 0.8, 2, Scale::Linear, |_| 1.0)
-            .color(color_of(1.0)),
+        Series::function(
+            "elastic: 1",
+            SeriesKind::Dashed,
+            0.0,
+            0.8,
+            2,
+            Scale::Linear,
+            |_| 1.0,
+        )
+        .color(color_of(1.0)),
     );
     let mut checks = Vec::new();
     // The same central difference applied to the exact finite-N elastic
@@ -937,7 +945,11 @@ pub fn fig6(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
         )
         .series(
             Series::function(
-                "guide ∝ k^{-1/2}", SeriesKind::Guide, 0.12, 1.5, 20,
+                "guide ∝ k^{-1/2}",
+                SeriesKind::Guide,
+                0.12,
+                1.5,
+                20,
                 Scale::Log,
                 |k| 0.62 * (k / 0.3).powf(-0.5),
             )
@@ -1138,7 +1150,11 @@ pub fn fig8(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
     }
     right = right.series(
         Series::function(
-            "e^{-x}", SeriesKind::Line, 0.0, 25.0, 200,
+            "e^{-x}",
+            SeriesKind::Line,
+            0.0,
+            25.0,
+            200,
             Scale::Linear,
             |s| (-s).exp(),
         )
@@ -1231,7 +1247,14 @@ pub fn fig9(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
     }
     if let Some(ks) = k_slow_all {
         let (lo, hi) = (0.05, 10.0);
-        panel = panel.series(Series::guide("left of this line: modes slower than t_block/10 (errors unreliable)", vec![ks * sigma, ks * sigma], vec![lo, hi]).color(3));
+        panel = panel.series(
+            Series::guide(
+                "left of this line: modes slower than t_block/10 (errors unreliable)",
+                vec![ks * sigma, ks * sigma],
+                vec![lo, hi],
+            )
+            .color(3),
+        );
     }
     for w in small.windows(2) {
         checks.push(exceeds(
@@ -1326,12 +1349,21 @@ pub fn fig10(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
         ),
     ] {
         let t = d.table(&name, "msd")?;
-        let (x, y, e, o) = (col(&t, "t")?, col(&t, "msd")?, col(&t, "stderr")?, col(&t, "n_origins")?);
+        let (x, y, e, o) = (
+            col(&t, "t")?,
+            col(&t, "msd")?,
+            col(&t, "stderr")?,
+            col(&t, "n_origins")?,
+        );
         // Drop the last lags, seen from too few time origins for an error bar.
         let keep: Vec<bool> = o.iter().map(|&n| n >= 20.0).collect();
         let (xs, ys, es) = filter3(&x, &y, &e, |_, y, e| e.is_finite() && y > 0.0);
         let n_ok = keep.iter().take_while(|k| **k).count();
-        let (xs, ys, es) = (xs[..n_ok.min(xs.len())].to_vec(), ys[..n_ok.min(ys.len())].to_vec(), es[..n_ok.min(es.len())].to_vec());
+        let (xs, ys, es) = (
+            xs[..n_ok.min(xs.len())].to_vec(),
+            ys[..n_ok.min(ys.len())].to_vec(),
+            es[..n_ok.min(es.len())].to_vec(),
+        );
         panel = panel.series(
             Series::line_markers(
                 label,
@@ -1359,7 +1391,12 @@ pub fn fig10(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
         }
         if name == large(1.0) {
             // Harris law at the longest lag seen from >= 50 origins (asymptotic: approximate).
-            let k = o.iter().take_while(|&&n| n >= 50.0).count().min(xs.len()).saturating_sub(1);
+            let k = o
+                .iter()
+                .take_while(|&&n| n >= 50.0)
+                .count()
+                .min(xs.len())
+                .saturating_sub(1);
             if k > 0 {
                 let harris = theory::msd_single_file(xs[k], &p1);
                 checks.push(approx(

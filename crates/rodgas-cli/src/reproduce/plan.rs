@@ -27,6 +27,10 @@ pub struct Preset {
     pub size_n: Vec<usize>,
     pub size_time: f64,
     pub warmup: f64,
+    /// Warm-up of the large system: its slowest density modes relax in
+    /// ~ S(0)/(D0 k_min^2) = S(0) L^2/(4 pi^2 D0) (~3000 at N = L = 1000 for
+    /// r = 1, longer for r < 1, whose S(0) is larger).
+    pub large_warmup: f64,
     pub blocks: usize,
 }
 
@@ -43,6 +47,7 @@ impl Preset {
                 size_n: vec![10, 50, 200],
                 size_time: 400.0,
                 warmup: 20.0,
+                large_warmup: 100.0,
                 blocks: 16,
             },
             // The README's main job: <= 10 minutes on 2 cores.
@@ -55,6 +60,7 @@ impl Preset {
                 size_n: vec![10, 20, 50, 100, 200, 500, 1000],
                 size_time: 3_000.0,
                 warmup: 200.0,
+                large_warmup: 3_000.0,
                 blocks: 32,
             },
             // Publication statistics: <= 2 hours on 2 cores.
@@ -70,6 +76,7 @@ impl Preset {
                 size_n: vec![10, 20, 50, 100, 200, 500, 1000],
                 size_time: 25_000.0,
                 warmup: 500.0,
+                large_warmup: 20_000.0,
                 blocks: 64,
             },
             other => bail!("preset must be one of quick, default, paper, got {other:?}"),
@@ -177,6 +184,9 @@ pub fn large_points(p: &Preset, seed: u64, figures: &[u32]) -> Vec<PointSpec> {
             )
         })
         .collect();
+    for s in &mut v {
+        s.controls.warmup = p.large_warmup;
+    }
     if figures.contains(&10) {
         let free = Params {
             collisions: false,
@@ -186,7 +196,9 @@ pub fn large_points(p: &Preset, seed: u64, figures: &[u32]) -> Vec<PointSpec> {
             msd: true,
             ..ObserverConfig::scalars_only()
         };
-        v.push(spec(large_name(None), free, p.large_time, p, seed, obs));
+        let mut s = spec(large_name(None), free, p.large_time, p, seed, obs);
+        s.controls.warmup = p.large_warmup;
+        v.push(s);
     }
     v
 }
