@@ -1186,7 +1186,7 @@ pub fn fig9(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
         Axis::log("wave number", "kσ", ""),
         Axis::log("structure factor", "S(k)", ""),
     )
-    .legend(Legend::UpperRight);
+    .legend(Legend::LowerRight);
     let mut checks = Vec::new();
     let mut small = Vec::new();
     let mut k_slow_all: Option<f64> = None;
@@ -1246,10 +1246,10 @@ pub fn fig9(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
         }
     }
     if let Some(ks) = k_slow_all {
-        let (lo, hi) = (0.05, 10.0);
+        let (lo, hi) = (0.3, 6.0);
         panel = panel.series(
             Series::guide(
-                "left of this line: modes slower than t_block/10 (errors unreliable)",
+                "left of this line: modes slower than t_{block}/10 (errors unreliable)",
                 vec![ks * sigma, ks * sigma],
                 vec![lo, hi],
             )
