@@ -1059,7 +1059,7 @@ pub fn fig7(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
     );
     let caption = format!(
         "Paper (Fig. 7): inelasticity raises the probability of small gaps and of large voids compared with the elastic exponential law (clustering). \
-         Measured, observed/exponential in the first bin: {:.2} ± {:.2} (r = 1), {:.2} ± {:.2} (r = 0.8), {:.2} ± {:.2} (r = 0.6); beyond σ + 5λ: {:.2} ± {:.2}, {:.2} ± {:.2}, {:.2} ± {:.2}.",
+         Measured, observed/exponential in the first bin: {:.3} ± {:.3} (r = 1), {:.3} ± {:.3} (r = 0.8), {:.3} ± {:.3} (r = 0.6); beyond σ + 5λ: {:.3} ± {:.3}, {:.3} ± {:.3}, {:.3} ± {:.3}.",
         small_large[0].1.mean, small_large[0].1.stderr, small_large[1].1.mean, small_large[1].1.stderr, small_large[2].1.mean, small_large[2].1.stderr,
         small_large[0].2.mean, small_large[0].2.stderr, small_large[1].2.mean, small_large[1].2.stderr, small_large[2].2.mean, small_large[2].2.stderr
     );
