@@ -705,7 +705,7 @@ fn closes(g: f64, u: f64, phi_dt: f64) -> bool {
 }
 
 impl Engine<BucketQueue> {
-    /// A new system on a lattice with Maxwellian velocities.
+    /// A new system in an equilibrium hard-rod configuration ([`State::equilibrium`]) with Maxwellian velocities.
     pub fn new(params: &Params, controls: &Controls) -> Result<Self, EngineError> {
         Self::with_queue(params, controls, BucketQueue::default())
     }
@@ -717,7 +717,7 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
         params.validate()?;
         controls.validate(params)?;
         let noise = Noise::new(controls.seed);
-        let state = State::lattice(params, &noise);
+        let state = State::equilibrium(params, &noise);
         Self::from_state(params, controls, state, queue)
     }
 
@@ -1295,23 +1295,23 @@ fn finish_tile<const KICK: bool, const DETECT: bool>(
     let (mut kin, mut lo, mut hi) = (0.0, f64::INFINITY, f64::NEG_INFINITY);
     let (mut x_prev, mut w_prev) = (f64::NAN, f64::NAN);
     const CHUNK: usize = 64;
-    let mut v0s = [0.0; CHUNK];
     for (j, (xc, vc)) in x.chunks_mut(CHUNK).zip(v.chunks_mut(CHUNK)).enumerate() {
         let first = base + j * CHUNK;
         let m = xc.len();
-        let (vc, v0s) = (&mut vc[..m], &mut v0s[..m]);
-        // Velocities: kick, sums, range; the old (virtual) velocity is kept
-        // for the positions. The floating-point work here overlaps the
-        // integer work of the hashes.
+        let vc = &mut vc[..m];
+        // Flights, kicks, sums, range. The floating-point work here overlaps
+        // the integer work of the hashes.
         for i in 0..m {
             let v0 = vc[i];
-            v0s[i] = v0;
             kin += v0 * v0;
+            xc[i] += v0 * phi_dt;
             let mut w = v0;
             if KICK || friction {
                 w = v0 * decay_dt;
             }
             if KICK {
+                // (`key.kick_wyrand` would be ~20% faster here, with other
+                // realizations; see `StepKey::kick_wyrand`.)
                 w += kick_sd * key.kick((first + i) as u64);
             }
             if KICK || friction {
@@ -1320,26 +1320,23 @@ fn finish_tile<const KICK: bool, const DETECT: bool>(
             lo = if w < lo { w } else { lo };
             hi = if w > hi { w } else { hi };
         }
-        // Positions, and the pair test for the next step.
-        let mut mask = 0u64;
-        for i in 0..m {
-            let x_end = xc[i] + v0s[i] * phi_dt;
-            xc[i] = x_end;
-            if DETECT {
-                let w = vc[i];
+        // The pair tests for the next step.
+        if DETECT {
+            let mut mask = 0u64;
+            for i in 0..m {
+                let (x_end, w) = (xc[i], vc[i]);
                 // Pair (k-1, k) closes within the next step. Without the
                 // u > 0 part of `closes`: for g >= 0 it is implied, and a
                 // pair let through by rounding (g < 0, u <= 0) is only a
                 // wasted schedule, which tests it exactly. (NaN at k = 0.)
                 let closing = x_end - x_prev - sigma < (w_prev - w) * phi_dt;
                 mask |= (closing as u64) << i;
-                w_prev = w;
+                (x_prev, w_prev) = (x_end, w);
             }
-            x_prev = x_end;
-        }
-        while mask != 0 {
-            found.push(first as u32 + mask.trailing_zeros());
-            mask &= mask - 1;
+            while mask != 0 {
+                found.push(first as u32 + mask.trailing_zeros());
+                mask &= mask - 1;
+            }
         }
     }
     (kin, lo, hi)

@@ -91,19 +91,29 @@ impl StepKey {
     }
 
     /// The bath kick of rod `rod` in this step: one standard normal
-    /// deviate, the engine's innermost random number.
-    ///
-    /// Its 64 random bits are the (rod + 1)-th output of wyrand (Wang Yi's
-    /// generator from wyhash, the one of the `fastrand` crate; it passes
-    /// BigCrush and PractRand) seeded with this step's key: with
-    /// s = key + (rod + 1) W, the bits are mum(s, s ^ M), the high and low
-    /// halves of a 64x64 -> 128-bit product xored together. That is a pure
-    /// function of (seed, step, rod) at the cost of one multiply, half the
-    /// instructions of the SplitMix64 finaliser. The bits feed the same
-    /// ziggurat as [`Stream::gaussian`]; its rare wedge and tail cases
-    /// continue with a SplitMix64 stream seeded with them.
+    /// deviate, the engine's innermost random number. It is the first
+    /// Gaussian of the rod's stream, `self.rod(rod).gaussian()`, bit for bit
+    /// (tested), computed with the stream in registers on the fast path.
     #[inline(always)]
     pub fn kick(self, rod: u64) -> f64 {
+        let state = (self.0 ^ rod.wrapping_mul(K_ROD)).wrapping_add(GOLDEN);
+        match ziggurat_fast(mix64(state)) {
+            Ok(x) => x,
+            Err((layer, u, x)) => Stream { state }.gaussian_edge(layer, u, x),
+        }
+    }
+
+    /// A cheaper kick, kept as a measured alternative (not used by the
+    /// engine): the same ziggurat fed by the (rod + 1)-th output of wyrand
+    /// (Wang Yi's generator from wyhash, the one of the `fastrand` crate,
+    /// which passes BigCrush and PractRand) seeded with this step's key:
+    /// with s = key + (rod + 1) W, the bits are mum(s, s ^ M), the two
+    /// halves of a 64x64 -> 128-bit product xored, one multiply instead of
+    /// the two of the SplitMix64 finaliser. It passes the statistical tests
+    /// below and makes the paper point's finish pass about 20% faster, but
+    /// it changes every realization (see BENCHMARKS.md).
+    #[inline(always)]
+    pub fn kick_wyrand(self, rod: u64) -> f64 {
         let s = self
             .0
             .wrapping_add(rod.wrapping_add(1).wrapping_mul(WY_INC));
@@ -250,6 +260,8 @@ mod tests {
                 let mut a = noise.stream(step, rod, Purpose::Kick);
                 let mut b = a.clone();
                 let g: f64 = StandardNormal.sample(&mut b);
+                let kick = noise.step_key(step, Purpose::Kick).kick(rod);
+                assert_eq!(kick.to_bits(), g.to_bits(), "step {step} rod {rod}");
                 assert_eq!(a.gaussian().to_bits(), g.to_bits(), "step {step} rod {rod}");
                 // Both streams consumed the same number of outputs.
                 assert_eq!(a.next_u64(), b.next_u64());
@@ -259,7 +271,7 @@ mod tests {
         assert!(edges > 1000, "tail visited {edges} times");
     }
 
-    /// The kicks' distribution: the fraction of draws below each of a set of
+    /// The wyrand kicks' distribution: the fraction of draws below each of a set of
     /// quantiles of N(0,1) (deep tails included, where the ziggurat's edge
     /// cases decide), within 5 binomial standard errors.
     #[test]
@@ -284,7 +296,7 @@ mod tests {
         for s in 0..steps {
             let key = noise.step_key(s, Purpose::Kick);
             for r in 0..rods {
-                let g = key.kick(r);
+                let g = key.kick_wyrand(r);
                 for (b, (z, _)) in below.iter_mut().zip(&quantiles) {
                     *b += (g < *z) as u64;
                 }
@@ -297,7 +309,7 @@ mod tests {
         }
     }
 
-    /// Kicks: moments of N(0,1) and no correlation between neighbouring
+    /// wyrand kicks: moments of N(0,1) and no correlation between neighbouring
     /// rods or steps (of the deviates and of their squares).
     #[test]
     fn kick_moments_and_independence() {
@@ -312,7 +324,11 @@ mod tests {
                 noise.step_key(s + 1, Purpose::Kick),
             );
             for r in 0..rods {
-                let (g, g_rod, g_step) = (k.kick(r), k.kick(r + 1), k_next.kick(r));
+                let (g, g_rod, g_step) = (
+                    k.kick_wyrand(r),
+                    k.kick_wyrand(r + 1),
+                    k_next.kick_wyrand(r),
+                );
                 s1 += g;
                 s2 += g * g;
                 s4 += g.powi(4);
