@@ -20,13 +20,22 @@
 //!    were found by the previous step's finish pass; cuts are looked for
 //!    only next to them (in a dilute gas nearly every gap is a cut).
 //! 2. *events*: every segment holding a candidate runs its own event loop —
-//!    a queue with lazy invalidation by per-rod counters, O(log) or O(1) per
-//!    event, the TC collapse guard. Segments are independent, so they run in
-//!    parallel (rayon) and the result does not depend on how they are spread
-//!    over threads. Without any cut the whole ring is one loop.
+//!    events keyed by flight factor phi(t) (no logarithm to schedule, no
+//!    exponential to collide), a calendar queue with lazy invalidation by
+//!    per-pair counters (O(1) per event), the TC collapse guard. Segments
+//!    are independent, so they run in parallel (rayon) and the result does
+//!    not depend on how they are spread over threads (nor on whether the
+//!    ring is split at all: [`Engine::set_segments`]). Without any cut the
+//!    whole ring is one loop.
 //! 3. *finish* (O(N)): end the flights, add the bath kick drawn from the
-//!    counter-based noise keyed by (seed, step, rod) (`StepKey::kick`), and test every pair for
-//!    the next step's candidates while its rods are at hand.
+//!    counter-based noise keyed by (seed, step, rod) (`StepKey::kick`),
+//!    and test every pair for the next step's candidates.
+//!
+//! **Speed.** The finish pass is the floor of the cost per rod-step (one
+//! Gaussian per rod); the event loop the cost per collision. Both are
+//! written so that the compiler keeps their state in registers and does
+//! not branch on random outcomes where it can be avoided; each trick is
+//! explained where it is used, and BENCHMARKS.md has the figures.
 //!
 //! Every reduction (sums of impulses, counts) runs in a fixed order (segment
 //! order, tile order), so a run is bit-identical for any number of threads.
