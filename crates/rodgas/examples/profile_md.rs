@@ -16,6 +16,7 @@ use rodgas::observe::{Layout, Observer, StepInfo, Thermo};
 use rodgas::queue::EventQueue;
 use rodgas::{Controls, Counters, Engine, Params};
 use std::hash::{Hash, Hasher};
+use std::io::Write;
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
@@ -114,7 +115,10 @@ fn report<Q: EventQueue + Default + Send>(mut e: Engine<Q>, warmup: u64, steps: 
     let el = t0.elapsed().as_secs_f64();
     let k = e.counters();
     let n = e.state().n() as u64;
-    println!(
+    // (Writes that fail, as into a closed pipe, are ignored.)
+    let mut out = std::io::stdout();
+    let _ = writeln!(
+        out,
         "dt {:.3e}: {:.3e} rod-steps/s, {:.3e} collisions/s, {} collisions, {} stale, elapsed {el:.3} s",
         e.dt(),
         (steps * n) as f64 / el,
@@ -122,7 +126,7 @@ fn report<Q: EventQueue + Default + Send>(mut e: Engine<Q>, warmup: u64, steps: 
         k.collisions - before.collisions,
         k.stale_events - before.stale_events,
     );
-    println!("fingerprint {:016x}", fingerprint(&e, &k));
+    let _ = writeln!(out, "fingerprint {:016x}", fingerprint(&e, &k));
 }
 
 fn fingerprint<Q: EventQueue + Default + Send>(e: &Engine<Q>, k: &Counters) -> u64 {
