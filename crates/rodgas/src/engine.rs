@@ -67,7 +67,9 @@ pub struct Counters {
     pub guard_triggers: u64,
     /// Andersen redraws.
     pub andersen_events: u64,
-    /// Stale queue entries discarded.
+    /// Queued events made obsolete before their time (a rod of the pair
+    /// changed velocity first): discarded when popped by lazy queues,
+    /// replaced in place by the pair tree; the count is the same.
     pub stale_events: u64,
     /// Largest number of collisions in one step.
     pub max_collisions_in_step: u64,
@@ -79,6 +81,9 @@ pub enum EngineError {
     Param(#[from] ParamError),
     #[error("inelastic collapse: more than {limit} events in bath step {step} (time {time}); raise guard.tc or lower dt")]
     Collapse { step: u64, time: f64, limit: u64 },
+    /// Kept for compatibility: contact times are now finite by
+    /// construction (a quotient g/u taken only when 0 < g < u phi(tau) or
+    /// g <= 0 < u), so the engine no longer returns this.
     #[error("non-finite contact time for pair ending at rod {rod} in step {step}")]
     NonFinite { step: u64, rod: usize },
 }
