@@ -44,12 +44,25 @@ impl Observer for Thermo {
 
     fn observe(&mut self, state: &State, step: &StepInfo) {
         let n = state.n() as f64;
-        let (mut s2, mut s4) = (0.0, 0.0);
-        for &v in &state.v {
-            let v2 = v * v;
-            s2 += v2;
-            s4 += v2 * v2;
+        // Four independent partial sums: one chain of dependent adds would
+        // cost about a nanosecond per rod-step (the add latency).
+        let (mut a2, mut a4) = ([0.0f64; 4], [0.0f64; 4]);
+        let chunks = state.v.chunks_exact(4);
+        let rest = chunks.remainder();
+        for c in chunks {
+            for j in 0..4 {
+                let v2 = c[j] * c[j];
+                a2[j] += v2;
+                a4[j] += v2 * v2;
+            }
         }
+        for &v in rest {
+            let v2 = v * v;
+            a2[0] += v2;
+            a4[0] += v2 * v2;
+        }
+        let s2 = (a2[0] + a2[1]) + (a2[2] + a2[3]);
+        let s4 = (a4[0] + a4[1]) + (a4[2] + a4[3]);
         let e = 0.5 * state.mass * s2;
         self.row = [
             step.kinetic_integral / (n * step.dt),
