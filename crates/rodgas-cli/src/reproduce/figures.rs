@@ -27,17 +27,21 @@ pub struct Data {
 }
 
 fn color_of(r: f64) -> usize {
-    match r {
-        r if r == 1.0 => 0,
-        r if r == 0.8 => 4,
-        _ => 1,
+    if r == 1.0 {
+        0
+    } else if r == 0.8 {
+        4
+    } else {
+        1
     }
 }
 fn marker_of(r: f64) -> Marker {
-    match r {
-        r if r == 1.0 => Marker::Circle,
-        r if r == 0.8 => Marker::Square,
-        _ => Marker::TriangleUp,
+    if r == 1.0 {
+        Marker::Circle
+    } else if r == 0.8 {
+        Marker::Square
+    } else {
+        Marker::TriangleUp
     }
 }
 fn r_label(r: f64) -> String {
