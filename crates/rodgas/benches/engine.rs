@@ -376,6 +376,47 @@ fn comparisons() {
         ">= 1.8x",
         r1 / r2 >= 1.8,
     );
+
+    // Issue 3: every observer on at its default sampling vs the scalars only,
+    // the same run (run::run: warm-up, production, observers), one thread.
+    let p = paper(1000);
+    let c = rodgas::Controls {
+        warmup: 10.0,
+        time: 300.0,
+        seed: 4,
+        ..rodgas::Controls::default()
+    };
+    let timed = |cfg: rodgas::observe::ObserverConfig| {
+        let lay = rodgas::run::layout(&p, &c).unwrap();
+        let mut obs = rodgas::observe::build(&p, &lay, &cfg);
+        let mut refs: Vec<&mut dyn Observer> = obs
+            .iter_mut()
+            .map(|o| o.as_mut() as &mut dyn Observer)
+            .collect();
+        rodgas::run::run(&p, &c, &mut refs, |_| true)
+            .unwrap()
+            .counters
+    };
+    let bare = one.install(|| {
+        best(
+            reps,
+            || (),
+            |_| timed(rodgas::observe::ObserverConfig::scalars_only()),
+        )
+    });
+    let all = one.install(|| {
+        best(
+            reps,
+            || (),
+            |_| timed(rodgas::observe::ObserverConfig::all()),
+        )
+    });
+    row(
+        "paper point N=1000: all observers on vs Thermo only (issue 3), 1 thread",
+        format!("cost ratio {:.2} ({bare:.3} s -> {all:.3} s)", all / bare),
+        "<= 1.5",
+        all / bare <= 1.5,
+    );
 }
 
 fn main() {
