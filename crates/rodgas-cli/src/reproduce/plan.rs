@@ -54,13 +54,13 @@ impl Preset {
             "default" => Preset {
                 name: "default",
                 density_n: vec![4, 8, 16, 24, 32, 40, 60, 80, 100, 120, 140, 160],
-                density_time: 2_500.0,
+                density_time: 5_000.0,
                 large_n: 1000,
-                large_time: 6_000.0,
+                large_time: 12_000.0,
                 size_n: vec![10, 20, 50, 100, 200, 500, 1000],
-                size_time: 3_000.0,
+                size_time: 6_000.0,
                 warmup: 200.0,
-                large_warmup: 3_000.0,
+                large_warmup: 5_000.0,
                 blocks: 32,
             },
             // Publication statistics: <= 2 hours on 2 cores.
