@@ -266,20 +266,30 @@ fn comparisons() {
         1000.0 * steps as f64 / t_bare
     );
 
-    // Elastic event-driven MD without bath.
+    // Elastic event-driven MD without bath: the default engine (Jepsen's
+    // ghost ordering for r = 1) and the event loop every other restitution
+    // uses (ghosts off), from the same state.
     for (label, dt, steps) in [
         ("default dt = tau_c", None, 40),
         ("dt = 5 tau_c", Some(elastic_md_long_dt()), 8),
     ] {
-        let md = warmed(&elastic_md(), 20.0, dt);
-        let coll = collisions_in(&md, steps) as f64;
-        let t = one.install(|| best(reps, || md.clone(), |e| advance(e, steps, false)));
-        row(
-            &format!("elastic MD N=4096 rho sigma=0.5 no bath, {label}, 1 thread"),
-            format!("{:.3e} collisions/s", coll / t),
-            ">= 2e7 collisions/s",
-            coll / t >= 2e7,
-        );
+        for ghosts in [true, false] {
+            let mut md = warmed(&elastic_md(), 20.0, dt);
+            md.set_ghosts(ghosts);
+            let coll = collisions_in(&md, steps) as f64;
+            let t = one.install(|| best(reps, || md.clone(), |e| advance(e, steps, false)));
+            let how = if ghosts {
+                "ghost ordering (default)"
+            } else {
+                "event loop"
+            };
+            row(
+                &format!("elastic MD N=4096 rho sigma=0.5 no bath, {label}, {how}, 1 thread"),
+                format!("{:.3e} collisions/s", coll / t),
+                ">= 2e7 collisions/s",
+                coll / t >= 2e7,
+            );
+        }
     }
 
     // Dense point: engine vs the heap-per-step baseline, from one state.

@@ -9,7 +9,8 @@
 //! system is warmed up for WARMUP bath steps (environment, default 0) before
 //! the timed STEPS. `QUEUE=heap` or `QUEUE=tree` use the binary heap or the pair tree; `BATH=andersen`
 //! or `BATH=kicks` change the bath, `FREE=1` switches collisions off,
-//! `THERMO=1` feeds the scalar observer after every step. The last line is
+//! `THERMO=1` feeds the scalar observer after every step, `GHOSTS=0` runs
+//! elastic rods through the event loop instead of the ghost ordering. The last line is
 //! a fingerprint of the final state and counters, to check that a change
 //! meant to be exact leaves every number as it was.
 use rodgas::observe::{Layout, Observer, StepInfo, Thermo};
@@ -82,6 +83,8 @@ fn main() {
 }
 
 fn report<Q: EventQueue + Default + Send>(mut e: Engine<Q>, warmup: u64, steps: u64) {
+    // GHOSTS=0: elastic rods through the event loop, as every other r.
+    e.set_ghosts(std::env::var("GHOSTS").as_deref() != Ok("0"));
     for _ in 0..warmup {
         e.step().unwrap();
     }

@@ -26,7 +26,10 @@
 //!    are independent, so they run in parallel (rayon) and the result does
 //!    not depend on how they are spread over threads (nor on whether the
 //!    ring is split at all: [`Engine::set_segments`]). Without any cut the
-//!    whole ring is one loop.
+//!    whole ring is one loop. Elastic rods (r = 1) need no event loop:
+//!    each segment, or the whole ring, is ordered by its free "ghost"
+//!    trajectories (Jepsen's construction, `order_ghosts`), one swap per
+//!    collision ([`Engine::set_ghosts`]).
 //! 3. *finish* (O(N)): end the flights, add the bath kick drawn from the
 //!    counter-based noise keyed by (seed, step, rod) (`StepKey::kick`),
 //!    and test every pair for the next step's candidates.
@@ -681,6 +684,11 @@ pub struct Engine<Q: EventQueue = BucketQueue> {
     parallel: bool,
     /// Split the ring at cuts (see [`Engine::set_segments`]).
     segmented: bool,
+    /// Elastic segments by ghost ordering (see [`Engine::set_ghosts`]).
+    ghosts: bool,
+    /// Scratch for the ghosts of a segment (this thread's).
+    ghost_buf: Vec<Ghost>,
+    ghost_tmp: Vec<Ghost>,
     /// Candidate pairs of the current state, in pair order (found by the
     /// finish pass of the previous step, or by [`Engine::find_candidates`]).
     candidates: Vec<u32>,
@@ -821,6 +829,9 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             expected_events: n / 8 + 8,
             parallel: true,
             segmented: true,
+            ghosts: true,
+            ghost_buf: Vec::new(),
+            ghost_tmp: Vec::new(),
             candidates: Vec::new(),
             candidates_valid: false,
             tile_candidates: Vec::new(),
@@ -868,6 +879,17 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
     /// sums of impulses are added can differ in the last bits); for tests.
     pub fn set_segments(&mut self, on: bool) {
         self.segmented = on;
+    }
+    /// For elastic rods (r = 1, any Kramers or kick bath, or none), run
+    /// every segment bounded by cuts by ordering its free ghost trajectories
+    /// (Jepsen's construction, see `order_ghosts`; default) or through the
+    /// event loop like any other restitution. Both give the same state up
+    /// to rounding and the same collision counts; the ghost ordering is
+    /// several times faster per collision. It is not used for the whole
+    /// ring when there is no cut, with the Andersen bath, or while
+    /// collisions are recorded (it does not know their order in time).
+    pub fn set_ghosts(&mut self, on: bool) {
+        self.ghosts = on;
     }
 
     /// Advance the system by one bath step.
@@ -1055,6 +1077,8 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
         let n = c.n;
         let noise = &self.noise;
         let order = &self.order[..];
+        // Elastic rods of equal mass: segments by ghost ordering.
+        let ghosts = self.ghosts && c.restitution == 1.0 && !c.record && self.andersen.is_none();
         // Segments across the seam (and rings) run on the whole arrays; the
         // others run on disjoint slices, in parallel when worth it. Totals
         // are added segment by segment in this order (inner segments by
@@ -1094,6 +1118,7 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             });
             let work = |queue: &mut Q,
                         collisions: &mut Vec<Collision>,
+                        ghost_buf: &mut Vec<Ghost>,
                         (seg, x, v, last, version): (
                 &Segment,
                 &mut [f64],
@@ -1101,6 +1126,13 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                 &mut [f64],
                 &mut [u32],
             )| {
+                if ghosts {
+                    ghost_buf.clear();
+                    load_ghosts(ghost_buf, &c, x, v, 0, 0.0);
+                    let t = order_ghosts(ghost_buf, &c);
+                    store_ghosts(ghost_buf, &c, x, v, 0, 0.0);
+                    return Ok(t);
+                }
                 let candidates = &order[seg.candidates.clone()];
                 queue.begin_step(&LoopPlan {
                     horizon: c.phi_dt,
@@ -1133,10 +1165,13 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                 let jobs: Vec<_> = slices.collect();
                 let out: Vec<Result<(Totals, Vec<Collision>), EngineError>> = jobs
                     .into_par_iter()
-                    .map_init(Q::default, |q, job| {
-                        let mut coll = Vec::new();
-                        work(q, &mut coll, job).map(|t| (t, coll))
-                    })
+                    .map_init(
+                        || (Q::default(), Vec::new()),
+                        |(q, g), job| {
+                            let mut coll = Vec::new();
+                            work(q, &mut coll, g, job).map(|t| (t, coll))
+                        },
+                    )
                     .collect();
                 for r in out {
                     let (t, coll) = r?;
@@ -1146,12 +1181,53 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             } else {
                 // In order on this thread: collisions go straight to the list.
                 for job in &mut slices {
-                    let t = work(&mut self.queue, &mut self.collisions, job)?;
+                    let t = work(
+                        &mut self.queue,
+                        &mut self.collisions,
+                        &mut self.ghost_buf,
+                        job,
+                    )?;
                     totals.add(&t);
                 }
             }
         }
         for seg in segments.iter().filter(|s| s.wraps(n)) {
+            let lp = c.length - n as f64 * c.sigma;
+            if ghosts && seg.ring && (self.v_range.1 - self.v_range.0) * c.phi_dt < 0.5 * lp {
+                let (buf, tmp) = (&mut self.ghost_buf, &mut self.ghost_tmp);
+                buf.clear();
+                load_ghosts(buf, &c, &self.state.x, &self.state.v, 0, 0.0);
+                totals.add(&order_ring_ghosts(buf, tmp, &c));
+                store_ghosts(buf, &c, &mut self.state.x, &mut self.state.v, 0, 0.0);
+                continue;
+            }
+            if ghosts && !seg.ring {
+                // Rods first..N-1, then 0.. past the seam (a ring length on).
+                let (head, tail) = (n - seg.first, seg.first + seg.len - n);
+                let buf = &mut self.ghost_buf;
+                buf.clear();
+                let (x, v) = (&mut self.state.x, &mut self.state.v);
+                load_ghosts(buf, &c, &x[seg.first..], &v[seg.first..], 0, 0.0);
+                load_ghosts(buf, &c, &x[..tail], &v[..tail], head, c.length);
+                totals.add(&order_ghosts(buf, &c));
+                store_ghosts(
+                    &buf[..head],
+                    &c,
+                    &mut x[seg.first..],
+                    &mut v[seg.first..],
+                    0,
+                    0.0,
+                );
+                store_ghosts(
+                    &buf[head..],
+                    &c,
+                    &mut x[..tail],
+                    &mut v[..tail],
+                    head,
+                    c.length,
+                );
+                continue;
+            }
             let candidates = &order[seg.candidates.clone()];
             let expected = if seg.ring {
                 self.expected_events.max(candidates.len())
@@ -1354,6 +1430,166 @@ fn finish_tile<const KICK: bool, const DETECT: bool>(
         }
     }
     (kin, lo, hi)
+}
+
+/// One free "ghost" trajectory of an elastic segment: virtual start
+/// position in reduced coordinates (y = x - k sigma for local rod k), virtual
+/// velocity, and end position y + v phi(tau).
+#[derive(Debug, Clone, Copy)]
+struct Ghost {
+    end: f64,
+    y: f64,
+    v: f64,
+}
+
+/// Load the rods of a segment (in order, unwrapped: `shift` is added to
+/// every position, L for the rods past the seam) as ghosts, local rod k
+/// being `offset + k`.
+#[inline(always)]
+fn load_ghosts(
+    ghosts: &mut Vec<Ghost>,
+    c: &Consts,
+    x: &[f64],
+    v: &[f64],
+    offset: usize,
+    shift: f64,
+) {
+    let (sigma, phi_dt) = (c.sigma, c.phi_dt);
+    ghosts.extend(x.iter().zip(v).enumerate().map(|(k, (&x, &v))| {
+        let y = x + shift - (offset + k) as f64 * sigma;
+        Ghost {
+            end: y + v * phi_dt,
+            y,
+            v,
+        }
+    }));
+}
+
+/// Store ghosts back as rods (the inverse of [`load_ghosts`]).
+#[inline(always)]
+fn store_ghosts(
+    ghosts: &[Ghost],
+    c: &Consts,
+    x: &mut [f64],
+    v: &mut [f64],
+    offset: usize,
+    shift: f64,
+) {
+    let sigma = c.sigma;
+    for (k, ((x, v), g)) in x.iter_mut().zip(v.iter_mut()).zip(ghosts).enumerate() {
+        *x = g.y + (offset + k) as f64 * sigma - shift;
+        *v = g.v;
+    }
+}
+
+/// The step of one segment of elastic rods of equal mass (r = 1), without
+/// an event loop: the ghost construction of Jepsen (J. Math. Phys. 6, 405
+/// (1965)).
+///
+/// In reduced coordinates y_k = x_k - k sigma hard rods become points, and
+/// an elastic collision of equal masses exchanges the two velocities, which
+/// is the same as letting the two points pass through each other and
+/// swapping their labels. So the points ("ghosts") fly freely, all with the
+/// same flight factor phi(t) (the friction is common to all), and rod k at
+/// the step end is the k-th ghost in order of end positions: sorting the
+/// ghosts by end position gives the state the event loop would reach.
+/// Every collision is the crossing of two ghost lines, which cross at most
+/// once, so the collisions of the step are exactly the inversions of the
+/// sort: the insertion sort below does one swap per collision (O(len +
+/// collisions), no queue, no division). Ghost b (left) and a (right) meet
+/// at s* = (y_a - y_b)/(v_b - v_a), with approach speed
+/// u = (v_b - v_a) e^{-gamma t*} = (v_b - v_a)(1 - gamma s*)
+/// = (v_b - v_a) - gamma (y_a - y_b), and impulse m u.
+///
+/// Within rounding this is the event loop's state (tested in
+/// `tests/engine.rs`); the sum of v0^2 is unchanged, so the kinetic
+/// correction is zero. The TC guard does nothing at r = 1 and is not
+/// evaluated (no guard triggers are counted; `last_collision` stays).
+fn order_ghosts(ghosts: &mut [Ghost], c: &Consts) -> Totals {
+    let (gamma, fast_speed) = (c.gamma, c.fast_speed);
+    let (mut collisions, mut fast, mut impulse) = (0u64, 0u64, 0.0);
+    for i in 1..ghosts.len() {
+        let a = ghosts[i];
+        let mut j = i;
+        while j > 0 && ghosts[j - 1].end > a.end {
+            let b = ghosts[j - 1];
+            let u = (b.v - a.v) - gamma * (a.y - b.y);
+            collisions += 1;
+            fast += (u > fast_speed) as u64;
+            impulse += u;
+            ghosts[j] = b;
+            j -= 1;
+        }
+        ghosts[j] = a;
+    }
+    Totals {
+        collisions,
+        fast,
+        events: collisions,
+        impulse: c.mass * impulse,
+        ..Totals::default()
+    }
+}
+
+/// [`order_ghosts`] for the whole ring (no cut), of reduced length
+/// L' = L - N sigma: `ghosts` holds rods 0..N-1 on entry and rod order on
+/// return. Valid when no two ghosts move apart by L' or more in the step
+/// ((v_max - v_min) phi(tau) < L'): then each pair crosses at most once,
+/// either directly or through the seam (one ghost passing the other's
+/// image a ring length on).
+///
+/// After the plain sort (the direct crossings), the seam crossings are the
+/// pairs whose end positions differ by more than L': ghost a at the top
+/// passes the image b + L' of each bottom ghost b with b + L' < a. The
+/// rods are then N consecutive ghosts of the periodic sequence; which N
+/// follows from momentum: the rods' reduced positions sum to the ghosts'
+/// sum of end positions (collisions only exchange velocities). With the K
+/// top ghosts moved down by L' and merged into the others (`tmp`), the
+/// sum is short by K L', so rod k is element k + K of that sequence:
+/// elements K..N-1, then 0..K-1 a ring length on.
+fn order_ring_ghosts(ghosts: &mut Vec<Ghost>, tmp: &mut Vec<Ghost>, c: &Consts) -> Totals {
+    let mut t = order_ghosts(ghosts, c);
+    let n = ghosts.len();
+    let lp = c.length - n as f64 * c.sigma;
+    let bound = ghosts[0].end + lp;
+    let k = ghosts.iter().rev().take_while(|g| g.end > bound).count();
+    if k == 0 {
+        return t;
+    }
+    let (gamma, fast_speed) = (c.gamma, c.fast_speed);
+    let (mut collisions, mut fast, mut impulse) = (0u64, 0u64, 0.0);
+    for a in &ghosts[n - k..] {
+        for b in ghosts.iter().take_while(|b| b.end + lp < a.end) {
+            let u = (a.v - b.v) - gamma * (b.y + lp - a.y);
+            collisions += 1;
+            fast += (u > fast_speed) as u64;
+            impulse += u;
+        }
+    }
+    t.collisions += collisions;
+    t.fast += fast;
+    t.events += collisions;
+    t.impulse += c.mass * impulse;
+    let shift = |g: &Ghost, d: f64| Ghost {
+        end: g.end + d,
+        y: g.y + d,
+        v: g.v,
+    };
+    // Merge the K top ghosts, moved down by L', into the others.
+    tmp.clear();
+    let (low, high) = ghosts.split_at(n - k);
+    let mut high = high.iter().map(|g| shift(g, -lp)).peekable();
+    for g in low {
+        while let Some(h) = high.next_if(|h| h.end < g.end) {
+            tmp.push(h);
+        }
+        tmp.push(*g);
+    }
+    tmp.extend(high);
+    ghosts.clear();
+    ghosts.extend_from_slice(&tmp[k..]);
+    ghosts.extend(tmp[..k].iter().map(|g| shift(g, lp)));
+    t
 }
 
 fn velocity_range(v: &[f64]) -> (f64, f64) {

@@ -362,3 +362,93 @@ fn thread_count_does_not_change_a_single_number() {
     assert_eq!(a, s);
     assert_eq!(ca, cs);
 }
+
+prop_compose! {
+    /// Elastic rods (r = 1) of any density, with or without friction and
+    /// kicks, and steps from short (many cuts) to long (one ring, and rods
+    /// crossing the seam).
+    fn elastic_system()(n in 2usize..40, packing in 0.0f64..0.9,
+                gamma in prop_oneof![Just(0.0), 0.0f64..3.0], tb in prop_oneof![Just(0.0), 0.1f64..3.0],
+                length in 1.0f64..50.0, dt in prop_oneof![0.001f64..0.5, 0.5f64..20.0],
+                bath in prop_oneof![Just(BathKind::Kramers), Just(BathKind::Kicks)])
+        (gaps in prop::collection::vec(0.001f64..1.0, n), v in prop::collection::vec(-3.0f64..3.0, n),
+         offset in -100.0f64..100.0, n in Just(n), packing in Just(packing), gamma in Just(gamma),
+         tb in Just(tb), length in Just(length), dt in Just(dt), bath in Just(bath))
+        -> (Params, State, f64)
+    {
+        let p = Params { n, length, sigma: packing * length / n as f64, mass: 1.7, restitution: 1.0, gamma,
+                         bath_temperature: tb, bath, andersen_rate: 1.3, collisions: true };
+        let s = random_state(&p, &gaps, &v, offset);
+        (p, s, dt)
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    /// Jepsen's ghost ordering (the default for r = 1) against the event
+    /// loop (`set_ghosts(false)`): the same collisions, the same state up to
+    /// rounding after every step. The elastic gas is integrable (ghost
+    /// trajectories are linear in the initial data), so rounding differences
+    /// do not grow, and the kicks are keyed by rod, the same in both.
+    #[test]
+    fn ghost_ordering_matches_the_event_loop((p, s, dt) in elastic_system(), seed in any::<u64>()) {
+        let c = controls(dt, seed);
+        let mut a = Engine::from_state(&p, &c, s.clone(), HeapQueue::default()).unwrap();
+        let mut b = Engine::from_state(&p, &c, s, HeapQueue::default()).unwrap();
+        b.set_ghosts(false);
+        let scale = 1e-9 * (p.length + 100.0 + 10.0 * dt);
+        for step in 0..30 {
+            let ta = a.step().unwrap();
+            let tb = b.step().unwrap();
+            prop_assert_eq!(ta.collisions, tb.collisions, "step {}", step);
+            prop_assert_eq!(ta.fast_collisions, tb.fast_collisions, "step {}", step);
+            let imp = 1e-9 * (1.0 + ta.impulse_sum.abs());
+            prop_assert!((ta.impulse_sum - tb.impulse_sum).abs() <= imp,
+                         "step {}: impulse {} vs {}", step, ta.impulse_sum, tb.impulse_sum);
+            let kin = 1e-9 * (1.0 + ta.kinetic_integral.abs());
+            prop_assert!((ta.kinetic_integral - tb.kinetic_integral).abs() <= kin);
+            let (sa, sb) = (a.state(), b.state());
+            prop_assert!(sa.check_hard_core(1e-9 * p.length).is_ok());
+            for i in 0..p.n {
+                prop_assert!((sa.x[i] - sb.x[i]).abs() <= scale, "step {} rod {}: x {} vs {}", step, i, sa.x[i], sb.x[i]);
+                prop_assert!((sa.v[i] - sb.v[i]).abs() <= 1e-9 * (1.0 + sb.v[i].abs()),
+                             "step {} rod {}: v {} vs {}", step, i, sa.v[i], sb.v[i]);
+            }
+        }
+        prop_assert_eq!(a.counters().collisions, b.counters().collisions);
+    }
+}
+
+/// The ghost ordering of many elastic segments on 1 and 2 threads:
+/// bit-identical states and counters.
+#[test]
+fn ghost_ordering_is_thread_independent() {
+    let p = Params {
+        n: 3 * rodgas::engine::TILE + 17,
+        length: 3.0 * rodgas::engine::TILE as f64,
+        restitution: 1.0,
+        ..Params::default()
+    };
+    let c = controls(0.05, 5);
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut e = Engine::new(&p, &c).unwrap();
+            let mut segments = 0;
+            for _ in 0..100 {
+                segments = segments.max(e.step().unwrap().segments);
+            }
+            (e.state().clone(), e.counters(), segments)
+        })
+    };
+    let (a, ca, sa) = run(1);
+    let (b, cb, _) = run(2);
+    assert!(sa > 10, "expected many segments, got {sa}");
+    assert!(ca.collisions > 1000);
+    assert_eq!(a, b);
+    assert_eq!(ca, cb);
+}

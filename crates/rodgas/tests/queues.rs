@@ -108,6 +108,9 @@ fn large_ring_all_queues_agree() {
     let c = controls(3.0, 5);
     fn run<Q: EventQueue + Default + Send>(p: &Params, c: &Controls) -> (State, rodgas::Counters) {
         let mut e = Engine::with_queue(p, c, Q::default()).unwrap();
+        // Through the event loop (r = 1 would otherwise take the ghost
+        // ordering, which uses no queue).
+        e.set_ghosts(false);
         for _ in 0..5 {
             e.step().unwrap();
         }
