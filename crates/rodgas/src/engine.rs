@@ -848,11 +848,11 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
     pub fn params(&self) -> &Params {
         &self.params
     }
-    /// Bath step tau in use [time].
+    /// Bath step tau in use \[time\].
     pub fn dt(&self) -> f64 {
         self.c.dt
     }
-    /// TC guard contact time in use [time].
+    /// TC guard contact time in use \[time\].
     pub fn tc(&self) -> f64 {
         self.c.tc
     }

@@ -7,7 +7,7 @@
 //! speed. The forms below use `expm1`/`ln_1p`, so they stay exact to rounding
 //! as gamma -> 0.
 
-/// phi(t) = (1 - e^{-gamma t})/gamma [time]: the distance covered per unit of
+/// phi(t) = (1 - e^{-gamma t})/gamma \[time\]: the distance covered per unit of
 /// initial velocity in a friction flight of duration t.
 #[inline(always)]
 pub fn flight_distance_factor(gamma: f64, t: f64) -> f64 {

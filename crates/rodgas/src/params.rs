@@ -31,7 +31,7 @@ impl ParamError {
 #[serde(rename_all = "lowercase")]
 pub enum BathKind {
     /// Kramers (Langevin) bath of the paper: m dv/dt = -m gamma v + xi,
-    /// <xi xi> = 2 gamma m T_b delta. Integrated as piecewise-exact
+    /// `<xi xi> = 2 gamma m T_b delta`. Integrated as piecewise-exact
     /// Ornstein-Uhlenbeck: friction flights, Gaussian kick at each bath step.
     #[default]
     Kramers,
@@ -60,17 +60,17 @@ impl BathKind {
 pub struct Params {
     /// Number of rods N (>= 1).
     pub n: usize,
-    /// Ring circumference L [length].
+    /// Ring circumference L \[length\].
     pub length: f64,
-    /// Rod length sigma [length] (>= 0, N sigma < L).
+    /// Rod length sigma \[length\] (>= 0, N sigma < L).
     pub sigma: f64,
-    /// Rod mass m [mass] (> 0).
+    /// Rod mass m \[mass\] (> 0).
     pub mass: f64,
     /// Coefficient of normal restitution r in [0, 1].
     pub restitution: f64,
     /// Bath friction gamma [1/time] (>= 0). For `kicks` only gamma T_b matters.
     pub gamma: f64,
-    /// Bath temperature T_b [energy] (>= 0).
+    /// Bath temperature T_b \[energy\] (>= 0).
     pub bath_temperature: f64,
     /// Which bath heats the rods.
     pub bath: BathKind,
@@ -173,12 +173,12 @@ impl Params {
         self.n as f64 / self.length
     }
 
-    /// Free length F = L - N sigma [length].
+    /// Free length F = L - N sigma \[length\].
     pub fn free_length(&self) -> f64 {
         self.length - self.n as f64 * self.sigma
     }
 
-    /// Mean free path lambda = (1 - rho sigma)/rho = F/N [length] (paper Eq. tauc).
+    /// Mean free path lambda = (1 - rho sigma)/rho = F/N \[length\] (paper Eq. tauc).
     pub fn mean_free_path(&self) -> f64 {
         self.free_length() / self.n as f64
     }
@@ -209,7 +209,7 @@ impl Params {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Guard {
-    /// Contact duration t_c [time]. `None`: `TC_OVER_TAU_C` times the
+    /// Contact duration t_c \[time\]. `None`: `TC_OVER_TAU_C` times the
     /// estimated mean free time lambda sqrt(m/T_b).
     pub tc: Option<f64>,
     /// Hard cap on events in one bath step (error when exceeded).
@@ -232,12 +232,12 @@ impl Default for Guard {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Controls {
-    /// Bath step tau [time]; `None` chooses it from the state point
+    /// Bath step tau \[time\]; `None` chooses it from the state point
     /// (see [`Controls::default_dt`]).
     pub dt: Option<f64>,
-    /// Warm-up time before measuring [time].
+    /// Warm-up time before measuring \[time\].
     pub warmup: f64,
-    /// Production (measurement) time [time].
+    /// Production (measurement) time \[time\].
     pub time: f64,
     /// Master seed: the run is a pure function of (params, controls).
     pub seed: u64,
@@ -319,7 +319,7 @@ impl Controls {
         Ok(())
     }
 
-    /// The bath step actually used [time].
+    /// The bath step actually used \[time\].
     pub fn resolved_dt(&self, params: &Params) -> f64 {
         self.dt.unwrap_or_else(|| Self::default_dt(params))
     }
@@ -357,7 +357,7 @@ impl Controls {
         dt
     }
 
-    /// The guard's contact time t_c [time] actually used.
+    /// The guard's contact time t_c \[time\] actually used.
     pub fn resolved_tc(&self, p: &Params) -> f64 {
         self.guard.tc.unwrap_or_else(|| {
             let t_ref = if p.bath_temperature > 0.0 {

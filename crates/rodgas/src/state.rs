@@ -3,23 +3,23 @@
 use crate::noise::{Noise, Purpose};
 use crate::params::Params;
 
-/// Positions are *unwrapped* centre positions [length]: rods never pass, so
+/// Positions are *unwrapped* centre positions \[length\]: rods never pass, so
 /// label order is spatial order and x_0 < x_1 < ... < x_{N-1} < x_0 + L
 /// holds at all times (with hard cores, gaps of at least sigma). The
 /// position on the ring is x mod L. Velocities in [length/time].
 #[derive(Debug, Clone, PartialEq)]
 pub struct State {
-    /// Unwrapped centre positions x_i [length].
+    /// Unwrapped centre positions x_i \[length\].
     pub x: Vec<f64>,
     /// Velocities v_i [length/time].
     pub v: Vec<f64>,
-    /// Simulated time since the start (warm-up included) [time].
+    /// Simulated time since the start (warm-up included) \[time\].
     pub time: f64,
-    /// Ring circumference L [length].
+    /// Ring circumference L \[length\].
     pub length: f64,
-    /// Rod length sigma [length].
+    /// Rod length sigma \[length\].
     pub sigma: f64,
-    /// Rod mass m [mass].
+    /// Rod mass m \[mass\].
     pub mass: f64,
 }
 
@@ -80,7 +80,7 @@ impl State {
     }
 
     /// Gap of pair `i` = (i-1, i) (pair 0 is the wrap-around pair (N-1, 0)):
-    /// x_i - x_{i-1} - sigma [length], >= 0 for hard rods.
+    /// x_i - x_{i-1} - sigma \[length\], >= 0 for hard rods.
     #[inline]
     pub fn gap(&self, i: usize) -> f64 {
         let n = self.n();
@@ -91,18 +91,18 @@ impl State {
         }
     }
 
-    /// Centre-to-centre spacing dx_i = x_i - x_{i-1} (>= sigma) [length].
+    /// Centre-to-centre spacing dx_i = x_i - x_{i-1} (>= sigma) \[length\].
     #[inline]
     pub fn spacing(&self, i: usize) -> f64 {
         self.gap(i) + self.sigma
     }
 
-    /// Position on the ring, in [0, L) [length].
+    /// Position on the ring, in [0, L) \[length\].
     pub fn wrapped(&self, i: usize) -> f64 {
         self.x[i].rem_euclid(self.length)
     }
 
-    /// Total kinetic energy E = m sum v^2 / 2 [energy].
+    /// Total kinetic energy E = m sum v^2 / 2 \[energy\].
     pub fn kinetic_energy(&self) -> f64 {
         0.5 * self.mass * self.v.iter().map(|v| v * v).sum::<f64>()
     }

@@ -49,7 +49,7 @@ pub fn collisions_active(p: &Params) -> bool {
     p.collisions && p.n > 1
 }
 
-/// The dissipation factor 1 - r^2 [1], written (1 - r)(1 + r) so that it is
+/// The dissipation factor 1 - r^2 \[1\], written (1 - r)(1 + r) so that it is
 /// accurate for r close to 1.
 pub fn dissipation_factor(restitution: f64) -> f64 {
     (1.0 - restitution) * (1.0 + restitution)
@@ -122,7 +122,7 @@ fn scaled_cubic_root(c: f64) -> (f64, f64) {
     }
 }
 
-/// Positive root T_g = x^2 of a x^3 + x^2 - T_b = 0, x = sqrt(T_g) [energy].
+/// Positive root T_g = x^2 of a x^3 + x^2 - T_b = 0, x = sqrt(T_g) \[energy\].
 ///
 /// This is paper Eq. (Tg) written as a cubic: with
 /// a = (1 - r^2)/(2 gamma) * rho/(1 - rho sigma) / sqrt(m) [energy^{-1/2}],
@@ -202,7 +202,7 @@ fn temperature_balance(p: &Params) -> (f64, f64) {
     }
 }
 
-/// Stationary granular temperature T_g = m <v^2> [energy], k_B = 1.
+/// Stationary granular temperature T_g = m <v^2> \[energy\], k_B = 1.
 ///
 /// **Kramers bath** — paper Eq. (Tg), solved self-consistently:
 ///
@@ -219,7 +219,7 @@ fn temperature_balance(p: &Params) -> (f64, f64) {
 ///
 /// Two remarks on the paper's factors. (i) The paper motivates
 /// m<dv^2> = 4 T_g by velocity correlations; for independent Maxwellians it
-/// is in fact exact as the flux-weighted mean, <u^3>/<u> over approaching
+/// is in fact exact as the flux-weighted mean, `<u^3>/<u>` over approaching
 /// pairs = 4T/m. (ii) A collision dissipates (1 - r^2) m u^2/4, so
 /// w = (1 - r^2)/8 m<dv^2>/tau_c holds when 1/tau_c is the rate at which one
 /// rod takes part in collisions (each collision counted for both rods),
@@ -412,10 +412,10 @@ pub fn elastic_collision_rate_limit(mean_free_path: f64, temperature: f64, mass:
 // 5. Velocities of elastic rods
 // ---------------------------------------------------------------------------
 
-/// Kurtosis <v^4>/<v^2>^2 of a Gaussian [1]: the elastic value.
+/// Kurtosis <v^4>/<v^2>^2 of a Gaussian \[1\]: the elastic value.
 pub const GAUSSIAN_KURTOSIS: f64 = 3.0;
 
-/// Relative energy fluctuation (<E^2> - <E>^2)/<E>^2 [1] of N independent,
+/// Relative energy fluctuation `(<E^2> - <E>^2)/<E>^2` \[1\] of N independent,
 /// identically distributed velocities of kurtosis kappa, E = m sum v_i^2/2:
 /// (kappa - 1)/N. Paper Eq. (enerflut) generalised; 2/N for Maxwellians,
 /// exact for elastic rods (the bath does not conserve momentum, so the
@@ -477,7 +477,7 @@ pub fn maxwell_pdf_bin(lo: f64, hi: f64, temperature: f64, mass: f64) -> f64 {
 // 6. Static structure factor
 // ---------------------------------------------------------------------------
 
-/// sin(x)/x [1], with its Taylor series 1 - x^2/6 + x^4/120 for |x| < 1e-4
+/// sin(x)/x \[1\], with its Taylor series 1 - x^2/6 + x^4/120 for |x| < 1e-4
 /// (truncation error below 1e-26).
 pub fn sinc(x: f64) -> f64 {
     if x.abs() < 1e-4 {
@@ -488,7 +488,7 @@ pub fn sinc(x: f64) -> f64 {
     }
 }
 
-/// Percus' structure factor of elastic hard rods [1], paper Eq. (sk_elastic)
+/// Percus' structure factor of elastic hard rods \[1\], paper Eq. (sk_elastic)
 /// (Percus, J. Stat. Phys. 15, 505 (1976)):
 ///
 /// S(k) = 1/(1 + 2 b rho sigma sinc(k sigma) + (b rho sigma)^2 sinc^2(k sigma/2)),
@@ -504,7 +504,7 @@ pub fn percus_structure_factor(k: f64, rho: f64, sigma: f64) -> f64 {
     1.0 / (1.0 + 2.0 * eta * sinc(ks) + eta * eta * half * half)
 }
 
-/// k -> 0 limit of [`percus_structure_factor`]: S(0) = (1 - rho sigma)^2 [1].
+/// k -> 0 limit of [`percus_structure_factor`]: S(0) = (1 - rho sigma)^2 \[1\].
 pub fn percus_structure_factor_k0(rho: f64, sigma: f64) -> f64 {
     let phi = 1.0 - rho * sigma;
     phi * phi
