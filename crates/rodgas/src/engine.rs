@@ -66,7 +66,10 @@ pub struct Counters {
     pub collisions: u64,
     /// Collisions faster than FAST_COLLISION_SPEED sqrt(T_b/m).
     pub fast_collisions: u64,
-    /// Collisions the TC guard made elastic.
+    /// Collisions the TC guard made elastic. At r = 1 the guard changes
+    /// nothing and the ghost ordering (see [`Engine::set_ghosts`]) does not
+    /// evaluate it, so elastic runs count 0 here unless collisions are
+    /// recorded or the ghosts are off.
     pub guard_triggers: u64,
     /// Andersen redraws.
     pub andersen_events: u64,
