@@ -92,8 +92,13 @@ pub struct ControlArgs {
     pub max_events_per_step: Option<String>,
     /// Observers: all, none, or a comma list (velocity_pdf, spacing_pdf,
     /// collision_time_pdf, structure_factor, velocity_structure, msd). The
-    /// thermodynamic scalars are always measured. [default: all for run,
-    /// none for sweep]
+    /// thermodynamic scalars are always measured. Their settings are keys of
+    /// the [observers] table of --config (bins, ranges, sampling in bath
+    /// steps; sampling defaults from the mean free time tau_c: snapshots
+    /// every tau_c/4, S(k) every 2 tau_c or more, MSD every step
+    /// (msd_every = 1) with time origins msd_origin_every = min(tau_c,
+    /// 1/gamma)/20 apart at short lags).
+    /// [default: all for run, none for sweep]
     #[arg(long, value_name = "LIST", conflicts_with = "no_observers")]
     pub observers: Option<String>,
     /// Same as --observers none.
@@ -777,6 +782,24 @@ mod tests {
     fn single_rejects_lists() {
         let e = text("n", "10,20").single("n").unwrap_err().to_string();
         assert!(e.starts_with("n takes one value"), "{e}");
+    }
+
+    #[test]
+    fn observer_settings_from_a_table() {
+        let all = ObserverConfig::all();
+        let t: toml::Table = toml::from_str("msd_every = 4\nmsd_origin_every = 50\n").unwrap();
+        let c = overlay_observers(&all, &t, "").unwrap();
+        assert_eq!((c.msd_every, c.msd_origin_every), (4, Some(50)));
+        assert_eq!(c.snapshot_every, None);
+        let t: toml::Table = toml::from_str("msd_origin_every = 0\n").unwrap();
+        let c = overlay_observers(&all, &t, "").unwrap();
+        let e = crate::point::validate_observers(&c)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("observers.msd_origin_every must be >= 1"),
+            "{e}"
+        );
     }
 
     #[test]

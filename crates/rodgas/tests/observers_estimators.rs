@@ -9,13 +9,15 @@
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use rand_distr::{Distribution, Normal};
+use rodgas::observe::msd::MIN_ERROR_GROUPS;
 use rodgas::observe::structure::ModesMethod;
+use rodgas::observe::Scales;
 use rodgas::observe::{
     build, Collision, CollisionTimePdf, DensityModes, Layout, Msd, Observer, ObserverConfig,
     Report, SpacingPdf, StepInfo, StructureFactor, Table, VelocityPdf, VelocityStructure,
 };
 use rodgas::stats::{jackknife, Estimate};
-use rodgas::{Params, State};
+use rodgas::{BathKind, Params, State};
 use rustfft::num_complex::Complex64;
 use std::f64::consts::PI;
 
@@ -230,8 +232,19 @@ fn velocity_structure_fft_matches_direct_sum() {
 
 /// A path x[s][i] observed at every step s of `lay`.
 fn drive_msd(lay: &Layout, path: &[Vec<f64>], base: usize, every: u64) -> Report {
+    drive_msd_spaced(lay, path, base, every, 1)
+}
+
+/// As `drive_msd`, time origins at least `spacing` samples apart.
+fn drive_msd_spaced(
+    lay: &Layout,
+    path: &[Vec<f64>],
+    base: usize,
+    every: u64,
+    spacing: u64,
+) -> Report {
     let n = path[0].len();
-    let mut msd = Msd::new(lay, n, base, every);
+    let mut msd = Msd::with_origin_spacing(lay, n, base, every, spacing);
     for (s, x) in path.iter().enumerate() {
         let st = state(x.clone(), vec![0.0; n], 1e9, 0.0);
         msd.observe(&st, &info(lay, s as u64, &[]));
@@ -255,16 +268,25 @@ fn random_walk(rng: &mut StdRng, n: usize, steps: usize) -> Vec<Vec<f64>> {
 #[test]
 fn msd_multiple_tau_equals_sum_over_its_origins() {
     let mut rng = StdRng::seed_from_u64(3);
-    for (base, every, blocks, spb) in [
-        (4usize, 1u64, 8usize, 125u64),
-        (3, 2, 5, 101),
-        (8, 1, 4, 1000),
+    // Origin spacings: every sample (the plain scheme), one below the base,
+    // one between levels, a power of the base, one beyond the finest two
+    // levels, one beyond the run.
+    for (base, every, blocks, spb, spacing) in [
+        (4usize, 1u64, 8usize, 125u64, 1u64),
+        (3, 2, 5, 101, 1),
+        (8, 1, 4, 1000, 1),
+        (4, 1, 8, 125, 3),
+        (3, 2, 5, 101, 5),
+        (8, 1, 4, 1000, 12),
+        (8, 1, 4, 1000, 8),
+        (5, 3, 6, 97, 40),
+        (4, 1, 8, 125, 5000),
     ] {
         let lay = layout(blocks, spb);
         let steps = lay.production_steps() as usize;
         let n = 5;
         let path = random_walk(&mut rng, n, steps);
-        let r = drive_msd(&lay, &path, base, every);
+        let r = drive_msd_spaced(&lay, &path, base, every, spacing);
         let t = table(&r, "msd");
         let samples: Vec<usize> = (0..steps).step_by(every as usize).collect();
         let mut expected_rows = 0;
@@ -277,10 +299,11 @@ fn msd_multiple_tau_equals_sum_over_its_origins() {
                     break 'levels;
                 }
                 // O(T^2) reference over the origins of this level: samples
-                // c0 with c0 % m^l == 0 and c0 + lag observed; the pair
-                // belongs to the block of its end.
+                // c0 with c0 % (m^l ceil(s/m^l)) == 0 and c0 + lag
+                // observed; the pair belongs to the block of its end.
+                let origin_step = level_scale * (spacing as usize).div_ceil(level_scale);
                 let mut per_block = vec![(0.0, 0.0); blocks];
-                for c0 in (0..samples.len() - lag).step_by(level_scale) {
+                for c0 in (0..samples.len() - lag).step_by(origin_step) {
                     let (s0, s1) = (samples[c0], samples[c0 + lag]);
                     let d2: f64 = (0..n)
                         .map(|i| (path[s1][i] - path[s0][i]).powi(2))
@@ -309,12 +332,16 @@ fn msd_multiple_tau_equals_sum_over_its_origins() {
                         .filter(|b| b.1 > 0.0)
                         .map(|b| vec![b.0, b.1])
                         .collect();
-                    let want = jackknife(&groups, |m| m[0] / m[1]).stderr;
                     let e = col(t, "stderr")[row];
-                    assert!(
-                        (e - want).abs() < 1e-9 * want,
-                        "lag {lag_steps}: {e} vs {want}"
-                    );
+                    if groups.len() >= MIN_ERROR_GROUPS {
+                        let want = jackknife(&groups, |m| m[0] / m[1]).stderr;
+                        assert!(
+                            (e - want).abs() < 1e-9 * want,
+                            "lag {lag_steps}: {e} vs {want}"
+                        );
+                    } else {
+                        assert!(e.is_nan(), "lag {lag_steps}: {e} from {groups:?}");
+                    }
                     assert_eq!(col(t, "error_groups")[row], groups.len() as f64);
                 }
                 row += 1;
@@ -376,6 +403,91 @@ fn msd_of_random_walk_agrees_with_all_origin_average() {
             assert!(z.abs() < 5.0, "lag {lag}: {m} ± {e}");
         }
     }
+}
+
+/// The MSD that `build` makes for `cfg`, driven through a random walk of
+/// `p.n` rods at every step of `lay`.
+fn built_msd(p: &Params, lay: &Layout, cfg: ObserverConfig) -> Report {
+    let mut obs = build(p, lay, &cfg);
+    let msd = obs.iter_mut().find(|o| o.name() == "msd").unwrap();
+    let mut rng = StdRng::seed_from_u64(5);
+    for (s, x) in random_walk(&mut rng, p.n, lay.production_steps() as usize)
+        .into_iter()
+        .enumerate()
+    {
+        let st = state(x, vec![0.0; p.n], 1e9, 0.0);
+        msd.observe(&st, &info(lay, s as u64, &[]));
+    }
+    msd.report(p, lay)
+}
+
+#[test]
+fn msd_default_origins_are_a_twentieth_of_the_velocity_time() {
+    // Paper point (tau_c = 0.8 < 1/gamma = 5) at the default dt of N = L = 1000.
+    let p = Params {
+        n: 10,
+        length: 10.0,
+        restitution: 0.6,
+        ..Params::default()
+    };
+    let sc = Scales::of(&p);
+    assert!((sc.mean_free_time - 0.8).abs() < 1e-12);
+    assert_eq!(sc.velocity_time, sc.mean_free_time);
+    let lay = Layout {
+        dt: 0.0032,
+        ..layout(4, 500)
+    };
+    let samples = lay.production_steps();
+    // Origins at lag 1 sample: multiples of s below samples - 1.
+    let origins_at_lag_1 = |r: &Report| col(table(r, "msd"), "n_origins")[0];
+    let lag_1 = |r: &Report| col(table(r, "msd"), "t")[0];
+    let r = built_msd(&p, &lay, ObserverConfig::all());
+    assert!(
+        (lag_1(&r) - lay.dt).abs() < 1e-15,
+        "the shortest lag stays dt"
+    );
+    let s = (0.05 * 0.8 / 0.0032_f64).round() as u64;
+    assert!(s == 12 || s == 13);
+    assert_eq!(origins_at_lag_1(&r), (samples - 1).div_ceil(s) as f64);
+    // Every sample an origin.
+    let every = ObserverConfig {
+        msd_origin_every: Some(1),
+        ..ObserverConfig::all()
+    };
+    let r = built_msd(&p, &lay, every);
+    assert_eq!(origins_at_lag_1(&r), (samples - 1) as f64);
+    // Explicit settings: samples every 4 steps, origins >= 10 steps apart
+    // = 3 samples.
+    let explicit = ObserverConfig {
+        msd_every: 4,
+        msd_origin_every: Some(10),
+        ..ObserverConfig::all()
+    };
+    let r = built_msd(&p, &lay, explicit);
+    assert!((lag_1(&r) - 4.0 * lay.dt).abs() < 1e-15);
+    assert_eq!(origins_at_lag_1(&r), (samples / 4 - 1).div_ceil(3) as f64);
+    // The velocity time is the bath's when that is shorter.
+    let dilute = Params {
+        length: 1000.0,
+        ..p.clone()
+    };
+    let sc = Scales::of(&dilute);
+    assert!(sc.mean_free_time > 5.0);
+    assert!((sc.velocity_time - 1.0 / dilute.gamma).abs() < 1e-12);
+    let andersen = Params {
+        bath: BathKind::Andersen,
+        andersen_rate: 10.0,
+        ..p.clone()
+    };
+    assert!((Scales::of(&andersen).velocity_time - 0.1).abs() < 1e-12);
+    let kicks = Params {
+        bath: BathKind::Kicks,
+        ..dilute.clone()
+    };
+    assert_eq!(
+        Scales::of(&kicks).velocity_time,
+        Scales::of(&kicks).mean_free_time
+    );
 }
 
 #[test]
@@ -669,6 +781,13 @@ fn observer_config_serde_defaults_unknown_keys_and_validation() {
                 ..ObserverConfig::all()
             },
             "snapshot_every must be >= 1",
+        ),
+        (
+            ObserverConfig {
+                msd_origin_every: Some(0),
+                ..ObserverConfig::all()
+            },
+            "msd_origin_every must be >= 1",
         ),
     ];
     for (cfg, msg) in bad {

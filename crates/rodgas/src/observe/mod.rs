@@ -6,7 +6,7 @@
 //! over, [`Observer::report`] turns what it accumulated into a [`Report`]:
 //! scalars with standard errors and tables with standard errors.
 
-use crate::params::{ParamError, Params};
+use crate::params::{BathKind, ParamError, Params};
 use crate::state::State;
 use crate::stats::Estimate;
 use serde::{Deserialize, Serialize};
@@ -76,6 +76,18 @@ pub struct ObserverConfig {
     pub msd_base: usize,
     /// Bath steps between the finest MSD samples (the shortest lag). Default 1.
     pub msd_every: u64,
+    /// Least bath steps between the MSD's time origins: lags j m^l samples
+    /// use origins every m^l ceil(s/m^l) samples, s = `msd_origin_every` /
+    /// `msd_every` rounded up (every sample once m^l >= s). The lags are the
+    /// same for any value; 1 takes every sample as an origin at every lag.
+    /// Default (None): t_v/20, at least 1, with t_v the smaller of tau_c
+    /// and the bath's time 1/gamma or 1/nu ([`Scales::velocity_time`]; 13
+    /// bath steps at the paper point, where t_v = tau_c = 0.8): origins
+    /// much closer than the velocity correlation time add nothing (at the
+    /// paper point every error bar is the same within 0.5% as with every
+    /// sample an origin), and the finest levels, pairing every sample with
+    /// m - 1 stored ones, would otherwise be most of the observers' cost.
+    pub msd_origin_every: Option<u64>,
 }
 
 impl Default for ObserverConfig {
@@ -107,6 +119,7 @@ impl ObserverConfig {
             structure_factor_max_modes: 65536,
             msd_base: 8,
             msd_every: 1,
+            msd_origin_every: None,
         }
     }
 
@@ -163,6 +176,7 @@ impl ObserverConfig {
             ("snapshot_every", self.snapshot_every),
             ("structure_factor_every", self.structure_factor_every),
             ("msd_every", Some(self.msd_every)),
+            ("msd_origin_every", self.msd_origin_every),
         ] {
             if x == Some(0) {
                 return Err(ParamError::new(name, "must be >= 1 (bath steps), got 0"));
@@ -190,6 +204,10 @@ pub struct Scales {
     pub mean_free_path: f64,
     /// Mean free time tau_c = lambda sqrt(m/T) [time].
     pub mean_free_time: f64,
+    /// Time over which a rod's velocity decorrelates at most: the smaller
+    /// of tau_c and the bath's own time, 1/gamma (Kramers, gamma > 0) or
+    /// 1/nu (Andersen, nu > 0); tau_c for the kicks bath (no friction) [time].
+    pub velocity_time: f64,
 }
 
 impl Scales {
@@ -205,14 +223,30 @@ impl Scales {
             p.length / p.n as f64
         };
         let thermal_speed = (temperature / p.mass).sqrt();
+        let mean_free_time = mean_free_path / thermal_speed;
+        let bath_rate = match p.bath {
+            BathKind::Kramers => p.gamma,
+            BathKind::Andersen => p.andersen_rate,
+            BathKind::Kicks => 0.0,
+        };
+        let velocity_time = if bath_rate > 0.0 {
+            mean_free_time.min(1.0 / bath_rate)
+        } else {
+            mean_free_time
+        };
         Self {
             temperature,
             thermal_speed,
             mean_free_path,
-            mean_free_time: mean_free_path / thermal_speed,
+            mean_free_time,
+            velocity_time,
         }
     }
 }
+
+/// Default spacing of the MSD's time origins in units of
+/// [`Scales::velocity_time`].
+const MSD_ORIGIN_SPACING: f64 = 0.05;
 
 /// Bath steps closest to a time interval, at least 1.
 fn steps_for(time: f64, dt: f64) -> u64 {
@@ -292,7 +326,16 @@ pub fn build(p: &Params, layout: &Layout, cfg: &ObserverConfig) -> Vec<Box<dyn O
         )));
     }
     if cfg.msd {
-        v.push(Box::new(Msd::new(layout, p.n, cfg.msd_base, cfg.msd_every)));
+        let origin_every = cfg
+            .msd_origin_every
+            .unwrap_or_else(|| steps_for(MSD_ORIGIN_SPACING * sc.velocity_time, layout.dt));
+        v.push(Box::new(Msd::with_origin_spacing(
+            layout,
+            p.n,
+            cfg.msd_base,
+            cfg.msd_every,
+            origin_every.div_ceil(cfg.msd_every),
+        )));
     }
     v
 }

@@ -4,13 +4,23 @@
 //!
 //! Scheme: the "order-n" algorithm of Frenkel & Smit (Understanding
 //! Molecular Simulation, 2nd ed., §4.4.2, Algorithm 9), kept exact for
-//! displacements: level l stores the positions of every rod at every m^l-th
-//! sample (the last m - 1 of them, per rod), and each new level-l sample is
-//! paired with those, giving the exact displacements at lags j m^l samples,
-//! j = 1..m-1. No coarse-graining (block-averaged positions) is used, so
-//! there is no bias: the result at each lag equals the O(T^2) average over
-//! all origins spaced m^l samples apart. Memory N (m-1) levels; work
-//! N m per sample on average.
+//! displacements: level l works on every m^l-th sample and gives the
+//! exact displacements at lags j m^l samples, j = 1..m-1, each new level-l
+//! sample being paired with the stored positions (per rod) of the earlier
+//! level-l samples that are time origins. No coarse-graining
+//! (block-averaged positions) is used, so there is no bias: the result at
+//! each lag equals the O(T^2) average over its origins.
+//!
+//! Origins: with an origin spacing of s samples, the origins of level l
+//! are the multiples of m^l ceil(s / m^l) samples, i.e. every level-l
+//! sample once m^l >= s (the plain scheme, s = 1), and every ceil(s/m^l)-th
+//! below. Consecutive origins much closer than the velocity correlation
+//! time (the mean free time, or the bath's time if shorter) carry nearly
+//! the same information, so a spacing of a small fraction of it costs no
+//! statistics worth having but removes most of the work: the finest
+//! levels, which dominate it, pair every sample with m - 1 stored ones.
+//! Memory N ceil((m-1) / ceil(s/m^l)) at level l, N (m-1) at most; work
+//! about N (m-1) sum_l 1/max(m^l, s) per sample.
 //!
 //! Errors: a (origin, end) pair belongs to the block of the run where it
 //! ends. For lag t the blocks are merged into groups of g = ceil(t / t_block)
@@ -48,10 +58,14 @@ pub struct Msd {
     base: usize,
     levels: usize,
     every: u64,
+    /// Requested origin spacing s [samples].
+    spacing: u64,
     dt: f64,
     blocks: usize,
     steps_per_block: u64,
-    /// Per level: ring of the last m-1 snapshots, slot-major (slot * N + rod).
+    /// Per level: level-l samples between origins, ceil(s / m^l).
+    stride: Vec<u64>,
+    /// Per level: ring of the last stored origins, slot-major (slot * N + rod).
     hist: Vec<Vec<f64>>,
     /// Per level: next slot to write and number of filled slots.
     head: Vec<usize>,
@@ -88,9 +102,24 @@ fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
 
 impl Msd {
     /// For `n` rods; level base `base` (m >= 2); a sample every `every`
-    /// bath steps. Enough levels are made to reach the run length.
+    /// bath steps; every sample is a time origin at every level. Enough
+    /// levels are made to reach the run length.
     pub fn new(layout: &Layout, n: usize, base: usize, every: u64) -> Self {
-        assert!(base >= 2 && every > 0 && n > 0);
+        Self::with_origin_spacing(layout, n, base, every, 1)
+    }
+
+    /// As [`Msd::new`], with time origins at least `spacing` samples apart
+    /// (>= 1): level l takes its origins every m^l ceil(spacing / m^l)
+    /// samples (see the module documentation). The lags are the same for
+    /// any spacing; `spacing = 1` is [`Msd::new`].
+    pub fn with_origin_spacing(
+        layout: &Layout,
+        n: usize,
+        base: usize,
+        every: u64,
+        spacing: u64,
+    ) -> Self {
+        assert!(base >= 2 && every > 0 && n > 0 && spacing > 0);
         let samples = layout.production_steps().div_ceil(every);
         // Smallest number of levels whose longest lag (m-1) m^(L-1) covers
         // samples - 1.
@@ -100,22 +129,44 @@ impl Msd {
             levels += 1;
             longest = longest.saturating_mul(base as u64);
         }
+        let mut stride = Vec::with_capacity(levels);
+        let mut scale = 1u64;
+        for _ in 0..levels {
+            stride.push(spacing.div_ceil(scale));
+            scale = scale.saturating_mul(base as u64);
+        }
+        let hist = stride
+            .iter()
+            .map(|&k| vec![0.0; n * ((base - 1) as u64).div_ceil(k) as usize])
+            .collect();
         let width = levels * (base - 1);
         Self {
             n,
             base,
             levels,
             every,
+            spacing,
             dt: layout.dt,
             blocks: layout.blocks,
             steps_per_block: layout.steps_per_block,
-            hist: vec![vec![0.0; n * (base - 1)]; levels],
+            stride,
+            hist,
             head: vec![0; levels],
             filled: vec![0; levels],
             samples: 0,
             sums: vec![0.0; width * layout.blocks],
             counts: vec![0; width * layout.blocks],
         }
+    }
+
+    /// Bath steps between samples (the shortest lag).
+    pub fn every(&self) -> u64 {
+        self.every
+    }
+
+    /// Requested spacing of the time origins [samples].
+    pub fn origin_spacing(&self) -> u64 {
+        self.spacing
     }
 
     /// Lags j m^l (in samples) in increasing order, with their (level, j).
@@ -156,18 +207,34 @@ impl Observer for Msd {
             if !c.is_multiple_of(scale) {
                 break;
             }
+            // Level-l sample q; origins are the level-l samples that are
+            // multiples of k, the newest `filled` of them stored, newest
+            // last. The newest stored one is j0 = (q-1) mod k + 1 level-l
+            // samples back, the next ones k, 2k, ... further.
+            let q = c / scale;
+            let k = self.stride[l];
             let hist = &mut self.hist[l];
+            let cap = hist.len() / n;
             let head = self.head[l];
-            for j in 1..=self.filled[l] {
-                let slot = (head + slots - j) % slots;
-                let d2 = squared_distance(&state.x, &hist[slot * n..(slot + 1) * n]);
-                let idx = (l * slots + j - 1) * self.blocks + step.block;
-                self.sums[idx] += d2 * inv_n;
-                self.counts[idx] += 1;
+            if q > 0 {
+                let mut j = ((q - 1) % k + 1) as usize;
+                for i in 0..self.filled[l] {
+                    if j > slots {
+                        break;
+                    }
+                    let slot = (head + cap - 1 - i) % cap;
+                    let d2 = squared_distance(&state.x, &hist[slot * n..(slot + 1) * n]);
+                    let idx = (l * slots + j - 1) * self.blocks + step.block;
+                    self.sums[idx] += d2 * inv_n;
+                    self.counts[idx] += 1;
+                    j = j.saturating_add(k as usize);
+                }
             }
-            hist[head * n..(head + 1) * n].copy_from_slice(&state.x);
-            self.head[l] = (head + 1) % slots;
-            self.filled[l] = (self.filled[l] + 1).min(slots);
+            if q.is_multiple_of(k) {
+                hist[head * n..(head + 1) * n].copy_from_slice(&state.x);
+                self.head[l] = (head + 1) % cap;
+                self.filled[l] = (self.filled[l] + 1).min(cap);
+            }
             scale = scale.saturating_mul(self.base as u64);
         }
     }
