@@ -33,14 +33,14 @@ pub struct Progress {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunInfo {
     pub seed: u64,
-    /// Bath step tau actually used [time].
+    /// Bath step tau actually used \[time\].
     pub dt: f64,
     /// Whether dt was chosen automatically.
     pub dt_automatic: bool,
-    /// TC guard contact time t_c actually used [time].
+    /// TC guard contact time t_c actually used \[time\].
     pub guard_tc: f64,
     pub warmup_time: f64,
-    /// Observed time t_obs [time].
+    /// Observed time t_obs \[time\].
     pub production_time: f64,
     pub warmup_steps: u64,
     pub production_steps: u64,

@@ -196,17 +196,17 @@ impl ObserverConfig {
 /// sampling intervals of the observers.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Scales {
-    /// Reference temperature T_b (1 when T_b = 0) [energy].
+    /// Reference temperature T_b (1 when T_b = 0) \[energy\].
     pub temperature: f64,
     /// Thermal speed sqrt(T/m) [length/time].
     pub thermal_speed: f64,
-    /// Mean free path lambda = F/N (L/N for free rods) [length].
+    /// Mean free path lambda = F/N (L/N for free rods) \[length\].
     pub mean_free_path: f64,
-    /// Mean free time tau_c = lambda sqrt(m/T) [time].
+    /// Mean free time tau_c = lambda sqrt(m/T) \[time\].
     pub mean_free_time: f64,
     /// Time over which a rod's velocity decorrelates at most: the smaller
     /// of tau_c and the bath's own time, 1/gamma (Kramers, gamma > 0) or
-    /// 1/nu (Andersen, nu > 0); tau_c for the kicks bath (no friction) [time].
+    /// 1/nu (Andersen, nu > 0); tau_c for the kicks bath (no friction) \[time\].
     pub velocity_time: f64,
 }
 
@@ -344,7 +344,7 @@ pub fn build(p: &Params, layout: &Layout, cfg: &ObserverConfig) -> Vec<Box<dyn O
 /// observers can size their accumulators.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Layout {
-    /// Bath step tau [time].
+    /// Bath step tau \[time\].
     pub dt: f64,
     /// Warm-up steps (not observed).
     pub warmup_steps: u64,
@@ -358,7 +358,7 @@ impl Layout {
     pub fn production_steps(&self) -> u64 {
         self.blocks as u64 * self.steps_per_block
     }
-    /// Observed time t_obs [time].
+    /// Observed time t_obs \[time\].
     pub fn production_time(&self) -> f64 {
         self.production_steps() as f64 * self.dt
     }
@@ -372,7 +372,7 @@ impl Layout {
 /// One collision, as the engine resolved it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Collision {
-    /// Absolute time of contact [time].
+    /// Absolute time of contact \[time\].
     pub time: f64,
     /// Left rod (label i-1, wrapping).
     pub left: u32,
@@ -393,7 +393,7 @@ pub struct StepInfo<'a> {
     pub step: u64,
     /// Block the step belongs to.
     pub block: usize,
-    /// Bath step tau [time].
+    /// Bath step tau \[time\].
     pub dt: f64,
     /// Collisions of the step in time order (empty unless some observer
     /// asked for them through [`Observer::wants_collisions`]).

@@ -49,7 +49,7 @@ pub const MIN_ERROR_GROUPS: usize = 4;
 
 /// Multiple-tau ("order-n", exact) mean-square displacement.
 ///
-/// Table `msd`: `t` [time], `msd` [length^2], `stderr`, `n_origins` (time
+/// Table `msd`: `t` \[time\], `msd` \[length^2\], `stderr`, `n_origins` (time
 /// origins at that lag, each averaged over all rods), `error_groups`
 /// (groups of blocks behind the stderr).
 #[derive(Debug, Clone)]
@@ -164,7 +164,7 @@ impl Msd {
         self.every
     }
 
-    /// Requested spacing of the time origins [samples].
+    /// Requested spacing of the time origins \[samples\].
     pub fn origin_spacing(&self) -> u64 {
         self.spacing
     }
