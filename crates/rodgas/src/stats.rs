@@ -132,6 +132,146 @@ pub fn jackknife(blocks: &[Vec<f64>], f: impl Fn(&[f64]) -> f64) -> Estimate {
     Estimate::new(value, var.sqrt())
 }
 
+/// Two-sided tail P(|T| > t) of Student's t distribution with `dof` >= 1
+/// degrees of freedom, from the finite series of Abramowitz & Stegun
+/// 26.7.3-4 (exact for integer dof): with theta = atan(t/sqrt(dof)),
+/// P(|T| <= t) = (2/pi)(theta + sin theta (cos theta + (2/3) cos^3 theta +
+/// ...)) for odd dof and sin theta (1 + (1/2) cos^2 theta + (1 3)/(2 4)
+/// cos^4 theta + ...) for even dof, dof - 2 the last power. The tail is
+/// 1 minus that sum, so its absolute error is about dof x 1e-16 (a relative
+/// 1e-8 for a tail of 1e-6 at dof = 100).
+pub fn student_t_two_sided_p(t: f64, dof: u32) -> f64 {
+    assert!(dof >= 1, "Student t needs at least one degree of freedom");
+    let t = t.abs();
+    if t.is_nan() {
+        return f64::NAN;
+    }
+    if t.is_infinite() {
+        return 0.0;
+    }
+    let theta = (t / (dof as f64).sqrt()).atan();
+    let (s, c) = theta.sin_cos();
+    let c2 = c * c;
+    let inside = if dof % 2 == 1 {
+        // term_k = (2 4 ... 2k)/(3 5 ... (2k+1)) cos^(2k+1), k = 0..(dof-3)/2
+        let mut term = c;
+        let mut sum = 0.0;
+        if dof > 1 {
+            sum = term;
+            for k in 1..=(dof as usize - 3) / 2 {
+                term *= c2 * (2 * k) as f64 / (2 * k + 1) as f64;
+                sum += term;
+            }
+        }
+        2.0 / std::f64::consts::PI * (theta + s * sum)
+    } else {
+        // term_k = (1 3 ... (2k-1))/(2 4 ... 2k) cos^(2k), k = 0..(dof-2)/2
+        let mut term = 1.0;
+        let mut sum = 1.0;
+        for k in 1..=(dof as usize - 2) / 2 {
+            term *= c2 * (2 * k - 1) as f64 / (2 * k) as f64;
+            sum += term;
+        }
+        s * sum
+    };
+    (1.0 - inside).clamp(0.0, 1.0)
+}
+
+/// The critical |t| of Student's t with `dof` degrees of freedom whose
+/// two-sided tail is `p` (0 < p < 1), by bisection on
+/// [`student_t_two_sided_p`].
+pub fn student_t_critical(p: f64, dof: u32) -> f64 {
+    assert!(
+        p > 0.0 && p < 1.0,
+        "tail probability must lie in (0, 1), got {p}"
+    );
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    while student_t_two_sided_p(hi, dof) > p {
+        hi *= 2.0;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if student_t_two_sided_p(mid, dof) > p {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if hi - lo <= 1e-12 * hi {
+            break;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Outcome of [`max_z_bonferroni`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MaxZ {
+    /// Number of z-scores tested (K).
+    pub count: usize,
+    /// Family-wise false-alarm probability alpha.
+    pub alpha: f64,
+    /// Index (into the input) of the worst z: the one with the smallest
+    /// two-sided tail probability.
+    pub worst: usize,
+    /// That z-score and its degrees of freedom.
+    pub z: f64,
+    pub dof: u32,
+    /// The critical |z| at that row: two-sided tail alpha/K for Student's t
+    /// with its degrees of freedom.
+    pub threshold: f64,
+    /// Largest |z| over all rows (equal to |z| when all dofs are equal).
+    pub max_abs_z: f64,
+    /// Every |z_i| is within the critical value of its own dof.
+    pub pass: bool,
+}
+
+/// Simultaneous test of many z-scores that may be correlated (e.g. the
+/// estimates of one curve at many lags, all from the same trajectory): each
+/// z_i = (value_i - expected_i)/stderr_i, its error estimated with `dof_i`
+/// degrees of freedom, so that z_i follows Student's t with dof_i under the
+/// hypothesis. It passes when every |z_i| is below the critical value of
+/// tail alpha/K (Bonferroni). By the union bound the probability that a
+/// correct curve fails is at most alpha whatever the correlation between
+/// the z_i (unlike mean z^2, whose spread grows with the correlation: for K
+/// fully correlated rows it is that of a single z^2). Rows with a
+/// non-finite z are not allowed (filter them out first). `None` when empty.
+pub fn max_z_bonferroni(z: &[(f64, u32)], alpha: f64) -> Option<MaxZ> {
+    assert!(
+        alpha > 0.0 && alpha < 1.0,
+        "alpha must lie in (0, 1), got {alpha}"
+    );
+    if z.is_empty() {
+        return None;
+    }
+    assert!(
+        z.iter().all(|(x, d)| x.is_finite() && *d >= 1),
+        "every z must be finite with dof >= 1"
+    );
+    let per_row = alpha / z.len() as f64;
+    let worst = (0..z.len())
+        .min_by(|&i, &j| {
+            let (pi, pj) = (
+                student_t_two_sided_p(z[i].0, z[i].1),
+                student_t_two_sided_p(z[j].0, z[j].1),
+            );
+            // Equal tails (e.g. both 0): the larger |z| is the worse.
+            pi.total_cmp(&pj)
+                .then(z[j].0.abs().total_cmp(&z[i].0.abs()))
+        })
+        .unwrap();
+    let threshold = student_t_critical(per_row, z[worst].1);
+    Some(MaxZ {
+        count: z.len(),
+        alpha,
+        worst,
+        z: z[worst].0,
+        dof: z[worst].1,
+        threshold,
+        max_abs_z: z.iter().fold(0.0f64, |m, x| m.max(x.0.abs())),
+        pass: z[worst].0.abs() <= threshold,
+    })
+}
+
 /// A histogram kept per block, so that each bin's density gets an error.
 #[derive(Debug, Clone)]
 pub struct BlockedHistogram {
@@ -244,6 +384,57 @@ mod tests {
         let jk = jackknife(&blocks, |m| m[0]);
         assert!((jk.mean - direct.mean).abs() < 1e-12);
         assert!((jk.stderr - direct.stderr).abs() < 1e-12);
+    }
+
+    #[test]
+    fn student_t_tails_match_closed_forms_and_tables() {
+        // dof = 1 (Cauchy): P(|T| > t) = 1 - (2/pi) atan t; dof = 2:
+        // 1 - t/sqrt(2 + t^2).
+        for t in [0.0, 0.3, 1.0, 4.0, 50.0] {
+            let cauchy = 1.0 - 2.0 / std::f64::consts::PI * f64::atan(t);
+            assert!((student_t_two_sided_p(t, 1) - cauchy).abs() < 1e-14);
+            let two = 1.0 - t / (2.0 + t * t).sqrt();
+            assert!((student_t_two_sided_p(t, 2) - two).abs() < 1e-14);
+        }
+        // Tabulated quantiles (Abramowitz & Stegun table 26.10; R's qt):
+        // t(0.975; 10) = 2.228139, t(0.995; 30) = 2.749996,
+        // t(0.9995; 15) = 4.072765, t(0.975; 63) = 1.998341.
+        for (p, dof, want) in [
+            (0.05, 10, 2.228_139),
+            (0.01, 30, 2.749_996),
+            (0.001, 15, 4.072_765),
+            (0.05, 63, 1.998_341),
+        ] {
+            let t = student_t_critical(p, dof);
+            assert!((t - want).abs() < 2e-6, "t({p}, {dof}) = {t}, want {want}");
+            assert!((student_t_two_sided_p(want, dof) / p - 1.0).abs() < 1e-5);
+        }
+        // Large dof tends to the normal, 2 (1 - Phi(4)) = 6.334248e-5, with
+        // a relative excess O(1/dof) (3.6e-3 at dof = 2e4, 3.6e-5 at 2e6).
+        let normal = 6.334_248e-5;
+        assert!((student_t_two_sided_p(4.0, 2_000_001) / normal - 1.0).abs() < 1e-4);
+        assert!(student_t_two_sided_p(4.0, 20_001) / normal - 1.0 > 1e-3);
+    }
+
+    #[test]
+    fn max_z_takes_the_worst_row_against_the_bonferroni_level() {
+        // Ten rows with 20 dof: critical |t| at 0.01/10 two-sided.
+        let c = student_t_critical(1e-3, 20);
+        let mut z: Vec<(f64, u32)> = (0..10).map(|i| (0.1 * i as f64 - 0.4, 20)).collect();
+        let ok = max_z_bonferroni(&z, 0.01).unwrap();
+        assert!(ok.pass && ok.count == 10 && ok.worst == 9 && ok.threshold == c);
+        assert!((ok.max_abs_z - 0.5).abs() < 1e-12);
+        z[3] = (-(c + 1e-3), 20);
+        let bad = max_z_bonferroni(&z, 0.01).unwrap();
+        assert!(!bad.pass && bad.worst == 3);
+        // A row with few dof needs a larger |z| to be the worst: z = 5 with
+        // 3 dof (tail 0.015) is less extreme than z = 4 with 60 dof (1.7e-4).
+        let mixed = [(5.0, 3), (4.0, 60)];
+        let m = max_z_bonferroni(&mixed, 0.01).unwrap();
+        assert_eq!(m.worst, 1);
+        assert_eq!(m.max_abs_z, 5.0);
+        assert!(!m.pass, "4 > t(0.005; 60) = 2.915");
+        assert!(max_z_bonferroni(&[], 0.01).is_none());
     }
 
     #[test]

@@ -1,58 +1,12 @@
 //! Tier 2 of STYLE.md: exact invariants of the engine on random states, the
 //! fast queue against the plain reference, determinism.
 
+mod common;
+
+use common::{controls, system};
 use proptest::prelude::*;
 use rodgas::queue::{HeapQueue, SortedVecQueue};
 use rodgas::{BathKind, Controls, Engine, Params, State};
-
-/// A random hard-rod state: gaps drawn as random fractions of the free length.
-fn random_state(p: &Params, gaps: &[f64], v: &[f64], offset: f64) -> State {
-    let n = p.n;
-    let free = p.free_length();
-    let total: f64 = gaps.iter().sum();
-    let mut x = Vec::with_capacity(n);
-    let mut pos = offset;
-    for g in &gaps[..n] {
-        x.push(pos);
-        pos += p.sigma + free * g / total;
-    }
-    State {
-        x,
-        v: v.to_vec(),
-        time: 0.0,
-        length: p.length,
-        sigma: p.sigma,
-        mass: p.mass,
-    }
-}
-
-fn controls(dt: f64, seed: u64) -> Controls {
-    Controls {
-        dt: Some(dt),
-        warmup: 0.0,
-        time: 1e4,
-        blocks: 4,
-        seed,
-        ..Controls::default()
-    }
-}
-
-prop_compose! {
-    fn system()(n in 2usize..24, packing in 0.0f64..0.9, r in 0.0f64..=1.0,
-                gamma in prop_oneof![Just(0.0), 0.0f64..3.0], tb in prop_oneof![Just(0.0), 0.1f64..3.0],
-                mass in 0.2f64..5.0, length in 1.0f64..50.0, dt in 0.001f64..0.5,
-                bath in prop_oneof![Just(BathKind::Kramers), Just(BathKind::Andersen), Just(BathKind::Kicks)])
-        (gaps in prop::collection::vec(0.001f64..1.0, n), v in prop::collection::vec(-3.0f64..3.0, n),
-         offset in -100.0f64..100.0, n in Just(n), packing in Just(packing), r in Just(r), gamma in Just(gamma),
-         tb in Just(tb), mass in Just(mass), length in Just(length), dt in Just(dt), bath in Just(bath))
-        -> (Params, State, f64)
-    {
-        let p = Params { n, length, sigma: packing * length / n as f64, mass, restitution: r, gamma,
-                         bath_temperature: tb, bath, andersen_rate: 1.3, collisions: true };
-        let s = random_state(&p, &gaps, &v, offset);
-        (p, s, dt)
-    }
-}
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
@@ -60,7 +14,7 @@ proptest! {
     /// Rods never overlap or pass, whatever the bath, restitution, density
     /// and step: label order is spatial order after every step.
     #[test]
-    fn order_and_no_overlap((p, s, dt) in system(), seed in any::<u64>()) {
+    fn order_and_no_overlap((p, s, dt) in system(24), seed in any::<u64>()) {
         let mut e = Engine::from_state(&p, &controls(dt, seed), s, HeapQueue::default()).unwrap();
         for _ in 0..60 {
             e.step().unwrap();
@@ -76,7 +30,7 @@ proptest! {
     /// Without a bath (gamma = 0, T_b = 0, Kramers) total momentum is
     /// conserved by every collision, and for r = 1 so is kinetic energy.
     #[test]
-    fn momentum_and_elastic_energy_without_bath((p, s, dt) in system(), elastic in any::<bool>()) {
+    fn momentum_and_elastic_energy_without_bath((p, s, dt) in system(24), elastic in any::<bool>()) {
         let p = Params { gamma: 0.0, bath_temperature: 0.0, bath: BathKind::Kramers,
                          restitution: if elastic { 1.0 } else { p.restitution }, ..p };
         let p0 = s.momentum();
@@ -101,7 +55,7 @@ proptest! {
     /// The heap and the plain sorted-Vec queue see the same event sequences
     /// and produce bit-identical trajectories.
     #[test]
-    fn heap_matches_reference_queue((p, s, dt) in system(), seed in any::<u64>()) {
+    fn heap_matches_reference_queue((p, s, dt) in system(24), seed in any::<u64>()) {
         let c = controls(dt, seed);
         let mut a = Engine::from_state(&p, &c, s.clone(), HeapQueue::default()).unwrap();
         let mut b = Engine::from_state(&p, &c, s, SortedVecQueue::default()).unwrap();

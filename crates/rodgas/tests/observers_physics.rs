@@ -12,12 +12,9 @@
 // Reference computations index several parallel arrays by bin or lag.
 #![allow(clippy::needless_range_loop)]
 
-use rand::rngs::StdRng;
-use rand::{Rng, SeedableRng};
-use rand_distr::{Distribution, Normal};
-use rodgas::observe::{build, Observer, ObserverConfig, Report, StepInfo, Table};
-use rodgas::queue::HeapQueue;
-use rodgas::{run, Controls, Engine, Estimate, Params, State};
+use rodgas::observe::{build, Observer, ObserverConfig, Report, Table};
+use rodgas::stats::max_z_bonferroni;
+use rodgas::{run, Controls, Estimate, Params};
 use std::f64::consts::PI;
 
 struct Run {
@@ -25,6 +22,13 @@ struct Run {
 }
 
 impl Run {
+    /// A run of `run::run`, which starts from an equilibrium hard-rod
+    /// configuration (`State::equilibrium`: gaps a uniform partition of F,
+    /// Maxwellian velocities at T_b). That matters for the large rings: their
+    /// slowest density modes relax in L^2/(4 pi^2 D) ~ 3200 at N = L = 1000
+    /// (D = D0/S(0)), longer than any affordable warm-up, and a lattice start
+    /// would leave them underpopulated (S(k -> 0) = 0 on the lattice), which
+    /// lowers S(k) at small k and R(t) at long lags.
     fn new(p: &Params, c: &Controls, cfg: &ObserverConfig) -> Self {
         let layout = run::layout(p, c).unwrap();
         let mut obs = build(p, &layout, cfg);
@@ -36,60 +40,6 @@ impl Run {
         assert!(out.run.complete);
         Self {
             reports: out.reports,
-        }
-    }
-
-    /// As [`Run::new`] but starting from an equilibrium hard-rod
-    /// configuration (gaps a uniform partition of F, Maxwellian velocities
-    /// at T_b) instead of the engine's lattice: the slowest density modes
-    /// of a large ring relax in L^2/(4 pi^2 D) ~ 3200 at N = L = 1000
-    /// (D = D0/S(0)), longer than any affordable warm-up, and a lattice
-    /// start leaves them underpopulated (S(k -> 0) = 0 on the lattice),
-    /// which lowers S(k) at small k and R(t) at long lags. The run loop is
-    /// that of `run::run`, written out.
-    fn from_equilibrium(p: &Params, c: &Controls, cfg: &ObserverConfig, seed: u64) -> Self {
-        let mut rng = StdRng::seed_from_u64(seed);
-        let free = p.free_length();
-        let mut u: Vec<f64> = (0..p.n).map(|_| rng.random::<f64>() * free).collect();
-        u.sort_by(f64::total_cmp);
-        let offset = rng.random::<f64>() * p.length;
-        let normal = Normal::new(0.0, (p.bath_temperature / p.mass).sqrt()).unwrap();
-        let state = State {
-            x: u.iter()
-                .enumerate()
-                .map(|(i, y)| offset + y + i as f64 * p.sigma)
-                .collect(),
-            v: (0..p.n).map(|_| normal.sample(&mut rng)).collect(),
-            time: 0.0,
-            length: p.length,
-            sigma: p.sigma,
-            mass: p.mass,
-        };
-        let layout = run::layout(p, c).unwrap();
-        let mut engine = Engine::from_state(p, c, state, HeapQueue::default()).unwrap();
-        let mut obs = build(p, &layout, cfg);
-        for _ in 0..layout.warmup_steps {
-            engine.step().unwrap();
-        }
-        engine.set_record_collisions(obs.iter().any(|o| o.wants_collisions()));
-        for k in 0..layout.production_steps() {
-            let totals = engine.step().unwrap();
-            let info = StepInfo {
-                step: k,
-                block: layout.block_of(k),
-                dt: layout.dt,
-                collisions: engine.last_collisions(),
-                n_collisions: totals.collisions,
-                n_fast_collisions: totals.fast_collisions,
-                impulse_sum: totals.impulse_sum,
-                kinetic_integral: totals.kinetic_integral,
-            };
-            for o in obs.iter_mut() {
-                o.observe(engine.state(), &info);
-            }
-        }
-        Self {
-            reports: obs.iter().map(|o| o.report(p, &layout)).collect(),
         }
     }
 
@@ -374,10 +324,36 @@ fn elastic_small_system_matches_exact_hard_rod_forms() {
 }
 
 /// Free rods: independent Ornstein-Uhlenbeck particles, R(t) = 2 (T_b/(m
-/// gamma)) (t - (1 - e^{-gamma t})/gamma) (DESIGN §4) at every lag that has
-/// an error. The scheme's O(gamma dt) ~ 1e-3 deviation is below the errors.
+/// gamma)) (t - (1 - e^{-gamma t})/gamma) (DESIGN §4), at every lag whose
+/// error is well determined. The scheme's O(gamma dt) ~ 1e-3 deviation is
+/// below the errors.
+///
+/// Statistic: the largest |z| over the K tested lags against the Bonferroni
+/// critical value: family-wise false-alarm probability 1e-3 split over the
+/// K lags, each z taken as Student t with its jackknife degrees of freedom
+/// (`stats::max_z_bonferroni`; 4.96 at 31 dof for K = 42). The lags'
+/// estimates come from one trajectory and are strongly positively
+/// correlated (at short lags R = <v^2> t^2 to O(gamma t), so they all carry
+/// the same temperature fluctuation and share one z), so the mean z^2 over
+/// lags keeps roughly the spread of a single z^2 instead of shrinking as
+/// 1/K: the former bound "mean z^2 < 3" failed for 2-3 seeds in 20 with
+/// correct physics. The union bound behind Bonferroni holds for any
+/// correlation. Only lags whose error rests on at least `MIN_GROUPS` = 8
+/// groups of blocks are tested (lags up to ~t_obs/8): with G groups the
+/// jackknife error is itself uncertain by ~1/sqrt(2(G-1)) (27% at G = 8),
+/// which the Student-t quantile with G - 1 dof accounts for; below 8 groups
+/// the threshold would be too wide to test anything. Plus a relative bound
+/// of 3% at the lags where the run pins R down to a fifth of it.
+///
+/// The run (t_obs = 8000) is long enough that the test has power: measured
+/// over seeds 1-20 it passes 20/20 (with either kick generator of the
+/// engine), and fails 20/20 with the exact form scaled by 1.03 or 0.97
+/// (|z| ~ 7-14 at short lags) or with gamma off by 10% in it (|z| ~ 7-12
+/// at gamma t ~ 3-6); with a 2% scale it fails 19/20.
 #[test]
 fn free_rods_msd_matches_ornstein_uhlenbeck_at_all_lags() {
+    const MIN_GROUPS: f64 = 8.0;
+    const ALPHA: f64 = 1e-3;
     let p = Params {
         n: 100,
         length: 100.0,
@@ -386,7 +362,7 @@ fn free_rods_msd_matches_ornstein_uhlenbeck_at_all_lags() {
     };
     let c = Controls {
         warmup: 50.0,
-        time: 2000.0,
+        time: 8000.0,
         seed: 99,
         ..Controls::default()
     };
@@ -395,10 +371,11 @@ fn free_rods_msd_matches_ornstein_uhlenbeck_at_all_lags() {
         ..ObserverConfig::scalars_only()
     };
     let run = Run::new(&p, &c, &cfg);
-    let (t, r, err) = (
+    let (t, r, err, groups) = (
         run.col("msd", "t"),
         run.col("msd", "msd"),
         run.col("msd", "stderr"),
+        run.col("msd", "error_groups"),
     );
     let d0 = p.bath_temperature / (p.mass * p.gamma);
     let exact = |t: f64| 2.0 * d0 * (t + (-p.gamma * t).exp_m1() / p.gamma);
@@ -409,31 +386,59 @@ fn free_rods_msd_matches_ornstein_uhlenbeck_at_all_lags() {
         "lags reach the run length"
     );
     let mut z = Vec::new();
+    let mut tested = Vec::new();
     for i in 0..t.len() {
         eprintln!(
-            "t = {:9.4}: R = {:.5e} ± {:.1e}  exact {:.5e}  z = {:.2}",
+            "t = {:9.4}: R = {:.5e} ± {:.1e} ({:2} groups)  exact {:.5e}  z = {:.2}",
             t[i],
             r[i],
             err[i],
+            groups[i],
             exact(t[i]),
             (r[i] - exact(t[i])) / err[i]
         );
-        if err[i].is_finite() {
-            z.push((r[i] - exact(t[i])) / err[i]);
-            // Relative bound where the run pins R down to 1%.
-            if err[i] < 0.01 * r[i] {
-                assert!(
-                    (r[i] / exact(t[i]) - 1.0).abs() < 0.03,
-                    "R({}) = {}",
-                    t[i],
-                    r[i]
-                );
-            }
+        if groups[i] >= MIN_GROUPS {
+            assert!(err[i] > 0.0 && err[i].is_finite(), "error at t = {}", t[i]);
+            z.push(((r[i] - exact(t[i])) / err[i], groups[i] as u32 - 1));
+            tested.push(i);
         }
     }
-    let (max, chi2) = z_summary("free R(t) vs OU", &z);
-    assert!(z.len() > 30);
-    assert!(max < 6.0 && chi2 < 3.0);
+    assert!(z.len() >= 30, "{} lags with an error", z.len());
+    let m = max_z_bonferroni(&z, ALPHA).unwrap();
+    eprintln!(
+        "free R(t) vs OU: {} lags, max |z| = {:.2}; worst z = {:.2} at t = {:.4} ({} dof), Bonferroni threshold {:.2}",
+        m.count, m.max_abs_z, m.z, t[tested[m.worst]], m.dof, m.threshold
+    );
+    assert!(
+        m.pass,
+        "free R(t): z = {:.2} at t = {} beyond {:.2}",
+        m.z, t[tested[m.worst]], m.threshold
+    );
+    // Relative bound (a guard against errors that are too large to catch a
+    // deviation) at the lags where the run pins R down to a fifth of it:
+    // here those up to gamma t ~ 2, through the ballistic regime and the
+    // crossover.
+    let rel = 0.03;
+    let mut pinned = 0;
+    let mut worst_rel = 0.0f64;
+    for i in 0..t.len() {
+        if err[i] < rel / 5.0 * r[i] {
+            let d = r[i] / exact(t[i]) - 1.0;
+            assert!(d.abs() < rel, "R({}) = {} vs {}", t[i], r[i], exact(t[i]));
+            worst_rel = if d.abs() > worst_rel.abs() {
+                d
+            } else {
+                worst_rel
+            };
+            pinned += 1;
+        }
+    }
+    eprintln!("relative bound {rel} at {pinned} lags, worst R/exact - 1 = {worst_rel:+.4}");
+    assert!(
+        pinned >= 20,
+        "only {pinned} lags with errors below {}",
+        rel / 5.0
+    );
     // Short lags are ballistic: R = T_b/m t^2 to O(gamma t).
     assert!((r[0] / (dt * dt) - 1.0).abs() < 0.02);
 }
@@ -499,7 +504,7 @@ fn elastic_large_system_structure_factor_matches_percus() {
         seed: 31,
         ..Controls::default()
     };
-    let run = Run::from_equilibrium(&p, &c, &ObserverConfig::all(), 31);
+    let run = Run::new(&p, &c, &ObserverConfig::all());
     check_elastic_distributions(&p, &run, 0.01);
     let (k, s, err) = (
         run.col("structure_factor", "k"),
@@ -556,9 +561,11 @@ fn elastic_large_system_structure_factor_matches_percus() {
 /// 1 - 1/(2 gamma t) + ..., and neglects corrections of relative order
 /// lambda/sqrt(W) (a few % at t ~ 50, below 1% beyond t ~ 1000). Checked
 /// at t >= 50 (gamma t >= 10); measured (seed 77, t_obs = 20000): R/ghost
-/// = 0.97-0.98 from t = 26 to 210 (± 1-2.5%), 0.95 ± 0.03 at t = 419;
-/// beyond t ~ 1000 it rises (1.15 ± 0.08 at 1678) as the ring is felt.
-/// Starts from an equilibrium configuration (see `Run::from_equilibrium`).
+/// = 0.97-0.99 from t = 26 to 210 (± 1-2.5%), 1.01 ± 0.04 at t = 419;
+/// beyond t ~ 1000 the ring is felt and the errors rest on few groups (a
+/// run with the former hand-written loop gave 1.15 ± 0.08 at t = 1678,
+/// this one 0.90 ± 0.09).
+/// Starts from an equilibrium configuration (see `Run::new`).
 /// About two minutes.
 #[test]
 #[ignore]
@@ -574,7 +581,7 @@ fn elastic_single_file_msd_approaches_harris() {
         msd: true,
         ..ObserverConfig::scalars_only()
     };
-    let run = Run::from_equilibrium(&p, &c, &cfg, 77);
+    let run = Run::new(&p, &c, &cfg);
     let (t, r, err) = (
         run.col("msd", "t"),
         run.col("msd", "msd"),

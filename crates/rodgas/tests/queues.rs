@@ -3,56 +3,12 @@
 //! `tests/engine.rs`, bit-identical states and identical counters (stale
 //! events included) after every step.
 
+mod common;
+
+use common::{controls, system};
 use proptest::prelude::*;
 use rodgas::queue::{BucketQueue, EventQueue, HeapQueue, PairTree, SortedVecQueue};
 use rodgas::{BathKind, Controls, Engine, Params, State};
-
-fn random_state(p: &Params, gaps: &[f64], v: &[f64], offset: f64) -> State {
-    let free = p.free_length();
-    let total: f64 = gaps.iter().sum();
-    let mut x = Vec::with_capacity(p.n);
-    let mut pos = offset;
-    for g in &gaps[..p.n] {
-        x.push(pos);
-        pos += p.sigma + free * g / total;
-    }
-    State {
-        x,
-        v: v.to_vec(),
-        time: 0.0,
-        length: p.length,
-        sigma: p.sigma,
-        mass: p.mass,
-    }
-}
-
-fn controls(dt: f64, seed: u64) -> Controls {
-    Controls {
-        dt: Some(dt),
-        warmup: 0.0,
-        time: 1e4,
-        blocks: 4,
-        seed,
-        ..Controls::default()
-    }
-}
-
-prop_compose! {
-    fn system()(n in 2usize..40, packing in 0.0f64..0.9, r in 0.0f64..=1.0,
-                gamma in prop_oneof![Just(0.0), 0.0f64..3.0], tb in prop_oneof![Just(0.0), 0.1f64..3.0],
-                mass in 0.2f64..5.0, length in 1.0f64..50.0, dt in 0.001f64..0.5,
-                bath in prop_oneof![Just(BathKind::Kramers), Just(BathKind::Andersen), Just(BathKind::Kicks)])
-        (gaps in prop::collection::vec(0.001f64..1.0, n), v in prop::collection::vec(-3.0f64..3.0, n),
-         offset in -100.0f64..100.0, n in Just(n), packing in Just(packing), r in Just(r), gamma in Just(gamma),
-         tb in Just(tb), mass in Just(mass), length in Just(length), dt in Just(dt), bath in Just(bath))
-        -> (Params, State, f64)
-    {
-        let p = Params { n, length, sigma: packing * length / n as f64, mass, restitution: r, gamma,
-                         bath_temperature: tb, bath, andersen_rate: 1.3, collisions: true };
-        let s = random_state(&p, &gaps, &v, offset);
-        (p, s, dt)
-    }
-}
 
 fn same_as_reference<Q: EventQueue + Default + Send>(
     p: &Params,
@@ -78,17 +34,17 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
 
     #[test]
-    fn bucket_queue_matches_reference((p, s, dt) in system(), seed in any::<u64>()) {
+    fn bucket_queue_matches_reference((p, s, dt) in system(40), seed in any::<u64>()) {
         same_as_reference::<BucketQueue>(&p, &s, dt, seed)?;
     }
 
     #[test]
-    fn pair_tree_matches_reference((p, s, dt) in system(), seed in any::<u64>()) {
+    fn pair_tree_matches_reference((p, s, dt) in system(40), seed in any::<u64>()) {
         same_as_reference::<PairTree>(&p, &s, dt, seed)?;
     }
 
     #[test]
-    fn heap_queue_matches_reference((p, s, dt) in system(), seed in any::<u64>()) {
+    fn heap_queue_matches_reference((p, s, dt) in system(40), seed in any::<u64>()) {
         same_as_reference::<HeapQueue>(&p, &s, dt, seed)?;
     }
 }

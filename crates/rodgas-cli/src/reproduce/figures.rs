@@ -11,6 +11,7 @@ use super::plan::{self, Preset, DENSITY_L, RESTITUTIONS};
 use crate::sweep::PointResult;
 use anyhow::{anyhow, Result};
 use rodgas::observe::Table;
+use rodgas::stats::max_z_bonferroni;
 use rodgas::{theory, Estimate, Params};
 use rodgas_plot::{
     Axis, Check, CheckKind, FigureSpec, Legend, Marker, Panel, Scale, Series, SeriesKind,
@@ -44,6 +45,19 @@ fn marker_of(r: f64) -> Marker {
         Marker::TriangleUp
     }
 }
+
+/// The one style of simulation data at restitution r in every figure: its
+/// colour ([`color_of`]) and marker ([`marker_of`]).
+trait RestitutionStyle {
+    fn restitution_style(self, r: f64) -> Self;
+}
+
+impl RestitutionStyle for Series {
+    fn restitution_style(self, r: f64) -> Series {
+        self.color(color_of(r)).marker(marker_of(r))
+    }
+}
+
 fn r_label(r: f64) -> String {
     if r == 1.0 {
         "r = 1 (elastic)".into()
@@ -312,8 +326,7 @@ pub fn fig1(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
         }
         panel = panel.series(
             Series::points(&format!("simulation, {}", r_label(r)), x, y, Some(e))
-                .color(color_of(r))
-                .marker(marker_of(r)),
+                .restitution_style(r),
         );
     }
     for r in [0.8, 0.6] {
@@ -420,8 +433,7 @@ pub fn fig2(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
         }
         panel = panel.series(
             Series::points(&format!("simulation, {}", r_label(r)), x, y, Some(e))
-                .color(color_of(r))
-                .marker(marker_of(r)),
+                .restitution_style(r),
         );
     }
     for r in [0.8, 0.6] {
@@ -537,8 +549,7 @@ pub fn fig3(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
             y6.iter().map(|c| c * s).collect(),
             Some(e6.iter().map(|c| c * s).collect()),
         )
-        .color(color_of(0.6))
-        .marker(marker_of(0.6)),
+        .restitution_style(0.6),
     )
     .series(
         Series::points(
@@ -547,8 +558,7 @@ pub fn fig3(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
             y1.iter().map(|c| c * s).collect(),
             Some(e1.iter().map(|c| c * s).collect()),
         )
-        .color(color_of(1.0))
-        .marker(marker_of(1.0)),
+        .restitution_style(1.0),
     )
     .series(
         Series::function(
@@ -591,8 +601,7 @@ pub fn fig3(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
             ry.iter().map(|e| e.mean).collect(),
             Some(ry.iter().map(|e| e.stderr).collect()),
         )
-        .color(color_of(0.6))
-        .marker(marker_of(0.6)),
+        .restitution_style(0.6),
     )
     .series(
         Series::function(
@@ -712,8 +721,7 @@ pub fn fig4(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
                     py.clone(),
                     Some(pe.clone()),
                 )
-                .color(color_of(r))
-                .marker(marker_of(r))
+                .restitution_style(r)
                 .marker_size(4.0),
             )
             .series(
@@ -729,8 +737,7 @@ pub fn fig4(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
                 py.iter().map(|y| y * s).collect(),
                 Some(pe.iter().map(|y| y * s).collect()),
             )
-            .color(color_of(r))
-            .marker(marker_of(r))
+            .restitution_style(r)
             .marker_size(4.0),
         );
         let k = d.obs(&large(r), "kurtosis")?;
@@ -832,8 +839,7 @@ pub fn fig5(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
                 y.clone(),
                 Some(e.clone()),
             )
-            .color(color_of(r))
-            .marker(marker_of(r)),
+            .restitution_style(r),
         );
         right = right.series(
             Series::points(
@@ -842,8 +848,7 @@ pub fn fig5(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
                 y.iter().zip(&x).map(|(a, b)| a * b).collect(),
                 Some(e.iter().zip(&x).map(|(a, b)| a * b).collect()),
             )
-            .color(color_of(r))
-            .marker(marker_of(r)),
+            .restitution_style(r),
         );
     }
     let nmax = *d.preset.size_n.last().unwrap() as f64 * 1.3;
@@ -900,8 +905,7 @@ pub fn fig6(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
                 s.clone(),
                 Some(e.clone()),
             )
-            .color(color_of(r))
-            .marker(marker_of(r)),
+            .restitution_style(r),
         );
         if r == 1.0 {
             let c = chi2(&k, &s, &e, blocks_of(d, &large(r))?, |_| 1.0);
@@ -998,8 +1002,7 @@ pub fn fig7(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
                 ps.iter().map(|v| v * sigma).collect(),
                 Some(es.iter().map(|v| v * sigma).collect()),
             )
-            .color(color_of(r))
-            .marker(marker_of(r))
+            .restitution_style(r)
             .marker_size(4.0),
         );
         let width = if x.len() > 1 { x[1] - x[0] } else { 1.0 };
@@ -1105,8 +1108,7 @@ pub fn fig8(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
                     ps.clone(),
                     Some(es.clone()),
                 )
-                .color(color_of(r))
-                .marker(marker_of(r))
+                .restitution_style(r)
                 .marker_size(4.0),
             )
             .series(
@@ -1128,8 +1130,7 @@ pub fn fig8(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
                 ps.iter().map(|y| y * tau).collect(),
                 Some(es.iter().map(|y| y * tau).collect()),
             )
-            .color(color_of(r))
-            .marker(marker_of(r))
+            .restitution_style(r)
             .marker_size(4.0),
         );
         // Total-variation distance to the exponential with the same mean:
@@ -1206,8 +1207,7 @@ pub fn fig9(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
                 sb,
                 Some(eb),
             )
-            .color(color_of(r))
-            .marker(marker_of(r)),
+            .restitution_style(r),
         );
         // Modes slower than a tenth of a block give underestimated errors: the
         // density mode k relaxes in about S(k)/(D0 k^2) (collective diffusion
@@ -1325,10 +1325,93 @@ fn log_bin(x: &[f64], y: &[f64], e: &[f64], bins: usize) -> (Vec<f64>, Vec<f64>,
     out
 }
 
+/// Fewest groups of blocks behind an MSD error that enters a z-score test:
+/// with G groups the jackknife error is itself uncertain by about
+/// 1/sqrt(2(G-1)) (27% at G = 8).
+const MSD_MIN_GROUPS: f64 = 8.0;
+
+/// Family-wise false-alarm probability of a simultaneous (max |z|) exact
+/// check: that of a single exact check at |z| = [`EXACT_Z`] for a normal z,
+/// 2 (1 - Phi(4)).
+pub const EXACT_ALPHA: f64 = 6.334e-5;
+
+/// R(t) is compared with infinite-line laws up to this fraction of the
+/// ring's relaxation time L^2/(4 pi^2 D) (see [`ring_time`]).
+const RING_FRACTION: f64 = 0.2;
+
+/// The time L^2/(4 pi^2 D) in which the slowest density mode of the ring,
+/// k = 2 pi/L, relaxes, D = D0/S(0) the collective diffusion constant of
+/// the elastic gas (D0 = T_b/(m gamma), S(0) = (1 - rho sigma)^2 from
+/// Percus; DESIGN §4 and paper Appendix A). Beyond a fraction of it the
+/// finite ring is felt: a tagged rod's R(t) crosses over from single-file
+/// sub-diffusion to the centre-of-mass diffusion 2 D0 t/N.
+fn ring_time(p: &Params) -> f64 {
+    let s0 = theory::percus_structure_factor_k0(p.density(), p.sigma);
+    let d = theory::diffusion_coefficient_free(p) / s0;
+    p.length.powi(2) / (4.0 * std::f64::consts::PI.powi(2) * d)
+}
+
+/// A simultaneous exact check of a curve (x, y ± e) against `f` at every
+/// row whose error rests on at least [`MSD_MIN_GROUPS`] groups of blocks:
+/// max |z| against the Bonferroni critical value, i.e. every |z| below the
+/// Student-t quantile (groups - 1 degrees of freedom) of two-sided tail
+/// [`EXACT_ALPHA`]/K over the K rows ([`rodgas::stats::max_z_bonferroni`]).
+/// Unlike mean z^2, valid however strongly the rows are correlated. The
+/// check shows the worst row (smallest tail probability).
+fn max_z_check(
+    name: &str,
+    fig: &str,
+    (x, y, e, groups): (&[f64], &[f64], &[f64], &[f64]),
+    f: impl Fn(f64) -> f64,
+    note: &str,
+) -> Check {
+    let rows: Vec<usize> = (0..x.len())
+        .filter(|&i| {
+            groups[i] >= MSD_MIN_GROUPS && e[i] > 0.0 && e[i].is_finite() && y[i].is_finite()
+        })
+        .collect();
+    let z: Vec<(f64, u32)> = rows
+        .iter()
+        .map(|&i| ((y[i] - f(x[i])) / e[i], groups[i] as u32 - 1))
+        .collect();
+    match max_z_bonferroni(&z, EXACT_ALPHA) {
+        Some(m) => {
+            let i = rows[m.worst];
+            Check::new(
+                &format!(
+                    "{name}: max |z| over {} lags (worst at t = {:.3})",
+                    m.count, x[i]
+                ),
+                fig,
+                CheckKind::Exact,
+                y[i],
+                e[i],
+                f(x[i]),
+                m.threshold,
+            )
+            .pass(m.pass)
+            .note(&format!(
+                "pass: every lag's |z| below the Bonferroni critical value, Student t with ν = error groups - 1 at tail {EXACT_ALPHA:.1e}/{} ({:.2} at the worst lag, ν = {}; largest |z| {:.2}); valid for correlated lags, unlike mean z²; lags with errors from fewer than {MSD_MIN_GROUPS} groups of blocks left out; {note}",
+                m.count, m.threshold, m.dof, m.max_abs_z
+            ))
+        }
+        None => Check::new(
+            &format!("{name}: no lag with an error from {MSD_MIN_GROUPS} groups"),
+            fig,
+            CheckKind::Exact,
+            f64::NAN,
+            f64::NAN,
+            f64::NAN,
+            EXACT_Z,
+        ),
+    }
+}
+
 /// Fig. 10: R(t) for free, elastic and r = 0.6 rods.
 pub fn fig10(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
     let p1 = d.params(&large(1.0))?;
     let d0 = theory::diffusion_coefficient_free(&p1);
+    let t_ring = RING_FRACTION * ring_time(&p1);
     let mut panel = Panel::new(
         Axis::log("time", "t", "ℓ(m/T_b)^{1/2}"),
         Axis::log("mean-square displacement", "R(t)", "σ²"),
@@ -1337,20 +1420,11 @@ pub fn fig10(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
     let mut checks = Vec::new();
     let s2 = p1.sigma * p1.sigma;
     let mut last = Vec::new();
-    for (label, name, c, m) in [
-        (
-            "free rods (no collisions)",
-            plan::large_name(None),
-            2usize,
-            Marker::Diamond,
-        ),
-        ("elastic, r = 1", large(1.0), color_of(1.0), marker_of(1.0)),
-        (
-            "inelastic, r = 0.6",
-            large(0.6),
-            color_of(0.6),
-            marker_of(0.6),
-        ),
+    let (mut y_lo, mut y_hi) = (f64::INFINITY, 0.0f64);
+    for (label, name, r) in [
+        ("free rods (no collisions)", plan::large_name(None), None),
+        ("elastic, r = 1", large(1.0), Some(1.0)),
+        ("inelastic, r = 0.6", large(0.6), Some(0.6)),
     ] {
         let t = d.table(&name, "msd")?;
         let (x, y, e, o) = (
@@ -1360,48 +1434,49 @@ pub fn fig10(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
             col(&t, "n_origins")?,
         );
         // Drop the last lags, seen from too few time origins for an error bar.
-        let keep: Vec<bool> = o.iter().map(|&n| n >= 20.0).collect();
-        let (xs, ys, es) = filter3(&x, &y, &e, |_, y, e| e.is_finite() && y > 0.0);
-        let n_ok = keep.iter().take_while(|k| **k).count();
-        let (xs, ys, es) = (
-            xs[..n_ok.min(xs.len())].to_vec(),
-            ys[..n_ok.min(ys.len())].to_vec(),
-            es[..n_ok.min(es.len())].to_vec(),
+        let rows: Vec<usize> = (0..x.len())
+            .take_while(|&i| o[i] >= 20.0)
+            .filter(|&i| e[i].is_finite() && y[i] > 0.0)
+            .collect();
+        let xs: Vec<f64> = rows.iter().map(|&i| x[i]).collect();
+        let ys: Vec<f64> = rows.iter().map(|&i| y[i]).collect();
+        let es: Vec<f64> = rows.iter().map(|&i| e[i]).collect();
+        for v in &ys {
+            y_lo = y_lo.min(v / s2);
+            y_hi = y_hi.max(v / s2);
+        }
+        let series = Series::line_markers(
+            label,
+            xs.clone(),
+            ys.iter().map(|v| v / s2).collect(),
+            Some(es.iter().map(|v| v / s2).collect()),
         );
-        panel = panel.series(
-            Series::line_markers(
-                label,
-                xs.clone(),
-                ys.iter().map(|v| v / s2).collect(),
-                Some(es.iter().map(|v| v / s2).collect()),
-            )
-            .color(c)
-            .marker(m),
-        );
+        panel = panel.series(match r {
+            Some(r) => series.restitution_style(r),
+            None => series.color(2).marker(Marker::Diamond),
+        });
         if let (Some(&tx), Some(&ty), Some(&te)) = (xs.last(), ys.last(), es.last()) {
             last.push((name.clone(), tx, Estimate::new(ty, te)));
         }
-        if name == plan::large_name(None) {
+        if r.is_none() {
             let pf = d.params(&name)?;
-            let c2 = chi2(&xs, &ys, &es, blocks_of(d, &name)?, |t| {
-                theory::msd_free(t, &pf)
-            });
-            checks.push(chi2_check(
+            let groups = col(&t, "error_groups")?;
+            checks.push(max_z_check(
                 "free R(t) vs exact 2(T_b/mγ)(t - (1-e^{-γt})/γ)",
                 "fig10",
-                c2,
-                "lags are correlated, so the mean z² scatters more than its error says",
+                (&x, &y, &e, &groups),
+                |t| theory::msd_free(t, &pf),
+                "independent Ornstein-Uhlenbeck rods",
             ));
         }
-        if name == large(1.0) {
-            // Harris law at the longest lag seen from >= 50 origins (asymptotic: approximate).
-            let k = o
+        if r == Some(1.0) {
+            // Harris law at the longest lag seen from >= 50 origins, within
+            // the cap t_ring (asymptotic: approximate).
+            let k = rows
                 .iter()
-                .take_while(|&&n| n >= 50.0)
-                .count()
-                .min(xs.len())
-                .saturating_sub(1);
-            if k > 0 {
+                .rposition(|&i| o[i] >= 50.0 && x[i] <= t_ring)
+                .filter(|&k| k > 0);
+            if let Some(k) = k {
                 let harris = theory::msd_single_file(xs[k], &p1);
                 checks.push(approx(
                     &format!(
@@ -1412,7 +1487,7 @@ pub fn fig10(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
                     Estimate::new(ys[k], es[k]),
                     harris,
                     0.15,
-                    "Harris (1965): single-file asymptote for t ≫ 1/γ, τ_c",
+                    &format!("Harris (1965): single-file asymptote for t ≫ 1/γ, τ_c, on an infinite line; compared at t ≤ {RING_FRACTION} L²/(4π²D) = {t_ring:.0}, D = D₀/S(0), before the finite ring is felt"),
                 ));
             }
         }
@@ -1472,28 +1547,44 @@ pub fn fig10(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
             )
             .color(color_of(1.0)),
         );
+    if y_hi > y_lo && t_ring < tmax {
+        panel = panel.series(
+            Series::guide(
+                &format!(
+                    "right of this line: the finite ring is felt, t > {RING_FRACTION} L²/(4π²D)"
+                ),
+                vec![t_ring, t_ring],
+                vec![y_lo, y_hi],
+            )
+            .color(3),
+        );
+    }
     let el = last.iter().find(|l| l.0 == large(1.0));
     let ie = last.iter().find(|l| l.0 == large(0.6));
     let mut caption = "Paper (Fig. 10): R(t) is ballistic at short times, then free rods diffuse (2D₀t) while rods in single file become sub-diffusive, R ∝ t^{1/2}; the inelastic gas has a larger R(t) than the elastic one. ".to_string();
     if let (Some(el), Some(ie)) = (el, ie) {
-        let lag = el.1.min(ie.1);
-        let pick = |name: &str| -> Result<Estimate> {
+        let lag = el.1.min(ie.1).min(t_ring);
+        let pick = |name: &str| -> Result<(f64, Estimate)> {
             let t = d.table(name, "msd")?;
             let (x, y, e) = (col(&t, "t")?, col(&t, "msd")?, col(&t, "stderr")?);
-            let i = x.iter().position(|&v| v >= lag).unwrap_or(x.len() - 1);
-            Ok(Estimate::new(y[i], e[i]))
+            let i = x.iter().rposition(|&v| v <= lag).unwrap_or(0);
+            Ok((x[i], Estimate::new(y[i], e[i])))
         };
-        let (re, ri) = (pick(&large(1.0))?, pick(&large(0.6))?);
+        let ((lag, re), (_, ri)) = (pick(&large(1.0))?, pick(&large(0.6))?);
         let q = ratio(ri, re);
         checks.push(exceeds(
             &format!("R(t) inelastic over elastic at t = {lag:.0}"),
             "fig10",
             q,
             1.0,
-            "paper: self-diffusion enhanced by inelasticity",
+            &format!("paper: self-diffusion enhanced by inelasticity; compared at t ≤ {RING_FRACTION} L²/(4π²D) = {t_ring:.0}, before the finite ring is felt"),
         ));
-        caption.push_str(&format!("Measured at t = {lag:.0}: R(0.6)/R(1) = {:.2} ± {:.2}; the elastic R(t) approaches the Harris law (dashed).", q.mean, q.stderr));
+        caption.push_str(&format!("Measured at t = {lag:.0}: R(0.6)/R(1) = {:.2} ± {:.2}; the elastic R(t) approaches the Harris law (dashed). ", q.mean, q.stderr));
     }
+    caption.push_str(&format!(
+        "The inelastic/elastic ratio and the Harris check use lags up to t = {RING_FRACTION} L²/(4π²D) = {t_ring:.0} only (vertical line; D = D₀/S(0) = {:.2} is the elastic collective diffusion constant, S(0) = (1-ρσ)²): the ring's slowest density mode, k = 2π/L, relaxes in L²/(4π²D), and beyond a fraction of that time the finite ring is felt (R(t) crosses over to the centre-of-mass diffusion 2D₀t/N), so the infinite-line laws no longer apply.",
+        d0 / theory::percus_structure_factor_k0(p1.density(), p1.sigma)
+    ));
     Ok((
         FigureSpec::new("fig10_msd", "Mean-square displacement", fit_log_y(panel))
             .caption(&caption),
@@ -1537,4 +1628,46 @@ pub fn extra_checks(d: &Data) -> Result<Vec<Check>> {
         }
     }
     Ok(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rodgas::stats::student_t_two_sided_p;
+
+    #[test]
+    fn exact_alpha_is_the_normal_tail_at_exact_z() {
+        // Student t with 2e6 dof is the normal to a relative 4e-5 here.
+        let tail = student_t_two_sided_p(EXACT_Z, 2_000_001);
+        assert!((tail / EXACT_ALPHA - 1.0).abs() < 1e-3, "{tail}");
+    }
+
+    #[test]
+    fn max_z_check_passes_correlated_offsets_and_catches_one_outlier() {
+        // 30 lags that all share one +3 sigma offset (fully correlated, as at
+        // the short lags of R(t)): mean z^2 = 9, yet one 3-sigma event; the
+        // Bonferroni threshold at 31 dof for K = 30 is ~5.2.
+        let x: Vec<f64> = (1..=30).map(|i| i as f64).collect();
+        let e = vec![0.1; 30];
+        let mut y: Vec<f64> = x.iter().map(|t| 2.0 * t + 0.3).collect();
+        let g = vec![32.0; 30];
+        let c = max_z_check("c", "f", (&x, &y, &e, &g), |t| 2.0 * t, "");
+        assert!(c.pass, "{c:?}");
+        assert!((c.z - 3.0).abs() < 1e-9 && (c.value - c.theory - 0.3).abs() < 1e-9);
+        assert!(
+            c.stderr == 0.1 && c.name.contains("over 30 lags"),
+            "{}",
+            c.name
+        );
+        // One lag at 6.5 sigma fails; rows with fewer than 8 groups are left out.
+        y[7] = 2.0 * x[7] + 0.65;
+        let c = max_z_check("c", "f", (&x, &y, &e, &g), |t| 2.0 * t, "");
+        assert!(!c.pass && c.name.contains("t = 8.000"), "{c:?}");
+        let mut few = g.clone();
+        few[7] = 7.0;
+        let c = max_z_check("c", "f", (&x, &y, &e, &few), |t| 2.0 * t, "");
+        assert!(c.pass && c.name.contains("over 29 lags"), "{c:?}");
+        let none = max_z_check("c", "f", (&x, &y, &e, &vec![4.0; 30]), |t| t, "");
+        assert!(!none.pass);
+    }
 }
