@@ -31,7 +31,7 @@
 //!    trajectories (Jepsen's construction, `order_ghosts`), one swap per
 //!    collision ([`Engine::set_ghosts`]).
 //! 3. *finish* (O(N)): end the flights, add the bath kick drawn from the
-//!    counter-based noise keyed by (seed, step, rod) (`StepKey::kick`),
+//!    counter-based noise keyed by (seed, step, rod) (`StepKey::kick_wyrand`),
 //!    and test every pair for the next step's candidates.
 //!
 //! **Speed.** The finish pass is the floor of the cost per rod-step (one
@@ -1403,9 +1403,9 @@ fn finish_tile<const KICK: bool, const DETECT: bool>(
                 w = v0 * decay_dt;
             }
             if KICK {
-                // (`key.kick_wyrand` would be ~20% faster here, with other
-                // realizations; see `StepKey::kick_wyrand`.)
-                w += kick_sd * key.kick((first + i) as u64);
+                // wyrand bits into the ziggurat: one multiply per rod
+                // (see `StepKey::kick_wyrand`).
+                w += kick_sd * key.kick_wyrand((first + i) as u64);
             }
             if KICK || friction {
                 vc[i] = w;

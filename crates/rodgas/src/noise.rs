@@ -90,10 +90,12 @@ impl StepKey {
         }
     }
 
-    /// The bath kick of rod `rod` in this step: one standard normal
-    /// deviate, the engine's innermost random number. It is the first
-    /// Gaussian of the rod's stream, `self.rod(rod).gaussian()`, bit for bit
-    /// (tested), computed with the stream in registers on the fast path.
+    /// A bath kick from rod `rod`'s SplitMix64 stream: one standard normal
+    /// deviate, the first Gaussian of `self.rod(rod).gaussian()`, bit for
+    /// bit (tested), computed with the stream in registers on the fast
+    /// path. Earlier versions of the engine used it; the engine now uses
+    /// the cheaper [`StepKey::kick_wyrand`], so a seed's realization differs
+    /// from those earlier runs (statistically the same).
     #[inline(always)]
     pub fn kick(self, rod: u64) -> f64 {
         let state = (self.0 ^ rod.wrapping_mul(K_ROD)).wrapping_add(GOLDEN);
@@ -103,15 +105,16 @@ impl StepKey {
         }
     }
 
-    /// A cheaper kick, kept as a measured alternative (not used by the
-    /// engine): the same ziggurat fed by the (rod + 1)-th output of wyrand
+    /// The engine's bath kick of rod `rod` in this step (its innermost
+    /// random number): the same ziggurat as [`StepKey::kick`] fed by the
+    /// (rod + 1)-th output of wyrand
     /// (Wang Yi's generator from wyhash, the one of the `fastrand` crate,
     /// which passes BigCrush and PractRand) seeded with this step's key:
     /// with s = key + (rod + 1) W, the bits are mum(s, s ^ M), the two
     /// halves of a 64x64 -> 128-bit product xored, one multiply instead of
     /// the two of the SplitMix64 finaliser. It passes the statistical tests
-    /// below and makes the paper point's finish pass about 20% faster, but
-    /// it changes every realization (see BENCHMARKS.md).
+    /// below (quantiles to 4 sigma, moments, rod and step correlations) and
+    /// makes the paper point's finish pass about 20% faster (BENCHMARKS.md).
     #[inline(always)]
     pub fn kick_wyrand(self, rod: u64) -> f64 {
         let s = self

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{controls, system};
+use common::{controls, random_state, system};
 use proptest::prelude::*;
 use rodgas::queue::{HeapQueue, SortedVecQueue};
 use rodgas::{BathKind, Controls, Engine, Params, State};
