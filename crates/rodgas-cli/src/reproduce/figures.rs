@@ -980,6 +980,9 @@ pub fn fig6(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
 }
 
 /// Fig. 7: spacing pdf with the exponential law.
+/// Fewest expected gaps per block in a bin of the exact P(δx) check.
+const SPACING_MIN_COUNTS: f64 = 30.0;
+
 pub fn fig7(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
     let p1 = d.params(&large(1.0))?;
     let lambda = p1.mean_free_path();
@@ -1013,12 +1016,36 @@ pub fn fig7(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
             let fin = |c: f64| {
                 theory::spacing_pdf_finite_bin(c - width / 2.0, c + width / 2.0, p1.n, sigma, f)
             };
-            let c = chi2(&x, &p, &e, blocks_of(d, &large(r))?, fin);
-            checks.push(chi2_check(
+            // Only bins with at least SPACING_MIN_COUNTS expected gaps per
+            // block: with fewer, a bin's block error comes from a handful
+            // of counts and its z is far from Student t (small counts give
+            // small errors: the far tail's z lean negative). max |z|, not
+            // mean z^2: neighbouring bins move together, since the block
+            // means follow the ring's slow density modes.
+            let point = d.point(&large(r))?;
+            let info = &point.summary.run.info;
+            let snapshots = info.steps_per_block as f64
+                / point
+                    .summary
+                    .observers
+                    .resolved_snapshot_every(&p1, info.dt) as f64;
+            let blocks = vec![info.blocks as f64; x.len()];
+            let keep: Vec<usize> = (0..x.len())
+                .filter(|&i| fin(x[i]) * width * p1.n as f64 * snapshots >= SPACING_MIN_COUNTS)
+                .collect();
+            let pick = |v: &[f64]| keep.iter().map(|&i| v[i]).collect::<Vec<f64>>();
+            let (kx, kp, ke, kb) = (pick(&x), pick(&p), pick(&e), pick(&blocks));
+            checks.push(max_z_check_of(
                 "P(δx) vs finite-N exact form (N-1)/F (1-g/F)^{N-2}, r = 1",
                 "fig7",
-                c,
-                "bin averages of the exact pdf",
+                ("bin", "δx"),
+                (&kx, &kp, &ke, &kb),
+                fin,
+                &format!(
+                    "bin averages of the exact pdf; bins with fewer than {SPACING_MIN_COUNTS} expected gaps per block left out ({} of {})",
+                    x.len() - keep.len(),
+                    x.len()
+                ),
             ));
         }
         // First bin and the tail beyond 5 lambda, relative to the exponential law.
@@ -1365,6 +1392,19 @@ fn max_z_check(
     f: impl Fn(f64) -> f64,
     note: &str,
 ) -> Check {
+    max_z_check_of(name, fig, ("lag", "t"), (x, y, e, groups), f, note)
+}
+
+/// [`max_z_check`] for rows of any kind: `(row, x)` name a row ("lag",
+/// "bin") and the abscissa ("t", "δx") in the check's text.
+fn max_z_check_of(
+    name: &str,
+    fig: &str,
+    (row, xname): (&str, &str),
+    (x, y, e, groups): (&[f64], &[f64], &[f64], &[f64]),
+    f: impl Fn(f64) -> f64,
+    note: &str,
+) -> Check {
     let rows: Vec<usize> = (0..x.len())
         .filter(|&i| {
             groups[i] >= MSD_MIN_GROUPS && e[i] > 0.0 && e[i].is_finite() && y[i].is_finite()
@@ -1379,7 +1419,7 @@ fn max_z_check(
             let i = rows[m.worst];
             Check::new(
                 &format!(
-                    "{name}: max |z| over {} lags (worst at t = {:.3})",
+                    "{name}: max |z| over {} {row}s (worst at {xname} = {:.3})",
                     m.count, x[i]
                 ),
                 fig,
@@ -1391,12 +1431,12 @@ fn max_z_check(
             )
             .pass(m.pass)
             .note(&format!(
-                "pass: every lag's |z| below the Bonferroni critical value, Student t with ν = error groups - 1 at tail {EXACT_ALPHA:.1e}/{} ({:.2} at the worst lag, ν = {}; largest |z| {:.2}); valid for correlated lags, unlike mean z²; lags with errors from fewer than {MSD_MIN_GROUPS} groups of blocks left out; {note}",
+                "pass: every {row}'s |z| below the Bonferroni critical value, Student t with ν = error groups - 1 at tail {EXACT_ALPHA:.1e}/{} ({:.2} at the worst {row}, ν = {}; largest |z| {:.2}); valid for correlated {row}s, unlike mean z²; {row}s with errors from fewer than {MSD_MIN_GROUPS} groups of blocks left out; {note}",
                 m.count, m.threshold, m.dof, m.max_abs_z
             ))
         }
         None => Check::new(
-            &format!("{name}: no lag with an error from {MSD_MIN_GROUPS} groups"),
+            &format!("{name}: no {row} with an error from {MSD_MIN_GROUPS} groups"),
             fig,
             CheckKind::Exact,
             f64::NAN,
@@ -1416,7 +1456,7 @@ pub fn fig10(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
         Axis::log("time", "t", "ℓ(m/T_b)^{1/2}"),
         Axis::log("mean-square displacement", "R(t)", "σ²"),
     )
-    .legend(Legend::UpperLeft);
+    .legend(Legend::LowerRight);
     let mut checks = Vec::new();
     let s2 = p1.sigma * p1.sigma;
     let mut last = Vec::new();
@@ -1550,9 +1590,7 @@ pub fn fig10(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
     if y_hi > y_lo && t_ring < tmax {
         panel = panel.series(
             Series::guide(
-                &format!(
-                    "right of this line: the finite ring is felt, t > {RING_FRACTION} L²/(4π²D)"
-                ),
+                &format!("finite ring felt: t > {RING_FRACTION} L²/(4π²D)"),
                 vec![t_ring, t_ring],
                 vec![y_lo, y_hi],
             )

@@ -192,6 +192,16 @@ impl ObserverConfig {
     }
 }
 
+impl ObserverConfig {
+    /// Bath steps between the snapshots of the pdfs and of S_v(k):
+    /// `snapshot_every`, or by default the step count closest to tau_c/4
+    /// ([`Scales::mean_free_time`]), at least 1.
+    pub fn resolved_snapshot_every(&self, p: &Params, dt: f64) -> u64 {
+        self.snapshot_every
+            .unwrap_or_else(|| steps_for(0.25 * Scales::of(p).mean_free_time, dt))
+    }
+}
+
 /// Natural scales of a state point, used for the default ranges and
 /// sampling intervals of the observers.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -270,9 +280,7 @@ pub fn build(p: &Params, layout: &Layout, cfg: &ObserverConfig) -> Vec<Box<dyn O
         panic!("invalid observer configuration: {e}");
     }
     let sc = Scales::of(p);
-    let snapshot_every = cfg
-        .snapshot_every
-        .unwrap_or_else(|| steps_for(0.25 * sc.mean_free_time, layout.dt));
+    let snapshot_every = cfg.resolved_snapshot_every(p, layout.dt);
     let mut v: Vec<Box<dyn Observer + Send>> = vec![Box::new(Thermo::new(layout))];
     if cfg.velocity_pdf {
         let a = cfg.velocity_pdf_range * sc.thermal_speed;
