@@ -101,6 +101,95 @@ impl BlockAverager {
     }
 }
 
+/// Means over blocks of many series (columns) with their standard errors,
+/// in memory independent of the number of blocks: the current block's sums
+/// and, per column, the running mean and sum of squared deviations of the
+/// finished blocks' means (Welford's update). The estimates are those of
+/// [`Estimate::of_samples`] over the block means (equal weight per block),
+/// up to rounding. For observers with many columns (S(k), S_v(k) at
+/// N = 10^6: 5e5 columns) where one row per block would cost
+/// blocks x columns doubles. Blocks must arrive in order.
+#[derive(Debug, Clone)]
+pub struct StreamingBlockMeans {
+    current: Vec<f64>,
+    current_samples: u64,
+    current_block: usize,
+    blocks: u64,
+    mean: Vec<f64>,
+    m2: Vec<f64>,
+}
+
+impl StreamingBlockMeans {
+    pub fn new(width: usize) -> Self {
+        Self {
+            current: vec![0.0; width],
+            current_samples: 0,
+            current_block: 0,
+            blocks: 0,
+            mean: vec![0.0; width],
+            m2: vec![0.0; width],
+        }
+    }
+
+    /// Start one more sample in block `block` (>= every earlier block) and
+    /// return the row its values are to be added to.
+    #[inline]
+    pub fn sample(&mut self, block: usize) -> &mut [f64] {
+        debug_assert!(block >= self.current_block, "blocks out of order");
+        if block != self.current_block {
+            self.finish_block();
+            self.current_block = block;
+        }
+        self.current_samples += 1;
+        &mut self.current
+    }
+
+    fn finish_block(&mut self) {
+        if self.current_samples == 0 {
+            return;
+        }
+        self.blocks += 1;
+        let (n, inv) = (self.blocks as f64, 1.0 / self.current_samples as f64);
+        for ((c, m), q) in self
+            .current
+            .iter_mut()
+            .zip(&mut self.mean)
+            .zip(&mut self.m2)
+        {
+            let x = *c * inv;
+            let d = x - *m;
+            *m += d / n;
+            *q += d * (x - *m);
+            *c = 0.0;
+        }
+        self.current_samples = 0;
+    }
+
+    /// Per column: mean over blocks with samples (the current one included)
+    /// and its standard error (NaN with fewer than two such blocks).
+    pub fn estimates(&self) -> (Vec<f64>, Vec<f64>) {
+        let mut s = self.clone();
+        s.finish_block();
+        let b = s.blocks as f64;
+        let stderr =
+            s.m2.iter()
+                .map(|q| {
+                    if s.blocks < 2 {
+                        f64::NAN
+                    } else {
+                        (q / (b - 1.0) / b).sqrt()
+                    }
+                })
+                .collect();
+        let mean = if s.blocks == 0 {
+            vec![f64::NAN; s.mean.len()]
+        } else {
+            s.mean
+        };
+        (mean, stderr)
+    }
+}
+
 /// Jackknife over blocks: `blocks[b][j]` is the mean of series j in block b
 /// (blocks of equal weight); returns f(overall means) and its jackknife error.
 pub fn jackknife(blocks: &[Vec<f64>], f: impl Fn(&[f64]) -> f64) -> Estimate {
@@ -362,6 +451,51 @@ impl BlockedHistogram {
 
 #[cfg(test)]
 mod tests {
+    /// The streaming block means against the block means kept in full
+    /// (`Estimate::of_samples` over each column's block means), with blocks
+    /// of unequal length, an empty block skipped, and a last block still open.
+    #[test]
+    fn streaming_block_means_match_stored_ones() {
+        let width = 5;
+        let mut st = super::StreamingBlockMeans::new(width);
+        let mut rows: Vec<Vec<Vec<f64>>> = vec![Vec::new(); 6];
+        let mut state = 12345u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for (block, len) in [(0usize, 3usize), (1, 7), (3, 1), (4, 4), (5, 2)] {
+            for _ in 0..len {
+                let v: Vec<f64> = (0..width).map(|k| 1e3 + k as f64 + next()).collect();
+                for (s, x) in st.sample(block).iter_mut().zip(&v) {
+                    *s += x;
+                }
+                rows[block].push(v);
+            }
+        }
+        let (mean, err) = st.estimates();
+        for k in 0..width {
+            let means: Vec<f64> = rows
+                .iter()
+                .filter(|r| !r.is_empty())
+                .map(|r| r.iter().map(|v| v[k]).sum::<f64>() / r.len() as f64)
+                .collect();
+            let e = super::Estimate::of_samples(&means);
+            assert!((mean[k] - e.mean).abs() < 1e-12 * e.mean.abs(), "{k}");
+            assert!(
+                (err[k] - e.stderr).abs() < 1e-9 * e.stderr,
+                "{k}: {} vs {}",
+                err[k],
+                e.stderr
+            );
+        }
+        // Estimating does not close the open block.
+        st.sample(5)[0] += 1e3;
+        assert_ne!(st.estimates().0[0], mean[0]);
+    }
+
     use super::*;
 
     #[test]

@@ -18,7 +18,7 @@
 use super::{Layout, Observer, Report, StepInfo, Table};
 use crate::params::Params;
 use crate::state::State;
-use crate::stats::Estimate;
+use crate::stats::StreamingBlockMeans;
 use rustfft::num_complex::Complex64;
 use rustfft::{Fft, FftPlanner};
 use std::f64::consts::PI;
@@ -256,24 +256,6 @@ fn direct_modes(x: &[f64], length: f64, out: &mut [Complex64]) {
     }
 }
 
-/// Mean over blocks (those with samples) of per-block sums / counts, per
-/// column, with the standard error over blocks.
-fn block_estimates(sums: &[f64], counts: &[u64], width: usize) -> (Vec<f64>, Vec<f64>) {
-    let used: Vec<usize> = (0..counts.len()).filter(|&b| counts[b] > 0).collect();
-    let mut mean = vec![0.0; width];
-    let mut stderr = vec![0.0; width];
-    let mut vals = vec![0.0; used.len()];
-    for k in 0..width {
-        for (v, &b) in vals.iter_mut().zip(&used) {
-            *v = sums[b * width + k] / counts[b] as f64;
-        }
-        let e = Estimate::of_samples(&vals);
-        mean[k] = e.mean;
-        stderr[k] = e.stderr;
-    }
-    (mean, stderr)
-}
-
 /// Static structure factor S(k) = <|sum_j e^{i k x_j}|^2>/N at
 /// k = 2 pi n/L, n = 1..n_max, sampled every `every` bath steps; each
 /// block's mean, then mean and standard error over blocks.
@@ -292,9 +274,8 @@ pub struct StructureFactor {
     length: f64,
     every: u64,
     out: Vec<Complex64>,
-    /// Per block (row) and mode (column): sum over samples of |rho_k|^2/N.
-    sums: Vec<f64>,
-    counts: Vec<u64>,
+    /// Per mode: block means of |rho_k|^2/N.
+    blocks: StreamingBlockMeans,
 }
 
 impl StructureFactor {
@@ -304,7 +285,7 @@ impl StructureFactor {
     }
 
     pub fn with_method(
-        layout: &Layout,
+        _layout: &Layout,
         n: usize,
         length: f64,
         n_max: usize,
@@ -317,8 +298,7 @@ impl StructureFactor {
             length,
             every,
             out: vec![Complex64::default(); n_max],
-            sums: vec![0.0; n_max * layout.blocks],
-            counts: vec![0; layout.blocks],
+            blocks: StreamingBlockMeans::new(n_max),
         }
     }
 
@@ -365,17 +345,15 @@ impl Observer for StructureFactor {
         }
         self.modes.compute(&state.x, &mut self.out);
         let inv_n = 1.0 / state.n() as f64;
-        let w = self.out.len();
-        let row = &mut self.sums[step.block * w..(step.block + 1) * w];
+        let row = self.blocks.sample(step.block);
         for (s, r) in row.iter_mut().zip(&self.out) {
             *s += r.norm_sqr() * inv_n;
         }
-        self.counts[step.block] += 1;
     }
 
     fn report(&self, _p: &Params, _layout: &Layout) -> Report {
         let w = self.out.len();
-        let (s, e) = block_estimates(&self.sums, &self.counts, w);
+        let (s, e) = self.blocks.estimates();
         let k = (1..=w).map(|n| 2.0 * PI * n as f64 / self.length).collect();
         let mut r = Report::default();
         r.tables.push(
@@ -400,8 +378,8 @@ pub struct VelocityStructure {
     scratch: Vec<Complex64>,
     every: u64,
     width: usize,
-    sums: Vec<f64>,
-    counts: Vec<u64>,
+    /// Per mode: block means of |v~(k)|^2.
+    blocks: StreamingBlockMeans,
 }
 
 impl std::fmt::Debug for VelocityStructure {
@@ -414,7 +392,7 @@ impl std::fmt::Debug for VelocityStructure {
 }
 
 impl VelocityStructure {
-    pub fn new(layout: &Layout, n: usize, every: u64) -> Self {
+    pub fn new(_layout: &Layout, n: usize, every: u64) -> Self {
         assert!(n > 0 && every > 0);
         let fft = FftPlanner::new().plan_fft_forward(n);
         let scratch = vec![Complex64::default(); fft.get_inplace_scratch_len()];
@@ -425,8 +403,7 @@ impl VelocityStructure {
             scratch,
             every,
             width,
-            sums: vec![0.0; width * layout.blocks],
-            counts: vec![0; layout.blocks],
+            blocks: StreamingBlockMeans::new(width),
         }
     }
 }
@@ -447,17 +424,16 @@ impl Observer for VelocityStructure {
             .process_with_scratch(&mut self.buf, &mut self.scratch);
         let inv_n = 1.0 / state.n() as f64;
         let w = self.width;
-        let row = &mut self.sums[step.block * w..(step.block + 1) * w];
+        let row = self.blocks.sample(step.block);
         for (s, c) in row.iter_mut().zip(&self.buf[1..=w]) {
             *s += c.norm_sqr() * inv_n;
         }
-        self.counts[step.block] += 1;
     }
 
     fn report(&self, _p: &Params, _layout: &Layout) -> Report {
         let w = self.width;
         let n = self.buf.len() as f64;
-        let (s, e) = block_estimates(&self.sums, &self.counts, w);
+        let (s, e) = self.blocks.estimates();
         let k = (1..=w).map(|j| 2.0 * PI * j as f64 / n).collect();
         let mut r = Report::default();
         r.tables.push(
