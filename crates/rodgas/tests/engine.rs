@@ -274,13 +274,20 @@ fn determinism() {
 
 /// One large system on 1 or 2 threads (and with threads off): bit-identical
 /// states and counters. N is above the engine's threshold for parallel
-/// phases (2 tiles), and the point is dilute enough to have many segments.
+/// phases (2 tiles), and the point is dilute enough to have many segments;
+/// r = 0.6 runs the event loops, r = 1 the ghost ordering.
 #[test]
 fn thread_count_does_not_change_a_single_number() {
+    for r in [0.6, 1.0] {
+        thread_count_check(r);
+    }
+}
+
+fn thread_count_check(restitution: f64) {
     let p = Params {
         n: 3 * rodgas::engine::TILE + 17,
         length: 3.0 * rodgas::engine::TILE as f64,
-        restitution: 0.6,
+        restitution,
         ..Params::default()
     };
     let c = Controls {
@@ -372,37 +379,4 @@ proptest! {
         }
         prop_assert_eq!(a.counters().collisions, b.counters().collisions);
     }
-}
-
-/// The ghost ordering of many elastic segments on 1 and 2 threads:
-/// bit-identical states and counters.
-#[test]
-fn ghost_ordering_is_thread_independent() {
-    let p = Params {
-        n: 3 * rodgas::engine::TILE + 17,
-        length: 3.0 * rodgas::engine::TILE as f64,
-        restitution: 1.0,
-        ..Params::default()
-    };
-    let c = controls(0.05, 5);
-    let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| {
-            let mut e = Engine::new(&p, &c).unwrap();
-            let mut segments = 0;
-            for _ in 0..100 {
-                segments = segments.max(e.step().unwrap().segments);
-            }
-            (e.state().clone(), e.counters(), segments)
-        })
-    };
-    let (a, ca, sa) = run(1);
-    let (b, cb, _) = run(2);
-    assert!(sa > 10, "expected many segments, got {sa}");
-    assert!(ca.collisions > 1000);
-    assert_eq!(a, b);
-    assert_eq!(ca, cb);
 }
