@@ -908,12 +908,22 @@ pub fn fig6(d: &Data) -> Result<(FigureSpec, Vec<Check>)> {
             .restitution_style(r),
         );
         if r == 1.0 {
-            let c = chi2(&k, &s, &e, blocks_of(d, &large(r))?, |_| 1.0);
+            // The shape against the modes' own mean: all modes share the
+            // total kinetic energy, which collisions conserve and only the
+            // bath relaxes (in 1/(2 gamma), slower than a mode's own
+            // decorrelation by collisions), so its fluctuation moves every
+            // mode together, and mean z^2 against T_b/m would count one
+            // energy fluctuation 500 times. The level, <v^2> = T_b/m, is the
+            // exact T_g = T_b check of this point.
+            let level = s.iter().sum::<f64>() / s.len().max(1) as f64;
+            let c = chi2(&k, &s, &e, blocks_of(d, &large(r))?, |_| level);
             checks.push(chi2_check(
-                "S_v(k) = T_b/m flat, r = 1",
+                "S_v(k) flat, r = 1 (shape, against the mean over k)",
                 "fig6",
                 c,
-                "independent Maxwellian velocities",
+                &format!(
+                    "independent Maxwellian velocities; mean over k {level:.5} (its level T_b/m is the T_g = T_b check)"
+                ),
             ));
         }
         // Small-k rise: mean of the 5 smallest k over the mean of the 50 largest.
