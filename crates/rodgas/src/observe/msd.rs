@@ -19,7 +19,9 @@
 //! the same information, so a spacing of a small fraction of it costs no
 //! statistics worth having but removes most of the work: the finest
 //! levels, which dominate it, pair every sample with m - 1 stored ones.
-//! Memory N ceil((m-1) / ceil(s/m^l)) at level l, N (m-1) at most; work
+//! Memory N ceil(J_l / ceil(s/m^l)) at level l, J_l = min(m-1, (T-1)/m^l)
+//! for T samples (no lag longer than the run is stored), N (m-1) at most,
+//! so N (m-1) more per factor m of run length; work
 //! about N (m-1) sum_l 1/max(m^l, s) per sample.
 //!
 //! Errors: a (origin, end) pair belongs to the block of the run where it
@@ -135,9 +137,18 @@ impl Msd {
             stride.push(spacing.div_ceil(scale));
             scale = scale.saturating_mul(base as u64);
         }
+        // Level l stores the origins of its lags j m^l, j <= J_l, where
+        // J_l = min(m - 1, (samples - 1)/m^l) (no longer lag fits in the
+        // run): with origins k apart, ceil(J_l/k) of them (at least 1).
+        // Only the top levels of a run hold fewer than m - 1.
+        let mut scale = 1u64;
         let hist = stride
             .iter()
-            .map(|&k| vec![0.0; n * ((base - 1) as u64).div_ceil(k) as usize])
+            .map(|&k| {
+                let longest = ((base - 1) as u64).min(samples.saturating_sub(1) / scale);
+                scale = scale.saturating_mul(base as u64);
+                vec![0.0; n * longest.div_ceil(k).max(1) as usize]
+            })
             .collect();
         let width = levels * (base - 1);
         Self {
