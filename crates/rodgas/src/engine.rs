@@ -888,9 +888,11 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
     /// (Jepsen's construction, see `order_ghosts`; default) or through the
     /// event loop like any other restitution. Both give the same state up
     /// to rounding and the same collision counts; the ghost ordering is
-    /// several times faster per collision. It is not used for the whole
-    /// ring when there is no cut, with the Andersen bath, or while
-    /// collisions are recorded (it does not know their order in time).
+    /// several times faster per collision. A whole ring without a cut is
+    /// ordered too as long as no two rods can move apart by half the
+    /// reduced ring length L - N sigma in one step. The event loop still
+    /// runs with the Andersen bath and while collisions are recorded (the
+    /// ordering does not know their order in time).
     pub fn set_ghosts(&mut self, on: bool) {
         self.ghosts = on;
     }
