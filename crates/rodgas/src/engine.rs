@@ -1511,28 +1511,62 @@ fn store_ghosts(
 /// correction is zero. The TC guard does nothing at r = 1 and is not
 /// evaluated (no guard triggers are counted; `last_collision` stays).
 fn order_ghosts(ghosts: &mut [Ghost], c: &Consts) -> Totals {
-    let (gamma, fast_speed) = (c.gamma, c.fast_speed);
-    let (mut collisions, mut fast, mut impulse) = (0u64, 0u64, 0.0);
+    let mut crossings = Crossings::new(c);
     for i in 1..ghosts.len() {
         let a = ghosts[i];
         let mut j = i;
         while j > 0 && ghosts[j - 1].end > a.end {
             let b = ghosts[j - 1];
-            let u = (b.v - a.v) - gamma * (a.y - b.y);
-            collisions += 1;
-            fast += (u > fast_speed) as u64;
-            impulse += u;
+            crossings.add(&b, a.v, a.y);
             ghosts[j] = b;
             j -= 1;
         }
         ghosts[j] = a;
     }
-    Totals {
-        collisions,
-        fast,
-        events: collisions,
-        impulse: c.mass * impulse,
-        ..Totals::default()
+    crossings.totals(c)
+}
+
+/// The collisions of a step counted as ghost crossings: how many, how many
+/// fast, and the sum of approach speeds.
+struct Crossings {
+    gamma: f64,
+    fast_speed: f64,
+    count: u64,
+    fast: u64,
+    speed_sum: f64,
+}
+
+impl Crossings {
+    fn new(c: &Consts) -> Self {
+        Self {
+            gamma: c.gamma,
+            fast_speed: c.fast_speed,
+            count: 0,
+            fast: 0,
+            speed_sum: 0.0,
+        }
+    }
+
+    /// Ghost `left` meets the ghost of virtual velocity `v` that started at
+    /// `y` to its right: approach speed (v_left - v) - gamma (y - y_left)
+    /// (see [`order_ghosts`]).
+    #[inline(always)]
+    fn add(&mut self, left: &Ghost, v: f64, y: f64) {
+        let u = (left.v - v) - self.gamma * (y - left.y);
+        self.count += 1;
+        self.fast += (u > self.fast_speed) as u64;
+        self.speed_sum += u;
+    }
+
+    /// As engine totals: impulse m u per collision (r = 1).
+    fn totals(&self, c: &Consts) -> Totals {
+        Totals {
+            collisions: self.count,
+            fast: self.fast,
+            events: self.count,
+            impulse: c.mass * self.speed_sum,
+            ..Totals::default()
+        }
     }
 }
 
@@ -1561,20 +1595,13 @@ fn order_ring_ghosts(ghosts: &mut Vec<Ghost>, tmp: &mut Vec<Ghost>, c: &Consts) 
     if k == 0 {
         return t;
     }
-    let (gamma, fast_speed) = (c.gamma, c.fast_speed);
-    let (mut collisions, mut fast, mut impulse) = (0u64, 0u64, 0.0);
+    let mut seam = Crossings::new(c);
     for a in &ghosts[n - k..] {
         for b in ghosts.iter().take_while(|b| b.end + lp < a.end) {
-            let u = (a.v - b.v) - gamma * (b.y + lp - a.y);
-            collisions += 1;
-            fast += (u > fast_speed) as u64;
-            impulse += u;
+            seam.add(a, b.v, b.y + lp);
         }
     }
-    t.collisions += collisions;
-    t.fast += fast;
-    t.events += collisions;
-    t.impulse += c.mass * impulse;
+    t.add(&seam.totals(c));
     let shift = |g: &Ghost, d: f64| Ghost {
         end: g.end + d,
         y: g.y + d,
