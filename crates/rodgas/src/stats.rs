@@ -156,10 +156,7 @@ impl StreamingBlockMeans {
             .zip(&mut self.mean)
             .zip(&mut self.m2)
         {
-            let x = *c * inv;
-            let d = x - *m;
-            *m += d / n;
-            *q += d * (x - *m);
+            (*m, *q) = welford(*m, *q, *c * inv, n);
             *c = 0.0;
         }
         self.current_samples = 0;
@@ -168,26 +165,34 @@ impl StreamingBlockMeans {
     /// Per column: mean over blocks with samples (the current one included)
     /// and its standard error (NaN with fewer than two such blocks).
     pub fn estimates(&self) -> (Vec<f64>, Vec<f64>) {
-        let mut s = self.clone();
-        s.finish_block();
-        let b = s.blocks as f64;
-        let stderr =
-            s.m2.iter()
-                .map(|q| {
-                    if s.blocks < 2 {
-                        f64::NAN
-                    } else {
-                        (q / (b - 1.0) / b).sqrt()
-                    }
-                })
-                .collect();
-        let mean = if s.blocks == 0 {
-            vec![f64::NAN; s.mean.len()]
-        } else {
-            s.mean
-        };
+        let open = self.current_samples > 0;
+        let blocks = self.blocks + open as u64;
+        let (b, inv) = (blocks as f64, 1.0 / self.current_samples.max(1) as f64);
+        let (mut mean, mut stderr) = (Vec::new(), Vec::new());
+        for ((&c, &m), &q) in self.current.iter().zip(&self.mean).zip(&self.m2) {
+            let (m, q) = if open {
+                welford(m, q, c * inv, b)
+            } else {
+                (m, q)
+            };
+            mean.push(if blocks == 0 { f64::NAN } else { m });
+            stderr.push(if blocks < 2 {
+                f64::NAN
+            } else {
+                (q / (b - 1.0) / b).sqrt()
+            });
+        }
         (mean, stderr)
     }
+}
+
+/// Welford's update of (mean, sum of squared deviations) by value `x`, the
+/// `n`-th.
+#[inline]
+fn welford(mean: f64, m2: f64, x: f64, n: f64) -> (f64, f64) {
+    let d = x - mean;
+    let mean = mean + d / n;
+    (mean, m2 + d * (x - mean))
 }
 
 /// Jackknife over blocks: `blocks[b][j]` is the mean of series j in block b
