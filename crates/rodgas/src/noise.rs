@@ -312,26 +312,18 @@ mod tests {
         }
     }
 
-    /// wyrand kicks: moments of N(0,1) and no correlation between neighbouring
-    /// rods or steps (of the deviates and of their squares).
-    #[test]
-    fn kick_moments_and_independence() {
-        let noise = Noise::new(777);
-        let (steps, rods) = (500u64, 1000u64);
+    /// Moments of N(0,1) of `draw(step, rod)` over `steps` x `rods` keys
+    /// (mean 0, variance 1, kurtosis 3) and no correlation between
+    /// neighbouring rods or steps, of the deviates and of their squares.
+    /// Expected values are those of independent standard normals;
+    /// tolerances are 5 standard errors.
+    fn assert_independent_normals(steps: u64, rods: u64, draw: impl Fn(u64, u64) -> f64) {
         let n = (steps * rods) as f64;
         let (mut s1, mut s2, mut s4) = (0.0, 0.0, 0.0);
         let (mut c_rod, mut c_step, mut c2_rod, mut c2_step) = (0.0, 0.0, 0.0, 0.0);
         for s in 0..steps {
-            let (k, k_next) = (
-                noise.step_key(s, Purpose::Kick),
-                noise.step_key(s + 1, Purpose::Kick),
-            );
             for r in 0..rods {
-                let (g, g_rod, g_step) = (
-                    k.kick_wyrand(r),
-                    k.kick_wyrand(r + 1),
-                    k_next.kick_wyrand(r),
-                );
+                let (g, g_rod, g_step) = (draw(s, r), draw(s, r + 1), draw(s + 1, r));
                 s1 += g;
                 s2 += g * g;
                 s4 += g.powi(4);
@@ -352,32 +344,21 @@ mod tests {
         assert!((c2_step / n).abs() < 5.0 * 2.0 * se);
     }
 
-    /// Moments of N(0,1) over (step, rod) keys: mean 0, variance 1, kurtosis 3,
-    /// and no correlation between neighbouring rods or steps. Expected values
-    /// are those of the standard normal; tolerances are 5 standard errors.
+    /// wyrand kicks (the engine's).
+    #[test]
+    fn kick_moments_and_independence() {
+        let noise = Noise::new(777);
+        assert_independent_normals(500, 1000, |s, r| {
+            noise.step_key(s, Purpose::Kick).kick_wyrand(r)
+        });
+    }
+
+    /// The rods' streams' first Gaussians.
     #[test]
     fn gaussian_moments_and_independence() {
         let noise = Noise::new(12345);
-        let (steps, rods) = (400u64, 1000u64);
-        let n = (steps * rods) as f64;
-        let (mut s1, mut s2, mut s4, mut c_rod, mut c_step) = (0.0, 0.0, 0.0, 0.0, 0.0);
-        for s in 0..steps {
-            for r in 0..rods {
-                let g = noise.stream(s, r, Purpose::Kick).gaussian();
-                let g_next_rod = noise.stream(s, r + 1, Purpose::Kick).gaussian();
-                let g_next_step = noise.stream(s + 1, r, Purpose::Kick).gaussian();
-                s1 += g;
-                s2 += g * g;
-                s4 += g.powi(4);
-                c_rod += g * g_next_rod;
-                c_step += g * g_next_step;
-            }
-        }
-        let se = 1.0 / n.sqrt();
-        assert!((s1 / n).abs() < 5.0 * se);
-        assert!((s2 / n - 1.0).abs() < 5.0 * 2f64.sqrt() * se);
-        assert!((s4 / n - 3.0).abs() < 5.0 * 96f64.sqrt() * se);
-        assert!((c_rod / n).abs() < 5.0 * se);
-        assert!((c_step / n).abs() < 5.0 * se);
+        assert_independent_normals(400, 1000, |s, r| {
+            noise.stream(s, r, Purpose::Kick).gaussian()
+        });
     }
 }
