@@ -2,7 +2,7 @@
 //! prints on one line as `error: ...` with exit status 2.
 
 use crate::output::{
-    fmt_estimate, fmt_human, fmt_short, render, write_run, Named, Staging, Summary,
+    fmt_estimate, fmt_human, render, state_point_line, write_run, Named, Staging, Summary,
 };
 use crate::point::{simulate, PointSpec};
 use crate::progress::Bar;
@@ -409,18 +409,7 @@ pub fn theory(args: &TheoryArgs) -> Result<Outcome> {
             .max()
             .unwrap_or(8)
             .max(8);
-        let mut s = format!(
-            "N = {}, L = {}, rho sigma = {}, r = {}, gamma = {}, T_b = {}, m = {}, bath {}{}\n\n",
-            p.n,
-            fmt_short(p.length),
-            fmt_short(p.density() * p.sigma),
-            p.restitution,
-            p.gamma,
-            p.bath_temperature,
-            p.mass,
-            p.bath.name(),
-            if p.collisions { "" } else { ", collisions off" }
-        );
+        let mut s = format!("{}\n\n", state_point_line(&p));
         s.push_str(&format!(
             "{:w$}  {:>14}  {:<18}  {:<6}  source\n",
             "quantity", "value", "unit", "exact"

@@ -469,25 +469,29 @@ pub fn fmt_estimate(mean: f64, stderr: f64) -> (String, String) {
     }
 }
 
-/// The readable report of a run (stdout).
-pub fn render(summary: &Summary) -> String {
-    let p = &summary.params;
-    let r = &summary.run.info;
-    let c = &summary.counters;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
+/// One line naming a state point (head of `run` and `theory` output).
+pub fn state_point_line(p: &Params) -> String {
+    format!(
         "N = {}, L = {}, rho sigma = {}, r = {}, gamma = {}, T_b = {}, m = {}, bath {}{}",
         p.n,
         fmt_short(p.length),
-        fmt_short(summary.derived.packing_fraction),
+        fmt_short(p.density() * p.sigma),
         p.restitution,
         p.gamma,
         p.bath_temperature,
         p.mass,
         p.bath.name(),
         if p.collisions { "" } else { ", collisions off" }
-    );
+    )
+}
+
+/// The readable report of a run (stdout).
+pub fn render(summary: &Summary) -> String {
+    let p = &summary.params;
+    let r = &summary.run.info;
+    let c = &summary.counters;
+    let mut s = String::new();
+    let _ = writeln!(s, "{}", state_point_line(p));
     let _ = writeln!(
         s,
         "dt = {}{}, warm-up {} + production {} ({} blocks), seed {}",
