@@ -17,39 +17,14 @@
 
 #[path = "baseline.rs"]
 mod baseline;
+#[path = "points.rs"]
+mod points;
 
 use criterion::{BatchSize, Criterion, Throughput};
+use points::{dense, elastic_md, paper};
 use rodgas::observe::{Layout, Observer, StepInfo, Thermo};
 use rodgas::{Controls, Engine, Params};
 use std::time::{Duration, Instant};
-
-fn paper(n: usize) -> Params {
-    Params {
-        n,
-        length: n as f64,
-        restitution: 0.6,
-        ..Params::default()
-    }
-}
-fn dense() -> Params {
-    Params {
-        n: 160,
-        length: 40.0,
-        restitution: 0.6,
-        ..Params::default()
-    }
-}
-/// Pure event-driven MD: no friction, no noise, rho sigma = 0.5.
-fn elastic_md() -> Params {
-    Params {
-        n: 4096,
-        length: 4096.0 * 0.2 / 0.5,
-        restitution: 1.0,
-        gamma: 0.0,
-        bath_temperature: 0.0,
-        ..Params::default()
-    }
-}
 
 fn warmed(p: &Params, warmup_time: f64, dt: Option<f64>) -> Engine {
     let c = Controls {

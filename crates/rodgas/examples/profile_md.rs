@@ -13,6 +13,9 @@
 //! elastic rods through the event loop instead of the ghost ordering. The last line is
 //! a fingerprint of the final state and counters, to check that a change
 //! meant to be exact leaves every number as it was.
+#[path = "../benches/points.rs"]
+mod points;
+
 use rodgas::observe::{Layout, Observer, StepInfo, Thermo};
 use rodgas::queue::EventQueue;
 use rodgas::{Controls, Counters, Engine, Params};
@@ -21,32 +24,11 @@ use std::io::Write;
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
-    let paper = Params {
-        n: 1000,
-        length: 1000.0,
-        restitution: 0.6,
-        ..Params::default()
-    };
     let p = match a.get(1).map(|s| s.as_str()).unwrap_or("md") {
-        "md" => Params {
-            n: 4096,
-            length: 4096.0 * 0.4,
-            restitution: 1.0,
-            gamma: 0.0,
-            bath_temperature: 0.0,
-            ..Params::default()
-        },
-        "dense" => Params {
-            n: 160,
-            length: 40.0,
-            ..paper
-        },
-        "big" => Params {
-            n: 1_000_000,
-            length: 1e6,
-            ..paper
-        },
-        _ => paper,
+        "md" => points::elastic_md(),
+        "dense" => points::dense(),
+        "big" => points::paper(1_000_000),
+        _ => points::paper(1000),
     };
     // Variants for checks: BATH=andersen|kicks, FREE=1 (no collisions).
     let p = Params {
