@@ -42,10 +42,20 @@ pub struct Cli {
     pub command: Command,
 }
 
-const SWEEP_HELP: &str = "\
+/// The text after `rodgas sweep --help`; the sweepable keys come from the
+/// parameter table.
+fn sweep_help() -> String {
+    format!(
+        "{SWEEP_HELP_LIST}{}{SWEEP_HELP_REST}",
+        sweepable_keys().join(", ")
+    )
+}
+
+const SWEEP_HELP_LIST: &str = "\
 A comma list (--n 10,20,40) or an inclusive range start:stop:count (--restitution 0.6:1.0:5; \
-append :log for geometric spacing) on ONE of n, length, density, sigma, mass, restitution, gamma, \
-bath_temperature, andersen_rate, dt makes it the swept parameter (a config file may give a TOML array). \
+append :log for geometric spacing) on ONE of ";
+
+const SWEEP_HELP_REST: &str = " makes it the swept parameter (a config file may give a TOML array). \
 A swept n keeps L fixed unless --density or --at-fixed-density is given.
 
 Point k (0-based) runs with seed = SplitMix64 output k+1 from the master seed (--seed), so results do \
@@ -60,7 +70,7 @@ pub enum Command {
     /// Run one state point.
     Run(RunArgs),
     /// Run one parameter over a list or range, state points in parallel.
-    #[command(after_help = SWEEP_HELP)]
+    #[command(after_help = sweep_help())]
     Sweep(SweepArgs),
     /// Print the closed forms (theory) for a state point.
     Theory(TheoryArgs),

@@ -16,80 +16,36 @@
 //! values of `n` are rounded to the nearest whole number.
 
 use anyhow::{anyhow, bail, Context, Result};
-use clap::Args;
+use clap::{Arg, ArgAction, ArgMatches, Args};
 use rodgas::observe::ObserverConfig;
-use rodgas::{BathKind, Controls, Params};
+use rodgas::params::{param, ParamKind, ParamSpec, Section, PARAMETERS};
+use rodgas::{Controls, Params};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// The physics flags (shared by `run`, `sweep` and `theory`). Values are kept
-/// as text here and parsed in [`Settings::resolve`], so that lists and ranges
-/// work for `sweep` and every error message is ours.
+pub use rodgas::params::sweepable_keys;
+/// A parsed value (of the kind its parameter's table entry names).
+pub use rodgas::params::ParamValue as Value;
+
+/// The physics flags (shared by `run`, `sweep` and `theory`): the config
+/// file and the [`Section::Physics`] entries of the parameter table.
 #[derive(Args, Debug, Clone, Default)]
 pub struct PhysicsArgs {
     /// TOML file with the same keys as the flags (snake_case: n, length,
     /// sigma, ..., [observers], [guard]); flags override it.
     #[arg(long, value_name = "FILE.toml")]
     pub config: Option<PathBuf>,
-    /// Number of rods N [default: 40].
-    #[arg(long, value_name = "N", allow_hyphen_values = true)]
-    pub n: Option<String>,
-    /// Ring circumference L [length] [default: 40].
-    #[arg(long, value_name = "L", allow_hyphen_values = true)]
-    pub length: Option<String>,
-    /// Number density rho = N/L [1/length]: sets L = N/rho (instead of --length).
-    #[arg(long, value_name = "RHO", allow_hyphen_values = true)]
-    pub density: Option<String>,
-    /// Rod length sigma [length] [default: 0.2].
-    #[arg(long, value_name = "SIGMA", allow_hyphen_values = true)]
-    pub sigma: Option<String>,
-    /// Rod mass m [mass] [default: 1].
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
-    pub mass: Option<String>,
-    /// Coefficient of restitution r in [0, 1] [default: 0.6].
-    #[arg(long, value_name = "R", allow_hyphen_values = true)]
-    pub restitution: Option<String>,
-    /// Bath friction gamma [1/time] [default: 0.2].
-    #[arg(long, value_name = "GAMMA", allow_hyphen_values = true)]
-    pub gamma: Option<String>,
-    /// Bath temperature T_b [energy] [default: 1].
-    #[arg(long, value_name = "T_B", allow_hyphen_values = true)]
-    pub bath_temperature: Option<String>,
-    /// Bath: kramers (the paper's), andersen or kicks [default: kramers].
-    #[arg(long, value_name = "KIND")]
-    pub bath: Option<String>,
-    /// Andersen redraw rate nu per rod [1/time] (with --bath andersen) [default: 1].
-    #[arg(long, value_name = "NU", allow_hyphen_values = true)]
-    pub andersen_rate: Option<String>,
-    /// Free rods: collisions off (rods pass through each other).
-    #[arg(long)]
-    pub no_collisions: bool,
+    #[command(flatten)]
+    pub flags: TableFlags<false>,
 }
 
-/// The run controls and observer switches (shared by `run` and `sweep`).
+/// The run controls and observer switches (shared by `run` and `sweep`):
+/// the [`Section::Controls`] entries of the parameter table, then the
+/// observer flags.
 #[derive(Args, Debug, Clone, Default)]
 pub struct ControlArgs {
-    /// Bath step tau [time] [default: automatic from the state point].
-    #[arg(long, value_name = "TAU", allow_hyphen_values = true)]
-    pub dt: Option<String>,
-    /// Warm-up time before measuring [time] [default: 500].
-    #[arg(long, value_name = "T", allow_hyphen_values = true)]
-    pub warmup: Option<String>,
-    /// Production (measured) time [time] [default: 5000].
-    #[arg(long, value_name = "T", allow_hyphen_values = true)]
-    pub time: Option<String>,
-    /// Master seed [default: 1].
-    #[arg(long, value_name = "SEED", allow_hyphen_values = true)]
-    pub seed: Option<String>,
-    /// Number of blocks for the block-averaged errors (>= 4) [default: 32].
-    #[arg(long, value_name = "B", allow_hyphen_values = true)]
-    pub blocks: Option<String>,
-    /// TC collapse-guard contact time t_c [time] [default: 1e-6 lambda sqrt(m/T_b)].
-    #[arg(long, value_name = "TC", allow_hyphen_values = true)]
-    pub guard_tc: Option<String>,
-    /// Hard cap on events in one bath step (an error beyond it) [default: 5e7].
-    #[arg(long, value_name = "K", allow_hyphen_values = true)]
-    pub max_events_per_step: Option<String>,
+    #[command(flatten)]
+    pub flags: TableFlags<true>,
     /// Observers: all, none, or a comma list (velocity_pdf, spacing_pdf,
     /// collision_time_pdf, structure_factor, velocity_structure, msd). The
     /// thermodynamic scalars are always measured. Their settings are keys of
@@ -106,51 +62,95 @@ pub struct ControlArgs {
     pub no_observers: bool,
 }
 
-/// How a value is read.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Kind {
-    /// A whole number >= 0.
-    Count,
-    /// A real number (checked for finiteness etc. by the library).
-    Real,
-    /// A bath name.
-    Bath,
-    /// true/false.
-    Bool,
+/// The flags of one section of [`PARAMETERS`] (controls when `CONTROLS`),
+/// built at run time from the table; values are kept as text by key and
+/// parsed in [`Settings::resolve`], so that lists and ranges work for
+/// `sweep` and every error message is the library's.
+#[derive(Debug, Clone, Default)]
+pub struct TableFlags<const CONTROLS: bool> {
+    given: Vec<(&'static str, String)>,
 }
 
-/// Every key a config file (and the flags) may set, with its kind and whether
-/// `sweep` may vary it.
-const KEYS: &[(&str, Kind, bool)] = &[
-    ("n", Kind::Count, true),
-    ("length", Kind::Real, true),
-    ("density", Kind::Real, true),
-    ("sigma", Kind::Real, true),
-    ("mass", Kind::Real, true),
-    ("restitution", Kind::Real, true),
-    ("gamma", Kind::Real, true),
-    ("bath_temperature", Kind::Real, true),
-    ("bath", Kind::Bath, false),
-    ("andersen_rate", Kind::Real, true),
-    ("collisions", Kind::Bool, false),
-    ("dt", Kind::Real, true),
-    ("warmup", Kind::Real, false),
-    ("time", Kind::Real, false),
-    ("seed", Kind::Count, false),
-    ("blocks", Kind::Count, false),
-    ("guard.tc", Kind::Real, false),
-    ("guard.max_events_per_step", Kind::Count, false),
-];
-
-fn kind_of(key: &str) -> Option<(Kind, bool)> {
-    KEYS.iter()
-        .find(|(k, _, _)| *k == key)
-        .map(|&(_, kind, sweep)| (kind, sweep))
+impl<const CONTROLS: bool> TableFlags<CONTROLS> {
+    fn specs() -> impl Iterator<Item = &'static ParamSpec> {
+        let section = if CONTROLS {
+            Section::Controls
+        } else {
+            Section::Physics
+        };
+        PARAMETERS.iter().filter(move |s| s.section() == section)
+    }
 }
 
-/// The keys `sweep` can vary.
-pub fn sweepable_keys() -> Vec<&'static str> {
-    KEYS.iter().filter(|k| k.2).map(|k| k.0).collect()
+/// The `--help` line of a table entry: help, unit, default.
+pub fn flag_help(spec: &ParamSpec) -> String {
+    let unit = if spec.unit.is_empty() {
+        String::new()
+    } else {
+        format!(" [{}]", spec.unit)
+    };
+    match spec.kind {
+        ParamKind::Bool => format!(
+            "{}{unit} [default: {} = {}]",
+            spec.help,
+            spec.key,
+            spec.default_text()
+        ),
+        _ => format!("{}{unit} [default: {}]", spec.help, spec.default_text()),
+    }
+}
+
+/// The clap argument of a table entry: `--flag VALUE`, or a switch for a
+/// true/false parameter (it sets the opposite of the default).
+fn flag_arg(spec: &'static ParamSpec) -> Arg {
+    let arg = Arg::new(spec.key).long(spec.flag).help(flag_help(spec));
+    match spec.kind {
+        ParamKind::Bool => arg.action(ArgAction::SetTrue),
+        ParamKind::Bath => arg.value_name(spec.value_name),
+        ParamKind::Count | ParamKind::Real => {
+            arg.value_name(spec.value_name).allow_hyphen_values(true)
+        }
+    }
+}
+
+impl<const CONTROLS: bool> clap::FromArgMatches for TableFlags<CONTROLS> {
+    fn from_arg_matches(m: &ArgMatches) -> std::result::Result<Self, clap::Error> {
+        let mut flags = Self::default();
+        flags.update_from_arg_matches(m)?;
+        Ok(flags)
+    }
+
+    fn update_from_arg_matches(&mut self, m: &ArgMatches) -> std::result::Result<(), clap::Error> {
+        for spec in Self::specs() {
+            let text = match spec.kind {
+                ParamKind::Bool => m.get_flag(spec.key).then(|| {
+                    let default = matches!(spec.default_value(), Some(Value::Bool(true)));
+                    (!default).to_string()
+                }),
+                _ => m.get_one::<String>(spec.key).cloned(),
+            };
+            if let Some(text) = text {
+                self.given.retain(|(k, _)| *k != spec.key);
+                self.given.push((spec.key, text));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl<const CONTROLS: bool> Args for TableFlags<CONTROLS> {
+    fn augment_args(cmd: clap::Command) -> clap::Command {
+        cmd.args(Self::specs().map(flag_arg))
+    }
+
+    fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+        Self::augment_args(cmd)
+    }
+}
+
+/// The table entry of a key known to be in it.
+fn spec_of(key: &str) -> &'static ParamSpec {
+    param(key).expect("a key of the parameter table")
 }
 
 /// A raw value and where it came from (for messages).
@@ -165,36 +165,6 @@ struct Raw {
     value: RawValue,
     /// "" for a flag, " (in FILE)" for a config file.
     origin: String,
-}
-
-/// A parsed value.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Value {
-    Count(u64),
-    Real(f64),
-    Bath(BathKind),
-    Bool(bool),
-}
-
-impl Value {
-    fn real(self) -> f64 {
-        match self {
-            Value::Count(c) => c as f64,
-            Value::Real(x) => x,
-            _ => f64::NAN,
-        }
-    }
-}
-
-impl std::fmt::Display for Value {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Value::Count(c) => write!(f, "{c}"),
-            Value::Real(x) => write!(f, "{x}"),
-            Value::Bath(b) => write!(f, "{}", b.name()),
-            Value::Bool(b) => write!(f, "{b}"),
-        }
-    }
 }
 
 /// A validated single state point with its run controls and observers.
@@ -213,10 +183,6 @@ pub struct Settings {
     observers_flag: Option<String>,
 }
 
-fn static_key(key: &str) -> &'static str {
-    KEYS.iter().find(|k| k.0 == key).map(|k| k.0).unwrap()
-}
-
 impl Settings {
     /// Gather the config file (if any), then the flags on top.
     pub fn gather(physics: &PhysicsArgs, controls: Option<&ControlArgs>) -> Result<Self> {
@@ -224,38 +190,17 @@ impl Settings {
             Some(path) => Self::from_file(path)?,
             None => Self::default(),
         };
-        let mut flag = |key: &str, v: &Option<String>| {
-            if let Some(text) = v {
-                s.values.insert(
-                    static_key(key),
-                    Raw {
-                        value: RawValue::Text(text.clone()),
-                        origin: String::new(),
-                    },
-                );
-            }
-        };
-        flag("n", &physics.n);
-        flag("length", &physics.length);
-        flag("density", &physics.density);
-        flag("sigma", &physics.sigma);
-        flag("mass", &physics.mass);
-        flag("restitution", &physics.restitution);
-        flag("gamma", &physics.gamma);
-        flag("bath_temperature", &physics.bath_temperature);
-        flag("bath", &physics.bath);
-        flag("andersen_rate", &physics.andersen_rate);
-        if physics.no_collisions {
-            flag("collisions", &Some("false".into()));
+        let control_flags = controls.map(|c| c.flags.given.as_slice()).unwrap_or(&[]);
+        for (key, text) in physics.flags.given.iter().chain(control_flags) {
+            s.values.insert(
+                key,
+                Raw {
+                    value: RawValue::Text(text.clone()),
+                    origin: String::new(),
+                },
+            );
         }
         if let Some(c) = controls {
-            flag("dt", &c.dt);
-            flag("warmup", &c.warmup);
-            flag("time", &c.time);
-            flag("seed", &c.seed);
-            flag("blocks", &c.blocks);
-            flag("guard.tc", &c.guard_tc);
-            flag("guard.max_events_per_step", &c.max_events_per_step);
             if c.no_observers {
                 s.observers_flag = Some("none".into());
             } else if let Some(o) = &c.observers {
@@ -279,58 +224,54 @@ impl Settings {
                 None => anyhow!("config {}: {msg}", path.display()),
             }
         })?;
-        let origin = format!(" (in {})", path.display());
+        Self::from_table(table, &format!(" (in {})", path.display()))
+    }
+
+    /// The settings of a parsed config file; `origin` (" (in FILE)") ends
+    /// every message about it.
+    fn from_table(table: toml::Table, origin: &str) -> Result<Self> {
         let mut s = Self::default();
-        let known = || {
-            let mut k: Vec<&str> = KEYS
-                .iter()
-                .map(|k| k.0)
-                .filter(|k| !k.starts_with("guard."))
-                .collect();
-            k.extend(["[observers]", "[guard]"]);
-            k.join(", ")
+        let mut set = |spec: &'static ParamSpec, value: toml::Value| {
+            s.values.insert(
+                spec.key,
+                Raw {
+                    value: RawValue::Toml(value),
+                    origin: origin.to_string(),
+                },
+            );
         };
+        let mut observers_table = None;
         for (key, value) in table {
             match key.as_str() {
                 "observers" => match value {
-                    toml::Value::Table(t) => s.observers_table = Some((t, origin.clone())),
+                    toml::Value::Table(t) => observers_table = Some((t, origin.to_string())),
                     _ => bail!("observers must be a table ([observers]){origin}"),
                 },
-                "guard" => {
+                GUARD_TABLE => {
                     let toml::Value::Table(t) = value else {
                         bail!("guard must be a table ([guard]){origin}");
                     };
                     for (gk, gv) in t {
-                        let full = format!("guard.{gk}");
-                        if kind_of(&full).is_none() {
+                        let full = format!("{GUARD_TABLE}.{gk}");
+                        let Some(spec) = param(&full) else {
                             bail!(
-                                "config key `{full}` is unknown{origin} (known keys in [guard]: tc, max_events_per_step)"
+                                "config key `{full}` is unknown{origin} (known keys in [guard]: {})",
+                                guard_keys().join(", ")
                             );
-                        }
-                        s.values.insert(
-                            static_key(&full),
-                            Raw {
-                                value: RawValue::Toml(gv),
-                                origin: origin.clone(),
-                            },
-                        );
+                        };
+                        set(spec, gv);
                     }
                 }
-                k if kind_of(k).is_some() && !k.starts_with("guard.") => {
-                    s.values.insert(
-                        static_key(k),
-                        Raw {
-                            value: RawValue::Toml(value),
-                            origin: origin.clone(),
-                        },
-                    );
-                }
-                k => bail!(
-                    "config key `{k}` is unknown{origin} (known keys: {})",
-                    known()
-                ),
+                k => match param(k).filter(|_| !k.contains('.')) {
+                    Some(spec) => set(spec, value),
+                    None => bail!(
+                        "config key `{k}` is unknown{origin} (known keys: {})",
+                        top_level_keys().join(", ")
+                    ),
+                },
             }
         }
+        s.observers_table = observers_table;
         Ok(s)
     }
 
@@ -339,8 +280,7 @@ impl Settings {
         let Some(raw) = self.values.get(key) else {
             return Ok(None);
         };
-        let (kind, _) = kind_of(key).expect("known key");
-        parse_values(key, kind, raw).map(Some)
+        parse_values(spec_of(key), raw).map(Some)
     }
 
     /// The single value of `key`; a list here is an error.
@@ -355,13 +295,13 @@ impl Settings {
         }
     }
 
-    /// Keys given with more than one value, in the order of [`KEYS`].
+    /// Keys given with more than one value, in the order of [`PARAMETERS`].
     pub fn listed_keys(&self) -> Result<Vec<&'static str>> {
         let mut out = Vec::new();
-        for &(key, _, _) in KEYS {
-            if let Some(v) = self.values(key)? {
-                if v.len() > 1 || self.is_list_syntax(key) {
-                    out.push(key);
+        for spec in PARAMETERS {
+            if let Some(v) = self.values(spec.key)? {
+                if v.len() > 1 || self.is_list_syntax(spec.key) {
+                    out.push(spec.key);
                 }
             }
         }
@@ -396,8 +336,7 @@ impl Settings {
         default_observers: &ObserverConfig,
     ) -> Result<Spec> {
         let params = self.params(overrides)?;
-        let controls = self.controls(overrides)?;
-        rodgas::run::layout(&params, &controls)?;
+        let controls = Controls::from_values(&self.given(overrides, Section::Controls)?, &params)?;
         let observers = self.observers(default_observers)?;
         Ok(Spec {
             params,
@@ -406,88 +345,30 @@ impl Settings {
         })
     }
 
-    fn get(&self, overrides: &[(&str, Value)], key: &str) -> Result<Option<Value>> {
-        if let Some((_, v)) = overrides.iter().find(|(k, _)| *k == key) {
-            return Ok(Some(*v));
+    /// The single values of one section's keys, `overrides` replacing them.
+    fn given(
+        &self,
+        overrides: &[(&str, Value)],
+        section: Section,
+    ) -> Result<Vec<(&'static str, Value)>> {
+        let mut out = Vec::new();
+        for spec in PARAMETERS.iter().filter(|s| s.section() == section) {
+            let value = match overrides.iter().find(|(k, _)| *k == spec.key) {
+                Some((_, v)) => Some(*v),
+                None => self.single(spec.key)?,
+            };
+            if let Some(v) = value {
+                out.push((spec.key, v));
+            }
         }
-        self.single(key)
+        Ok(out)
     }
 
     /// The validated physics (only): for `theory`.
     pub fn params(&self, overrides: &[(&str, Value)]) -> Result<Params> {
-        let mut p = Params::default();
-        let real =
-            |key: &str| -> Result<Option<f64>> { Ok(self.get(overrides, key)?.map(Value::real)) };
-        if let Some(Value::Count(n)) = self.get(overrides, "n")? {
-            p.n =
-                usize::try_from(n).map_err(|_| anyhow!("n must be <= {}, got {n}", usize::MAX))?;
-        }
-        match (real("length")?, real("density")?) {
-            (Some(_), Some(_)) => {
-                bail!("density conflicts with length: give one of them (L = N/density)")
-            }
-            (Some(l), None) => p.length = l,
-            (None, Some(rho)) => {
-                if !(rho.is_finite() && rho > 0.0) {
-                    bail!("density must be a finite number > 0, got {rho}");
-                }
-                p.length = p.n as f64 / rho;
-            }
-            (None, None) => {}
-        }
-        if let Some(x) = real("sigma")? {
-            p.sigma = x;
-        }
-        if let Some(x) = real("mass")? {
-            p.mass = x;
-        }
-        if let Some(x) = real("restitution")? {
-            p.restitution = x;
-        }
-        if let Some(x) = real("gamma")? {
-            p.gamma = x;
-        }
-        if let Some(x) = real("bath_temperature")? {
-            p.bath_temperature = x;
-        }
-        if let Some(Value::Bath(b)) = self.get(overrides, "bath")? {
-            p.bath = b;
-        }
-        if let Some(x) = real("andersen_rate")? {
-            p.andersen_rate = x;
-        }
-        if let Some(Value::Bool(b)) = self.get(overrides, "collisions")? {
-            p.collisions = b;
-        }
-        p.validate()?;
-        Ok(p)
-    }
-
-    fn controls(&self, overrides: &[(&str, Value)]) -> Result<Controls> {
-        let mut c = Controls::default();
-        let get = |key: &str| self.get(overrides, key);
-        if let Some(v) = get("dt")? {
-            c.dt = Some(v.real());
-        }
-        if let Some(v) = get("warmup")? {
-            c.warmup = v.real();
-        }
-        if let Some(v) = get("time")? {
-            c.time = v.real();
-        }
-        if let Some(Value::Count(s)) = get("seed")? {
-            c.seed = s;
-        }
-        if let Some(Value::Count(b)) = get("blocks")? {
-            c.blocks = usize::try_from(b).unwrap_or(usize::MAX);
-        }
-        if let Some(v) = get("guard.tc")? {
-            c.guard.tc = Some(v.real());
-        }
-        if let Some(Value::Count(k)) = get("guard.max_events_per_step")? {
-            c.guard.max_events_per_step = k;
-        }
-        Ok(c)
+        Ok(Params::from_values(
+            &self.given(overrides, Section::Physics)?,
+        )?)
     }
 
     fn observers(&self, base: &ObserverConfig) -> Result<ObserverConfig> {
@@ -501,6 +382,28 @@ impl Settings {
         crate::point::validate_observers(&cfg)?;
         Ok(cfg)
     }
+}
+
+/// The config table of the collapse-guard keys (`guard.tc` is `tc` in it).
+const GUARD_TABLE: &str = "guard";
+
+/// The keys in the `[guard]` table.
+fn guard_keys() -> Vec<&'static str> {
+    PARAMETERS
+        .iter()
+        .filter_map(|s| s.key.strip_prefix("guard."))
+        .collect()
+}
+
+/// The keys a config file may give at its top level, then its tables.
+fn top_level_keys() -> Vec<&'static str> {
+    let mut k: Vec<&str> = PARAMETERS
+        .iter()
+        .map(|s| s.key)
+        .filter(|k| !k.contains('.'))
+        .collect();
+    k.extend(["[observers]", "[guard]"]);
+    k
 }
 
 /// The names of the observer switches: the boolean fields of `ObserverConfig`.
@@ -574,10 +477,15 @@ fn switch_observers(base: &ObserverConfig, list: &str) -> Result<ObserverConfig>
     serde_json::from_value(v).map_err(|e| anyhow!("observers {e}"))
 }
 
-fn parse_values(key: &str, kind: Kind, raw: &Raw) -> Result<Vec<Value>> {
-    let origin = &raw.origin;
+/// A library error with the place the value came from appended.
+fn located(e: rodgas::ParamError, origin: &str) -> anyhow::Error {
+    anyhow!("{e}{origin}")
+}
+
+fn parse_values(spec: &ParamSpec, raw: &Raw) -> Result<Vec<Value>> {
+    let (key, origin) = (spec.key, raw.origin.as_str());
     match &raw.value {
-        RawValue::Text(t) => parse_text(key, kind, t, origin),
+        RawValue::Text(t) => parse_text(spec, t, origin),
         RawValue::Toml(v) => match v {
             toml::Value::Array(items) => {
                 if items.is_empty() {
@@ -585,42 +493,36 @@ fn parse_values(key: &str, kind: Kind, raw: &Raw) -> Result<Vec<Value>> {
                 }
                 items
                     .iter()
-                    .map(|item| parse_toml_scalar(key, kind, item, origin))
+                    .map(|item| parse_toml_scalar(spec, item, origin))
                     .collect()
             }
-            toml::Value::String(t) => parse_text(key, kind, t, origin),
-            other => Ok(vec![parse_toml_scalar(key, kind, other, origin)?]),
+            toml::Value::String(t) => parse_text(spec, t, origin),
+            other => Ok(vec![parse_toml_scalar(spec, other, origin)?]),
         },
     }
 }
 
-fn parse_toml_scalar(key: &str, kind: Kind, v: &toml::Value, origin: &str) -> Result<Value> {
-    match (kind, v) {
-        (Kind::Real, toml::Value::Float(x)) => Ok(Value::Real(*x)),
-        (Kind::Real, toml::Value::Integer(i)) => Ok(Value::Real(*i as f64)),
-        (Kind::Count, toml::Value::Integer(i)) => count_from_f64(key, *i as f64, origin),
-        (Kind::Count, toml::Value::Float(x)) => count_from_f64(key, *x, origin),
-        (Kind::Bool, toml::Value::Boolean(b)) => Ok(Value::Bool(*b)),
-        (_, toml::Value::String(s)) => parse_scalar(key, kind, s, origin),
+fn parse_toml_scalar(spec: &ParamSpec, v: &toml::Value, origin: &str) -> Result<Value> {
+    let count = |x: f64| spec.count_from_f64(x).map_err(|e| located(e, origin));
+    match (spec.kind, v) {
+        (ParamKind::Real, toml::Value::Float(x)) => Ok(Value::Real(*x)),
+        (ParamKind::Real, toml::Value::Integer(i)) => Ok(Value::Real(*i as f64)),
+        (ParamKind::Count, toml::Value::Integer(i)) => count(*i as f64),
+        (ParamKind::Count, toml::Value::Float(x)) => count(*x),
+        (ParamKind::Bool, toml::Value::Boolean(b)) => Ok(Value::Bool(*b)),
+        (_, toml::Value::String(s)) => spec.parse(s).map_err(|e| located(e, origin)),
         (kind, other) => bail!(
-            "{key} must be {}, got {}{origin}",
-            expected(kind),
+            "{} must be {}, got {}{origin}",
+            spec.key,
+            kind.expected(),
             other.to_string().replace('\n', " ")
         ),
     }
 }
 
-fn expected(kind: Kind) -> &'static str {
-    match kind {
-        Kind::Count => "a whole number >= 0",
-        Kind::Real => "a number",
-        Kind::Bath => "one of kramers, andersen, kicks",
-        Kind::Bool => "true or false",
-    }
-}
-
-fn parse_text(key: &str, kind: Kind, text: &str, origin: &str) -> Result<Vec<Value>> {
+fn parse_text(spec: &ParamSpec, text: &str, origin: &str) -> Result<Vec<Value>> {
     let t = text.trim();
+    let scalar = |s: &str| spec.parse(s).map_err(|e| located(e, origin));
     if t.contains(',') {
         let items: Vec<&str> = t
             .split(',')
@@ -628,54 +530,14 @@ fn parse_text(key: &str, kind: Kind, text: &str, origin: &str) -> Result<Vec<Val
             .filter(|s| !s.is_empty())
             .collect();
         if items.is_empty() {
-            bail!("{key} must not be an empty list{origin}");
+            bail!("{} must not be an empty list{origin}", spec.key);
         }
-        return items
-            .iter()
-            .map(|s| parse_scalar(key, kind, s, origin))
-            .collect();
+        return items.iter().map(|s| scalar(s)).collect();
     }
-    if t.contains(':') && matches!(kind, Kind::Real | Kind::Count) {
-        return parse_range(key, kind, t, origin);
+    if t.contains(':') && matches!(spec.kind, ParamKind::Real | ParamKind::Count) {
+        return parse_range(spec, t, origin);
     }
-    Ok(vec![parse_scalar(key, kind, t, origin)?])
-}
-
-fn parse_scalar(key: &str, kind: Kind, s: &str, origin: &str) -> Result<Value> {
-    match kind {
-        Kind::Real => s
-            .parse::<f64>()
-            .map(Value::Real)
-            .map_err(|_| anyhow!("{key} must be a number, got \"{s}\"{origin}")),
-        Kind::Count => {
-            if let Ok(c) = s.parse::<u64>() {
-                return Ok(Value::Count(c));
-            }
-            match s.parse::<f64>() {
-                Ok(x) => count_from_f64(key, x, origin),
-                Err(_) => bail!("{key} must be a whole number >= 0, got \"{s}\"{origin}"),
-            }
-        }
-        Kind::Bath => match s.to_ascii_lowercase().as_str() {
-            "kramers" => Ok(Value::Bath(BathKind::Kramers)),
-            "andersen" => Ok(Value::Bath(BathKind::Andersen)),
-            "kicks" => Ok(Value::Bath(BathKind::Kicks)),
-            _ => bail!("bath must be one of kramers, andersen, kicks, got \"{s}\"{origin}"),
-        },
-        Kind::Bool => match s {
-            "true" => Ok(Value::Bool(true)),
-            "false" => Ok(Value::Bool(false)),
-            _ => bail!("{key} must be true or false, got \"{s}\"{origin}"),
-        },
-    }
-}
-
-fn count_from_f64(key: &str, x: f64, origin: &str) -> Result<Value> {
-    if x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x < 1.8e19 {
-        Ok(Value::Count(x as u64))
-    } else {
-        bail!("{key} must be a whole number >= 0, got {x}{origin}")
-    }
+    Ok(vec![scalar(t)?])
 }
 
 /// Most values a range may give.
@@ -686,7 +548,8 @@ fn round12(x: f64) -> f64 {
     format!("{x:.11e}").parse().unwrap_or(x)
 }
 
-fn parse_range(key: &str, kind: Kind, t: &str, origin: &str) -> Result<Vec<Value>> {
+fn parse_range(spec: &ParamSpec, t: &str, origin: &str) -> Result<Vec<Value>> {
+    let key = spec.key;
     let parts: Vec<&str> = t.split(':').map(str::trim).collect();
     let rule = || {
         format!("{key} range must be start:stop:count or start:stop:count:log, got \"{t}\"{origin}")
@@ -738,8 +601,10 @@ fn parse_range(key: &str, kind: Kind, t: &str, origin: &str) -> Result<Vec<Value
             a + (b - a) * t
         };
         let x = round12(x);
-        out.push(match kind {
-            Kind::Count => count_from_f64(key, x.round(), origin)?,
+        out.push(match spec.kind {
+            ParamKind::Count => spec
+                .count_from_f64(x.round())
+                .map_err(|e| located(e, origin))?,
             _ => Value::Real(x),
         });
     }

@@ -3,6 +3,15 @@
 //! Units: lengths in the units of `length`, masses in units of `mass`
 //! (m = 1 by default), temperatures in energy units (k_B = 1), times in the
 //! unit implied by those (sqrt(m L^2 / T)). Every public field says its meaning.
+//!
+//! [`PARAMETERS`] lists every settable field once (key, flag, kind, unit,
+//! help, default); the command line and config files are built from it.
+
+mod table;
+
+pub use table::{
+    param, sweepable_keys, Field, ParamKind, ParamSpec, ParamValue, Section, PARAMETERS,
+};
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -45,6 +54,10 @@ pub enum BathKind {
 }
 
 impl BathKind {
+    /// Every bath, in the order they are listed to users.
+    pub const ALL: [BathKind; 3] = [BathKind::Kramers, BathKind::Andersen, BathKind::Kicks];
+
+    /// The name used in flags, config files and summary.json.
     pub fn name(self) -> &'static str {
         match self {
             BathKind::Kramers => "kramers",

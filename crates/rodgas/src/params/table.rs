@@ -1,0 +1,819 @@
+//! The parameter table: every settable parameter of [`Params`] and
+//! [`Controls`] once, with its key, flag, kind, unit, help text, whether a
+//! sweep may vary it, and how it is read from and written to the structs.
+//!
+//! The command-line flags, the TOML keys, the help defaults and the mapping
+//! to `Params`/`Controls` are all built from [`PARAMETERS`]; validation is
+//! [`Params::validate`] and [`Controls::validate`], run once by
+//! [`Params::from_values`] and [`Controls::from_values`]. Adding a parameter
+//! means adding its field and one entry here.
+//!
+//! ```
+//! use rodgas::params::{ParamValue, Params};
+//! let p = Params::from_values(&[("n", ParamValue::Count(20)), ("density", ParamValue::Real(0.5))]).unwrap();
+//! assert_eq!(p.length, 40.0);
+//! ```
+
+use super::{BathKind, Controls, ParamError, Params};
+use std::fmt;
+
+/// How a parameter's value is written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ParamKind {
+    /// A whole number >= 0.
+    Count,
+    /// A real number (its range is checked by `validate`).
+    Real,
+    /// A bath name ([`BathKind::name`]).
+    Bath,
+    /// true or false.
+    Bool,
+}
+
+impl ParamKind {
+    /// What a value of this kind must be, for error messages.
+    pub fn expected(self) -> String {
+        match self {
+            ParamKind::Count => "a whole number >= 0".into(),
+            ParamKind::Real => "a number".into(),
+            ParamKind::Bath => format!("one of {}", bath_names()),
+            ParamKind::Bool => "true or false".into(),
+        }
+    }
+}
+
+fn bath_names() -> String {
+    BathKind::ALL.map(BathKind::name).join(", ")
+}
+
+/// A parameter value of one of the [`ParamKind`]s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ParamValue {
+    Count(u64),
+    Real(f64),
+    Bath(BathKind),
+    Bool(bool),
+}
+
+impl ParamValue {
+    /// The kind this value is of.
+    pub fn kind(self) -> ParamKind {
+        match self {
+            ParamValue::Count(_) => ParamKind::Count,
+            ParamValue::Real(_) => ParamKind::Real,
+            ParamValue::Bath(_) => ParamKind::Bath,
+            ParamValue::Bool(_) => ParamKind::Bool,
+        }
+    }
+
+    /// The value as a real number (a count converts; other kinds are NaN).
+    pub fn real(self) -> f64 {
+        match self {
+            ParamValue::Count(c) => c as f64,
+            ParamValue::Real(x) => x,
+            ParamValue::Bath(_) | ParamValue::Bool(_) => f64::NAN,
+        }
+    }
+
+    /// The value as a count (0 for other kinds; [`ParamSpec::set`] checks
+    /// the kind before any setter reads it).
+    fn count(self) -> u64 {
+        match self {
+            ParamValue::Count(c) => c,
+            _ => 0,
+        }
+    }
+
+    fn usize(self) -> usize {
+        usize::try_from(self.count()).unwrap_or(usize::MAX)
+    }
+
+    fn bath(self) -> BathKind {
+        match self {
+            ParamValue::Bath(b) => b,
+            _ => BathKind::default(),
+        }
+    }
+
+    fn bool(self) -> bool {
+        matches!(self, ParamValue::Bool(true))
+    }
+}
+
+impl fmt::Display for ParamValue {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ParamValue::Count(c) => write!(f, "{c}"),
+            ParamValue::Real(x) => write!(f, "{x}"),
+            ParamValue::Bath(b) => write!(f, "{}", b.name()),
+            ParamValue::Bool(b) => write!(f, "{b}"),
+        }
+    }
+}
+
+/// Which struct a parameter belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Section {
+    /// The state point ([`Params`]): flags of `run`, `sweep` and `theory`.
+    Physics,
+    /// The run controls ([`Controls`]): flags of `run` and `sweep`.
+    Controls,
+}
+
+/// How a parameter is read from and written to its struct. `get` gives
+/// `None` for a value chosen automatically (see [`ParamSpec::automatic`]).
+#[derive(Clone, Copy)]
+pub enum Field {
+    Params {
+        get: fn(&Params) -> Option<ParamValue>,
+        set: fn(&mut Params, ParamValue) -> Result<(), ParamError>,
+    },
+    Controls {
+        get: fn(&Controls) -> Option<ParamValue>,
+        set: fn(&mut Controls, ParamValue) -> Result<(), ParamError>,
+    },
+}
+
+/// One settable parameter.
+#[derive(Clone, Copy)]
+pub struct ParamSpec {
+    /// snake_case key: the TOML key (`guard.tc` is `tc` in the `[guard]`
+    /// table), the name in summary.json and in error messages.
+    pub key: &'static str,
+    /// The long flag (`--{flag}`). A [`ParamKind::Bool`] flag is a switch
+    /// that sets the opposite of the default (`--no-collisions`).
+    pub flag: &'static str,
+    /// The placeholder in `--help` (`--n <N>`).
+    pub value_name: &'static str,
+    pub kind: ParamKind,
+    /// Unit in the conventions of [`crate::params`] ("" for a pure number).
+    pub unit: &'static str,
+    /// One line: what the parameter is.
+    pub help: &'static str,
+    /// Whether `rodgas sweep` may vary it over a list or range.
+    pub sweepable: bool,
+    /// The help text of the default when `get` gives `None` (chosen from
+    /// the state point).
+    pub automatic: &'static str,
+    /// A parameter this one sets in its place: giving both is an error.
+    pub replaces: Option<&'static str>,
+    pub field: Field,
+}
+
+impl fmt::Debug for ParamSpec {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("ParamSpec").field("key", &self.key).finish()
+    }
+}
+
+impl ParamSpec {
+    /// Which struct the parameter belongs to.
+    pub fn section(&self) -> Section {
+        match self.field {
+            Field::Params { .. } => Section::Physics,
+            Field::Controls { .. } => Section::Controls,
+        }
+    }
+
+    /// The default value (`None`: chosen automatically from the state point).
+    pub fn default_value(&self) -> Option<ParamValue> {
+        match self.field {
+            Field::Params { get, .. } => get(&Params::default()),
+            Field::Controls { get, .. } => get(&Controls::default()),
+        }
+    }
+
+    /// The default as written in `--help`.
+    pub fn default_text(&self) -> String {
+        match self.default_value() {
+            Some(v) => v.to_string(),
+            None => self.automatic.to_string(),
+        }
+    }
+
+    /// The value currently in `params` / `controls`.
+    pub fn get(&self, params: &Params, controls: &Controls) -> Option<ParamValue> {
+        match self.field {
+            Field::Params { get, .. } => get(params),
+            Field::Controls { get, .. } => get(controls),
+        }
+    }
+
+    /// The value must be of this parameter's kind (a count is also a real).
+    fn check_kind(&self, value: ParamValue) -> Result<(), ParamError> {
+        let ok = value.kind() == self.kind
+            || (self.kind == ParamKind::Real && value.kind() == ParamKind::Count);
+        if ok {
+            Ok(())
+        } else {
+            Err(ParamError::new(
+                self.key,
+                format!("must be {}, got {value}", self.kind.expected()),
+            ))
+        }
+    }
+
+    /// Write `value` into `params` or `controls` (unchecked beyond its kind:
+    /// `validate` checks the result).
+    pub fn set(
+        &self,
+        params: &mut Params,
+        controls: &mut Controls,
+        value: ParamValue,
+    ) -> Result<(), ParamError> {
+        self.check_kind(value)?;
+        match self.field {
+            Field::Params { set, .. } => set(params, value),
+            Field::Controls { set, .. } => set(controls, value),
+        }
+    }
+
+    /// Read one value from text (`40`, `0.6`, `1e-3`, `andersen`, `true`).
+    pub fn parse(&self, text: &str) -> Result<ParamValue, ParamError> {
+        let key = self.key;
+        match self.kind {
+            ParamKind::Real => text
+                .parse::<f64>()
+                .map(ParamValue::Real)
+                .map_err(|_| ParamError::new(key, format!("must be a number, got \"{text}\""))),
+            ParamKind::Count => {
+                if let Ok(c) = text.parse::<u64>() {
+                    return Ok(ParamValue::Count(c));
+                }
+                match text.parse::<f64>() {
+                    Ok(x) => self.count_from_f64(x),
+                    Err(_) => Err(ParamError::new(
+                        key,
+                        format!("must be a whole number >= 0, got \"{text}\""),
+                    )),
+                }
+            }
+            ParamKind::Bath => {
+                let lower = text.to_ascii_lowercase();
+                BathKind::ALL
+                    .into_iter()
+                    .find(|b| b.name() == lower)
+                    .map(ParamValue::Bath)
+                    .ok_or_else(|| {
+                        ParamError::new(
+                            key,
+                            format!("must be one of {}, got \"{text}\"", bath_names()),
+                        )
+                    })
+            }
+            ParamKind::Bool => match text {
+                "true" => Ok(ParamValue::Bool(true)),
+                "false" => Ok(ParamValue::Bool(false)),
+                _ => Err(ParamError::new(
+                    key,
+                    format!("must be true or false, got \"{text}\""),
+                )),
+            },
+        }
+    }
+
+    /// A count from a real number: it must be whole, >= 0 and fit in 64 bits.
+    pub fn count_from_f64(&self, x: f64) -> Result<ParamValue, ParamError> {
+        if x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x < 1.8e19 {
+            Ok(ParamValue::Count(x as u64))
+        } else {
+            Err(ParamError::new(
+                self.key,
+                format!("must be a whole number >= 0, got {x}"),
+            ))
+        }
+    }
+}
+
+/// Store `value` in `slot` (the setter of a plain field).
+fn put<T>(slot: &mut T, value: T) -> Result<(), ParamError> {
+    *slot = value;
+    Ok(())
+}
+
+/// L = N/rho, for a density given instead of the length.
+fn set_density(p: &mut Params, v: ParamValue) -> Result<(), ParamError> {
+    let rho = v.real();
+    if !(rho.is_finite() && rho > 0.0) {
+        return Err(ParamError::new(
+            "density",
+            format!("must be a finite number > 0, got {rho}"),
+        ));
+    }
+    p.length = p.n as f64 / rho;
+    Ok(())
+}
+
+use ParamValue::{Bath, Bool, Count, Real};
+
+/// Every settable parameter, in the order values are applied (n before
+/// density, which reads it) and listed in `--help`.
+pub const PARAMETERS: &[ParamSpec] = &[
+    ParamSpec {
+        key: "n",
+        flag: "n",
+        value_name: "N",
+        kind: ParamKind::Count,
+        unit: "",
+        help: "Number of rods N",
+        sweepable: true,
+        automatic: "",
+        replaces: None,
+        field: Field::Params {
+            get: |p| Some(Count(p.n as u64)),
+            set: |p, v| put(&mut p.n, v.usize()),
+        },
+    },
+    ParamSpec {
+        key: "length",
+        flag: "length",
+        value_name: "L",
+        kind: ParamKind::Real,
+        unit: "length",
+        help: "Ring circumference L",
+        sweepable: true,
+        automatic: "",
+        replaces: None,
+        field: Field::Params {
+            get: |p| Some(Real(p.length)),
+            set: |p, v| put(&mut p.length, v.real()),
+        },
+    },
+    ParamSpec {
+        key: "density",
+        flag: "density",
+        value_name: "RHO",
+        kind: ParamKind::Real,
+        unit: "1/length",
+        help: "Number density rho = N/L: sets L = N/rho (instead of --length)",
+        sweepable: true,
+        automatic: "",
+        replaces: Some("length"),
+        field: Field::Params {
+            get: |p| Some(Real(p.density())),
+            set: set_density,
+        },
+    },
+    ParamSpec {
+        key: "sigma",
+        flag: "sigma",
+        value_name: "SIGMA",
+        kind: ParamKind::Real,
+        unit: "length",
+        help: "Rod length sigma",
+        sweepable: true,
+        automatic: "",
+        replaces: None,
+        field: Field::Params {
+            get: |p| Some(Real(p.sigma)),
+            set: |p, v| put(&mut p.sigma, v.real()),
+        },
+    },
+    ParamSpec {
+        key: "mass",
+        flag: "mass",
+        value_name: "M",
+        kind: ParamKind::Real,
+        unit: "mass",
+        help: "Rod mass m",
+        sweepable: true,
+        automatic: "",
+        replaces: None,
+        field: Field::Params {
+            get: |p| Some(Real(p.mass)),
+            set: |p, v| put(&mut p.mass, v.real()),
+        },
+    },
+    ParamSpec {
+        key: "restitution",
+        flag: "restitution",
+        value_name: "R",
+        kind: ParamKind::Real,
+        unit: "",
+        help: "Coefficient of restitution r in [0, 1]",
+        sweepable: true,
+        automatic: "",
+        replaces: None,
+        field: Field::Params {
+            get: |p| Some(Real(p.restitution)),
+            set: |p, v| put(&mut p.restitution, v.real()),
+        },
+    },
+    ParamSpec {
+        key: "gamma",
+        flag: "gamma",
+        value_name: "GAMMA",
+        kind: ParamKind::Real,
+        unit: "1/time",
+        help: "Bath friction gamma",
+        sweepable: true,
+        automatic: "",
+        replaces: None,
+        field: Field::Params {
+            get: |p| Some(Real(p.gamma)),
+            set: |p, v| put(&mut p.gamma, v.real()),
+        },
+    },
+    ParamSpec {
+        key: "bath_temperature",
+        flag: "bath-temperature",
+        value_name: "T_B",
+        kind: ParamKind::Real,
+        unit: "energy",
+        help: "Bath temperature T_b",
+        sweepable: true,
+        automatic: "",
+        replaces: None,
+        field: Field::Params {
+            get: |p| Some(Real(p.bath_temperature)),
+            set: |p, v| put(&mut p.bath_temperature, v.real()),
+        },
+    },
+    ParamSpec {
+        key: "bath",
+        flag: "bath",
+        value_name: "KIND",
+        kind: ParamKind::Bath,
+        unit: "",
+        help: "Bath: kramers (the paper's), andersen or kicks",
+        sweepable: false,
+        automatic: "",
+        replaces: None,
+        field: Field::Params {
+            get: |p| Some(Bath(p.bath)),
+            set: |p, v| put(&mut p.bath, v.bath()),
+        },
+    },
+    ParamSpec {
+        key: "andersen_rate",
+        flag: "andersen-rate",
+        value_name: "NU",
+        kind: ParamKind::Real,
+        unit: "1/time",
+        help: "Andersen redraw rate nu per rod (with --bath andersen)",
+        sweepable: true,
+        automatic: "",
+        replaces: None,
+        field: Field::Params {
+            get: |p| Some(Real(p.andersen_rate)),
+            set: |p, v| put(&mut p.andersen_rate, v.real()),
+        },
+    },
+    ParamSpec {
+        key: "collisions",
+        flag: "no-collisions",
+        value_name: "",
+        kind: ParamKind::Bool,
+        unit: "",
+        help: "Free rods: collisions off (rods pass through each other)",
+        sweepable: false,
+        automatic: "",
+        replaces: None,
+        field: Field::Params {
+            get: |p| Some(Bool(p.collisions)),
+            set: |p, v| put(&mut p.collisions, v.bool()),
+        },
+    },
+    ParamSpec {
+        key: "dt",
+        flag: "dt",
+        value_name: "TAU",
+        kind: ParamKind::Real,
+        unit: "time",
+        help: "Bath step tau",
+        sweepable: true,
+        automatic: "automatic from the state point",
+        replaces: None,
+        field: Field::Controls {
+            get: |c| c.dt.map(Real),
+            set: |c, v| put(&mut c.dt, Some(v.real())),
+        },
+    },
+    ParamSpec {
+        key: "warmup",
+        flag: "warmup",
+        value_name: "T",
+        kind: ParamKind::Real,
+        unit: "time",
+        help: "Warm-up time before measuring",
+        sweepable: false,
+        automatic: "",
+        replaces: None,
+        field: Field::Controls {
+            get: |c| Some(Real(c.warmup)),
+            set: |c, v| put(&mut c.warmup, v.real()),
+        },
+    },
+    ParamSpec {
+        key: "time",
+        flag: "time",
+        value_name: "T",
+        kind: ParamKind::Real,
+        unit: "time",
+        help: "Production (measured) time",
+        sweepable: false,
+        automatic: "",
+        replaces: None,
+        field: Field::Controls {
+            get: |c| Some(Real(c.time)),
+            set: |c, v| put(&mut c.time, v.real()),
+        },
+    },
+    ParamSpec {
+        key: "seed",
+        flag: "seed",
+        value_name: "SEED",
+        kind: ParamKind::Count,
+        unit: "",
+        help: "Master seed",
+        sweepable: false,
+        automatic: "",
+        replaces: None,
+        field: Field::Controls {
+            get: |c| Some(Count(c.seed)),
+            set: |c, v| put(&mut c.seed, v.count()),
+        },
+    },
+    ParamSpec {
+        key: "blocks",
+        flag: "blocks",
+        value_name: "B",
+        kind: ParamKind::Count,
+        unit: "",
+        help: "Number of blocks for the block-averaged errors (>= 4)",
+        sweepable: false,
+        automatic: "",
+        replaces: None,
+        field: Field::Controls {
+            get: |c| Some(Count(c.blocks as u64)),
+            set: |c, v| put(&mut c.blocks, v.usize()),
+        },
+    },
+    ParamSpec {
+        key: "guard.tc",
+        flag: "guard-tc",
+        value_name: "TC",
+        kind: ParamKind::Real,
+        unit: "time",
+        help: "TC collapse-guard contact time t_c",
+        sweepable: false,
+        automatic: TC_AUTOMATIC,
+        replaces: None,
+        field: Field::Controls {
+            get: |c| c.guard.tc.map(Real),
+            set: |c, v| put(&mut c.guard.tc, Some(v.real())),
+        },
+    },
+    ParamSpec {
+        key: "guard.max_events_per_step",
+        flag: "max-events-per-step",
+        value_name: "K",
+        kind: ParamKind::Count,
+        unit: "",
+        help: "Hard cap on events in one bath step (an error beyond it)",
+        sweepable: false,
+        automatic: "",
+        replaces: None,
+        field: Field::Controls {
+            get: |c| Some(Count(c.guard.max_events_per_step)),
+            set: |c, v| put(&mut c.guard.max_events_per_step, v.count()),
+        },
+    },
+];
+
+/// The default of `guard.tc` in words: [`TC_OVER_TAU_C`](super::TC_OVER_TAU_C)
+/// mean free times.
+const TC_AUTOMATIC: &str = "1e-6 lambda sqrt(m/T_b)";
+
+/// The table entry of `key`.
+pub fn param(key: &str) -> Option<&'static ParamSpec> {
+    PARAMETERS.iter().find(|s| s.key == key)
+}
+
+/// The keys `rodgas sweep` can vary, in table order.
+pub fn sweepable_keys() -> Vec<&'static str> {
+    PARAMETERS
+        .iter()
+        .filter(|s| s.sweepable)
+        .map(|s| s.key)
+        .collect()
+}
+
+/// Apply `values` (key, value) on top of `params`/`controls` in table order;
+/// a key given twice keeps its last value. Unknown keys, wrong kinds and a
+/// parameter given together with the one it replaces are errors.
+fn apply(
+    values: &[(&str, ParamValue)],
+    params: &mut Params,
+    controls: &mut Controls,
+    section: Section,
+) -> Result<(), ParamError> {
+    for (key, _) in values {
+        if param(key).is_none() {
+            return Err(ParamError::new(*key, "is not a parameter"));
+        }
+    }
+    let given = |key: &str| values.iter().rev().find(|(k, _)| *k == key).map(|kv| kv.1);
+    for spec in PARAMETERS.iter().filter(|s| s.section() == section) {
+        let Some(value) = given(spec.key) else {
+            continue;
+        };
+        if let Some(other) = spec.replaces.filter(|o| given(o).is_some()) {
+            return Err(ParamError::new(
+                spec.key,
+                format!(
+                    "conflicts with {other}: give one of them ({} sets {other})",
+                    spec.key
+                ),
+            ));
+        }
+        spec.set(params, controls, value)?;
+    }
+    Ok(())
+}
+
+impl Params {
+    /// The defaults with the physics `values` applied (keys of other
+    /// sections are ignored), validated.
+    pub fn from_values(values: &[(&str, ParamValue)]) -> Result<Self, ParamError> {
+        let mut p = Params::default();
+        apply(values, &mut p, &mut Controls::default(), Section::Physics)?;
+        p.validate()?;
+        Ok(p)
+    }
+}
+
+impl Controls {
+    /// The defaults with the control `values` applied (keys of other
+    /// sections are ignored), validated against `params`.
+    pub fn from_values(values: &[(&str, ParamValue)], params: &Params) -> Result<Self, ParamError> {
+        let mut c = Controls::default();
+        apply(values, &mut params.clone(), &mut c, Section::Controls)?;
+        c.validate(params)?;
+        Ok(c)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::TC_OVER_TAU_C;
+    use std::collections::BTreeSet;
+
+    /// The leaf field names of a struct's serde form (`guard.tc` for nested).
+    fn fields(v: &serde_json::Value, prefix: &str, out: &mut BTreeSet<String>) {
+        for (k, x) in v.as_object().expect("a struct") {
+            let name = format!("{prefix}{k}");
+            if x.is_object() {
+                fields(x, &format!("{name}."), out);
+            } else {
+                out.insert(name);
+            }
+        }
+    }
+
+    fn field_values(p: &Params, c: &Controls) -> Vec<(String, serde_json::Value)> {
+        let mut out = Vec::new();
+        for (prefix, v) in [
+            ("", serde_json::to_value(p).unwrap()),
+            ("", serde_json::to_value(c).unwrap()),
+        ] {
+            let mut names = BTreeSet::new();
+            fields(&v, prefix, &mut names);
+            for n in names {
+                let x = n.split('.').fold(&v, |v, k| &v[k]).clone();
+                out.push((n, x));
+            }
+        }
+        out
+    }
+
+    /// A value of the spec's kind that differs from its default.
+    fn other_value(spec: &ParamSpec) -> ParamValue {
+        match spec.default_value() {
+            Some(Count(c)) => Count(c + 1),
+            Some(Real(x)) if x != 0.0 => Real(2.0 * x),
+            Some(Real(_)) => Real(0.5),
+            Some(Bath(b)) => Bath(BathKind::ALL.into_iter().find(|o| *o != b).unwrap()),
+            Some(Bool(b)) => Bool(!b),
+            None => Real(0.5),
+        }
+    }
+
+    /// Every field of `Params` and `Controls` is set by exactly the table
+    /// entry of its name, and that entry changes nothing else: a field added
+    /// without an entry (or an entry writing the wrong field) fails here.
+    #[test]
+    fn every_field_has_one_table_entry_that_sets_it() {
+        let (p0, c0) = (Params::default(), Controls::default());
+        let before = field_values(&p0, &c0);
+        let names: BTreeSet<String> = before.iter().map(|f| f.0.clone()).collect();
+        let keys: BTreeSet<String> = PARAMETERS
+            .iter()
+            .filter(|s| s.replaces.is_none())
+            .map(|s| s.key.to_string())
+            .collect();
+        assert_eq!(names, keys, "Params/Controls fields vs table keys");
+        for spec in PARAMETERS {
+            let (mut p, mut c) = (p0.clone(), c0.clone());
+            let v = other_value(spec);
+            spec.set(&mut p, &mut c, v).unwrap();
+            assert_eq!(spec.get(&p, &c), Some(v), "{} reads back", spec.key);
+            let changed: Vec<String> = field_values(&p, &c)
+                .into_iter()
+                .zip(&before)
+                .filter(|(a, b)| a.1 != b.1)
+                .map(|(a, _)| a.0)
+                .collect();
+            let target = spec.replaces.unwrap_or(spec.key);
+            assert_eq!(changed, [target], "{} sets only its field", spec.key);
+        }
+    }
+
+    #[test]
+    fn keys_and_flags_are_unique_and_well_formed() {
+        let mut keys = BTreeSet::new();
+        let mut flags = BTreeSet::new();
+        for s in PARAMETERS {
+            assert!(keys.insert(s.key), "{} twice", s.key);
+            assert!(flags.insert(s.flag), "--{} twice", s.flag);
+            assert!(
+                s.key
+                    .chars()
+                    .all(|ch| ch.is_ascii_lowercase() || "_.".contains(ch)),
+                "{} is snake_case",
+                s.key
+            );
+            assert_eq!(
+                s.default_value().is_none(),
+                !s.automatic.is_empty(),
+                "{}",
+                s.key
+            );
+            if let Some(v) = s.default_value() {
+                assert_eq!(v.kind(), s.kind, "{} default kind", s.key);
+                let text = v.to_string();
+                if s.kind != ParamKind::Bool {
+                    assert_eq!(s.parse(&text).unwrap(), v, "{} default parses", s.key);
+                }
+            }
+        }
+        assert!(TC_AUTOMATIC.starts_with(&format!("{TC_OVER_TAU_C:e} ")));
+    }
+
+    #[test]
+    fn from_values_applies_in_table_order_and_validates() {
+        // density is applied after n whatever the order given
+        let p = Params::from_values(&[("density", Real(0.5)), ("n", Count(20))]).unwrap();
+        assert_eq!((p.n, p.length), (20, 40.0));
+        let e = Params::from_values(&[("density", Real(0.5)), ("length", Real(3.0))]).unwrap_err();
+        assert!(
+            e.to_string().starts_with("density conflicts with length"),
+            "{e}"
+        );
+        let e = Params::from_values(&[("density", Real(0.0))]).unwrap_err();
+        assert_eq!(e.to_string(), "density must be a finite number > 0, got 0");
+        let e = Params::from_values(&[("sigma", Bool(true))]).unwrap_err();
+        assert_eq!(e.to_string(), "sigma must be a number, got true");
+        let e = Params::from_values(&[("sigmaa", Real(1.0))]).unwrap_err();
+        assert_eq!(e.to_string(), "sigmaa is not a parameter");
+        let e = Params::from_values(&[("restitution", Real(2.0))]).unwrap_err();
+        assert_eq!(e.to_string(), "restitution must lie in [0, 1], got 2");
+        // controls keys are ignored by Params and checked by Controls
+        let vals = [("n", Count(10)), ("blocks", Count(2))];
+        let p = Params::from_values(&vals).unwrap();
+        let e = Controls::from_values(&vals, &p).unwrap_err();
+        assert_eq!(e.to_string(), "blocks must be >= 4, got 2");
+        let c = Controls::from_values(&[("guard.tc", Real(1e-9)), ("seed", Count(7))], &p).unwrap();
+        assert_eq!((c.guard.tc, c.seed), (Some(1e-9), 7));
+    }
+
+    #[test]
+    fn parse_names_the_parameter_and_rule() {
+        let n = param("n").unwrap();
+        assert_eq!(n.parse("12").unwrap(), Count(12));
+        assert_eq!(n.parse("1e3").unwrap(), Count(1000));
+        assert_eq!(
+            n.parse("2.5").unwrap_err().to_string(),
+            "n must be a whole number >= 0, got 2.5"
+        );
+        assert_eq!(
+            n.parse("ten").unwrap_err().to_string(),
+            "n must be a whole number >= 0, got \"ten\""
+        );
+        let bath = param("bath").unwrap();
+        assert_eq!(bath.parse("Andersen").unwrap(), Bath(BathKind::Andersen));
+        assert_eq!(
+            bath.parse("hot").unwrap_err().to_string(),
+            "bath must be one of kramers, andersen, kicks, got \"hot\""
+        );
+        assert_eq!(
+            param("collisions")
+                .unwrap()
+                .parse("yes")
+                .unwrap_err()
+                .to_string(),
+            "collisions must be true or false, got \"yes\""
+        );
+    }
+}
