@@ -627,6 +627,67 @@ mod tests {
         s
     }
 
+    /// A value for `spec` as flag text and as a TOML value: its default, or
+    /// (for an automatic default or a switch) another valid value.
+    fn sample(spec: &ParamSpec) -> (String, String) {
+        match spec.default_value() {
+            Some(Value::Bath(b)) => (b.name().into(), format!("\"{}\"", b.name())),
+            Some(Value::Bool(b)) => ((!b).to_string(), (!b).to_string()),
+            Some(v) => (v.to_string(), v.to_string()),
+            None => ("0.01".into(), "0.01".into()),
+        }
+    }
+
+    fn from_flags(sub: &str, args: &[String]) -> Settings {
+        use clap::Parser;
+        let argv = ["rodgas", sub]
+            .into_iter()
+            .map(String::from)
+            .chain(args.iter().cloned());
+        match crate::commands::Cli::try_parse_from(argv).unwrap().command {
+            crate::commands::Command::Run(a) => Settings::gather(&a.physics, Some(&a.controls)),
+            crate::commands::Command::Theory(a) => Settings::gather(&a.physics, None),
+            _ => unreachable!(),
+        }
+        .unwrap()
+    }
+
+    fn from_toml(key: &str, value: &str) -> Settings {
+        let text = match key.split_once('.') {
+            Some((table, k)) => format!("[{table}]\n{k} = {value}\n"),
+            None => format!("{key} = {value}\n"),
+        };
+        Settings::from_table(toml::from_str(&text).unwrap(), "").unwrap()
+    }
+
+    /// Every table entry is a flag of `run` (and, for physics, of `theory`)
+    /// and a config key; the flag and the key give the same state point,
+    /// and giving the default changes nothing.
+    #[test]
+    fn every_table_entry_is_a_flag_and_a_config_key_with_one_default() {
+        let obs = ObserverConfig::default();
+        let defaults = Settings::default().resolve(&[], &obs).unwrap();
+        for spec in PARAMETERS {
+            let (text, toml_value) = sample(spec);
+            let args: Vec<String> = match spec.kind {
+                ParamKind::Bool => vec![format!("--{}", spec.flag)],
+                _ => vec![format!("--{}", spec.flag), text],
+            };
+            let flag = from_flags("run", &args);
+            assert!(flag.has(spec.key), "--{} sets {}", spec.flag, spec.key);
+            let file = from_toml(spec.key, &toml_value);
+            assert!(file.has(spec.key), "config key {}", spec.key);
+            let a = flag.resolve(&[], &obs).unwrap();
+            let b = file.resolve(&[], &obs).unwrap();
+            assert_eq!(a, b, "--{} and config key {} agree", spec.flag, spec.key);
+            let is_default = spec.default_value().is_some() && spec.kind != ParamKind::Bool;
+            assert_eq!(a == defaults, is_default, "{}: default or not", spec.key);
+            if spec.section() == Section::Physics {
+                assert_eq!(from_flags("theory", &args).params(&[]).unwrap(), a.params);
+            }
+        }
+    }
+
     #[test]
     fn ranges_are_inclusive_and_clean() {
         let v = text("restitution", "0.6:1.0:5")

@@ -296,6 +296,42 @@ fn bad_sweeps_fail_before_writing() {
     );
 }
 
+/// `rodgas help run` lists every parameter of the table with its unit and
+/// default, and `theory` every physics one.
+#[test]
+fn help_lists_every_parameter_with_unit_and_default() {
+    use rodgas::params::{Section, PARAMETERS};
+    let help = |sub: &str| {
+        let out = rodgas().args(["help", sub]).output().unwrap();
+        assert!(out.status.success());
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let (run, theory) = (help("run"), help("theory"));
+    for spec in PARAMETERS {
+        let flag = format!("--{} ", spec.flag);
+        let line = run
+            .lines()
+            .find(|l| l.trim_start().starts_with(&flag))
+            .unwrap_or_else(|| panic!("run --help lacks {flag}: {run}"));
+        assert!(
+            line.contains("[default: ")
+                && line
+                    .trim_end()
+                    .ends_with(&format!("{}]", spec.default_text())),
+            "{line}"
+        );
+        if !spec.unit.is_empty() {
+            assert!(line.contains(&format!("[{}]", spec.unit)), "{line}");
+        }
+        let in_theory = theory.lines().any(|l| l.trim_start().starts_with(&flag));
+        assert_eq!(
+            in_theory,
+            spec.section() == Section::Physics,
+            "theory {flag}"
+        );
+    }
+}
+
 #[test]
 fn usage_errors_exit_2() {
     rodgas().args(["run", "--bogus"]).assert().code(2);
