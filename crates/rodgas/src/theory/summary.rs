@@ -90,29 +90,6 @@ pub fn summary(p: &Params) -> Vec<TheoryValue> {
         push("compressibility", 1.0 / (rho * t_g), CHI_UNIT, ideal, eq);
         push("collision_rate", 0.0, RATE_UNIT, ideal, true);
         push("collision_rate_fast", 0.0, RATE_UNIT, ideal, true);
-        if eq {
-            push(
-                "kurtosis",
-                GAUSSIAN_KURTOSIS,
-                "1",
-                "Maxwellian velocities",
-                true,
-            );
-        }
-        push(
-            "energy_fluctuation",
-            energy_fluctuation_independent(p.n, GAUSSIAN_KURTOSIS),
-            "1",
-            "paper Eq. (enerflut): 2/N",
-            eq,
-        );
-        push(
-            "structure_factor_k0",
-            1.0,
-            "1",
-            "ideal gas: independent uniform positions",
-            eq,
-        );
     } else if eq {
         let p_exact = elastic_pressure_finite_n(p);
         let finite_n = "N elastic rods on a ring: T_b (1/L + (N-1)/(L - N sigma)) (Tonks 1936)";
@@ -144,20 +121,6 @@ pub fn summary(p: &Params) -> Vec<TheoryValue> {
             elastic_collision_rate_above(p, fast_speed),
             RATE_UNIT,
             "elastic rods: (N-1)/F sqrt(T_b/(pi m)) exp(-m u0^2/(4 T_b))",
-            true,
-        );
-        push(
-            "kurtosis",
-            GAUSSIAN_KURTOSIS,
-            "1",
-            "Maxwellian velocities",
-            true,
-        );
-        push(
-            "energy_fluctuation",
-            energy_fluctuation_independent(p.n, GAUSSIAN_KURTOSIS),
-            "1",
-            "paper Eq. (enerflut): 2/N",
             true,
         );
     } else {
@@ -214,6 +177,34 @@ pub fn summary(p: &Params) -> Vec<TheoryValue> {
         );
     }
 
+    // Equilibrium (or free rods): Maxwellian velocities, exact in equilibrium.
+    if steady && (eq || !collisions_active(p)) {
+        if eq {
+            push(
+                "kurtosis",
+                GAUSSIAN_KURTOSIS,
+                "1",
+                "Maxwellian velocities",
+                true,
+            );
+        }
+        push(
+            "energy_fluctuation",
+            energy_fluctuation_independent(p.n, GAUSSIAN_KURTOSIS),
+            "1",
+            "paper Eq. (enerflut): 2/N",
+            eq,
+        );
+    }
+    if steady && !collisions_active(p) {
+        push(
+            "structure_factor_k0",
+            1.0,
+            "1",
+            "ideal gas: independent uniform positions",
+            eq,
+        );
+    }
     if collisions_active(p) && steady {
         push(
             "collision_rate_paper",
