@@ -6,6 +6,13 @@
 //! validated [`Spec`] (`Params`, `Controls`, `ObserverConfig`). Every error
 //! names the parameter and the rule it breaks, on one line.
 //!
+//! The flags and the config keys are those of the library's parameter table
+//! ([`rodgas::params::PARAMETERS`]): [`TableFlags`] builds the clap
+//! arguments from it, a config file may give any of its keys, and the
+//! values go to `Params::from_values`/`Controls::from_values`, which apply
+//! and validate them. This module adds only the syntax of the command line
+//! and the file (text, TOML values, lists and ranges).
+//!
 //! Precedence: built-in defaults < `--config FILE.toml` < flags.
 //!
 //! A value may be a single number, a comma list (`10,20,40`) or an inclusive
