@@ -1,10 +1,12 @@
 //! `rodgas reproduce`: every figure of the paper with theory overlays,
 //! error bars, `checks.json` and an `index.html` report.
 //!
-//! The state points of each figure group run in parallel through
-//! [`crate::sweep::run_points`] (finished points are reused on a re-run);
-//! the figures and checks are then functions of the saved results
-//! ([`figures`]), written by `rodgas-plot` as PNG, SVG, CSV and JSON.
+//! The state points of each figure group ([`plan`]) run in parallel through
+//! [`crate::sweep::run_points`] (finished points are reused on a re-run).
+//! The checks are then pure functions of the saved results ([`data`],
+//! [`checks`]), and the figures draw what the checks measured and word
+//! their captions from the checks' outcomes ([`figures`]); `rodgas-plot`
+//! writes them as PNG, SVG, CSV and JSON. [`catalog`] lists the figures.
 //! `--render-only` re-renders the figures from their CSV and JSON alone.
 //!
 //! Output layout:
@@ -15,14 +17,19 @@
 //! OUT/points/<point>/                    each state point, as `rodgas run --out`
 //! ```
 
+pub mod catalog;
+pub mod checks;
+pub mod data;
 pub mod figures;
+pub mod paper;
 pub mod plan;
 
 use crate::commands::Outcome;
 use crate::sweep::{run_points, RunOptions};
-use anyhow::{bail, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
+use catalog::FIGURES;
 use clap::Args;
-use plan::Preset;
+use plan::{Group, Preset};
 use rodgas_plot::{CheckKind, ReportMeta};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -53,25 +60,15 @@ pub struct ReproduceArgs {
     pub render_only: bool,
 }
 
-const NAMES: [&str; 10] = [
-    "fig01_temperature",
-    "fig02_pressure",
-    "fig03_compressibility",
-    "fig04_velocity_pdf",
-    "fig05_energy_fluctuations",
-    "fig06_velocity_structure",
-    "fig07_spacing_pdf",
-    "fig08_collision_time_pdf",
-    "fig09_structure_factor",
-    "fig10_msd",
-];
-
 fn selected(args: &ReproduceArgs) -> Result<Vec<u32>> {
-    if let Some(bad) = args.figures.iter().find(|f| !(1..=10).contains(*f)) {
-        bail!("figures must be numbers in 1..=10, got {bad}");
+    if let Some(bad) = args.figures.iter().find(|&&f| catalog::figure(f).is_none()) {
+        bail!(
+            "figures must be numbers in 1..={}, got {bad}",
+            FIGURES.len()
+        );
     }
     let mut f = if args.figures.is_empty() {
-        (1..=10).collect()
+        FIGURES.iter().map(|f| f.number).collect()
     } else {
         args.figures.clone()
     };
@@ -100,23 +97,38 @@ pub fn reproduce(args: &ReproduceArgs, stop: &AtomicBool) -> Result<Outcome> {
         )
     })?;
     let t0 = Instant::now();
-    let (need_density, need_large, need_size) = plan::groups_for(&figs);
-    let mut groups: Vec<(&str, Vec<crate::point::PointSpec>)> = Vec::new();
-    if need_density {
+    let readers = |g: Group| catalog::readers(&figs, g);
+    let label = |figures: Vec<u32>, what: &str| {
+        let numbers: Vec<String> = figures.iter().map(u32::to_string).collect();
+        let noun = if numbers.len() == 1 {
+            "figure"
+        } else {
+            "figures"
+        };
+        format!("{noun} {} ({what})", numbers.join(", "))
+    };
+    let mut groups: Vec<(String, Vec<crate::point::PointSpec>)> = Vec::new();
+    let density = readers(Group::Density);
+    if !density.is_empty() {
         groups.push((
-            "figures 1-3 (L = 40, density sweep)",
+            label(density, &format!("L = {}, density sweep", paper::DENSITY_L)),
             plan::density_points(&preset, args.seed),
         ));
     }
-    if need_large {
+    let (large, free) = (readers(Group::Large), readers(Group::Free));
+    if !large.is_empty() || !free.is_empty() {
+        let mut all = [large, free.clone()].concat();
+        all.sort_unstable();
+        all.dedup();
         groups.push((
-            "figures 4, 6-10 (N = L = large system)",
-            plan::large_points(&preset, args.seed, &figs),
+            label(all, "N = L = large system"),
+            plan::large_points(&preset, args.seed, !free.is_empty()),
         ));
     }
-    if need_size {
+    let size = readers(Group::Size);
+    if !size.is_empty() {
         groups.push((
-            "figure 5 (rho = 1, size sweep)",
+            label(size, "rho = 1, size sweep"),
             plan::size_points(&preset, args.seed),
         ));
     }
@@ -157,18 +169,18 @@ pub fn reproduce(args: &ReproduceArgs, stop: &AtomicBool) -> Result<Outcome> {
         done += points.len();
     }
     let sim_time = t0.elapsed().as_secs_f64();
-    let data = figures::Data::new(results, &specs, preset.clone());
+    let data = data::Data::new(results, &specs, preset.clone());
     let mut rendered = Vec::new();
     let mut checks = Vec::new();
     for &f in &figs {
-        let (spec, c) = figures::build(&data, f).with_context(|| format!("figure {f}"))?;
+        let figure = catalog::figure(f).ok_or_else(|| anyhow!("no figure {f}"))?;
+        let (spec, c) = (figure.build)(&data).with_context(|| format!("figure {f}"))?;
         rendered.push(
             rodgas_plot::write_figure(&spec, &out)
                 .with_context(|| format!("writing figure {f}"))?,
         );
         checks.extend(c);
     }
-    checks.extend(figures::extra_checks(&data).unwrap_or_default());
     rodgas_plot::write_checks_json(&out.join("checks.json"), &checks)?;
     let wall = t0.elapsed().as_secs_f64();
     let (pass, fail) = (
@@ -182,10 +194,10 @@ pub fn reproduce(args: &ReproduceArgs, stop: &AtomicBool) -> Result<Outcome> {
     let meta = ReportMeta {
         title: "rodgas: Fluid-like behavior of a one-dimensional granular gas — reproduction".into(),
         description: format!(
-            "Cecconi, Diotallevi, Marini Bettolo Marconi & Puglisi, inelastic hard rods on a ring in a Kramers bath (σ = γ = 0.2, T_b = m = 1). \
+            "Cecconi, Diotallevi, Marini Bettolo Marconi & Puglisi, inelastic hard rods on a ring in a Kramers bath ({}). \
              Preset \"{}\", master seed {}; {} state points, simulated in {:.0} s, total {:.0} s. Checks: {pass} passed, {fail} failed ({exact_fail} exact failures). \
              Every number is a block average with its standard error; units: lengths in σ-units as labelled, T in T_b, m = 1.",
-            preset.name, args.seed, specs.len(), sim_time, wall
+            paper::describe(), preset.name, args.seed, specs.len(), sim_time, wall
         ),
         generator: format!("rodgas {} (`rodgas reproduce --preset {}`)", env!("CARGO_PKG_VERSION"), preset.name),
         created: String::new(),
@@ -193,8 +205,8 @@ pub fn reproduce(args: &ReproduceArgs, stop: &AtomicBool) -> Result<Outcome> {
         parameters: vec![
             ("preset".into(), preset.name.into()),
             ("master seed".into(), args.seed.to_string()),
-            ("common parameters".into(), "σ = 0.2, γ = 0.2, T_b = 1, m = 1, Kramers bath, automatic dt".into()),
-            ("Figs. 1-3".into(), format!("L = 40, N = {:?}, production time {}", preset.density_n, preset.density_time)),
+            ("common parameters".into(), format!("{}, automatic dt", paper::describe())),
+            ("Figs. 1-3".into(), format!("L = {}, N = {:?}, production time {}", paper::DENSITY_L, preset.density_n, preset.density_time)),
             ("Figs. 4, 6-10".into(), format!("N = L = {}, production time {}", preset.large_n, preset.large_time)),
             ("Fig. 5".into(), format!("ρ = 1, N = {:?}, production time {}", preset.size_n, preset.size_time)),
             ("error bars".into(), format!("one standard error from {} blocks", preset.blocks)),
@@ -219,8 +231,8 @@ pub fn reproduce(args: &ReproduceArgs, stop: &AtomicBool) -> Result<Outcome> {
 /// Re-render every selected figure from OUT/NAME.{json,csv}.
 fn render_only(out: &Path, figs: &[u32]) -> Result<Outcome> {
     let mut n = 0;
-    for &f in figs {
-        let name = NAMES[f as usize - 1];
+    for figure in figs.iter().filter_map(|&f| catalog::figure(f)) {
+        let name = figure.name;
         if !out.join(format!("{name}.json")).exists() {
             continue;
         }
@@ -240,3 +252,6 @@ fn render_only(out: &Path, figs: &[u32]) -> Result<Outcome> {
     );
     Ok(Outcome::Done)
 }
+
+#[cfg(test)]
+mod tests;

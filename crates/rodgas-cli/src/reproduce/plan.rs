@@ -1,17 +1,28 @@
-//! The state points behind the paper's ten figures (DESIGN §5), per preset.
+//! The state points behind the paper's figures (DESIGN §5), per preset.
 //!
-//! Common parameters (paper §III–V): sigma = 0.2, gamma = 0.2, T_b = 1, m = 1.
-//! - group `density` (Figs. 1–3): L = 40, N over rho sigma from 0.02 to 0.8,
-//!   r = 0.6, 0.8 and 1 (the elastic runs check the exact results);
-//! - group `large` (Figs. 4, 6–10): N = L = 1000, r = 1, 0.8, 0.6 with every
-//!   observer, plus free rods (no collisions) for Fig. 10;
-//! - group `size` (Fig. 5): rho = 1, N from 10 to 1000, r = 1, 0.8, 0.6.
+//! Every point has the paper's common parameters ([`paper`]), in groups:
+//! - [`Group::Density`] (Figs. 1–3): L = 40, N over rho sigma from 0.02 to
+//!   0.8, r = 0.6, 0.8 and 1 (the elastic runs check the exact results);
+//! - [`Group::Large`] (Figs. 4, 6–10): N = L = 1000, r = 1, 0.8, 0.6 with
+//!   every observer; [`Group::Free`]: free rods (no collisions) at the same
+//!   N = L for Fig. 10;
+//! - [`Group::Size`] (Fig. 5): rho = 1, N from 10 to 1000, r = 1, 0.8, 0.6.
 
+use super::paper::{self, DENSITY_L, RESTITUTIONS};
 use crate::point::PointSpec;
 use crate::sweep::point_seed;
 use anyhow::{bail, Result};
 use rodgas::observe::ObserverConfig;
 use rodgas::{Controls, Params};
+
+/// A group of state points that figures read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Group {
+    Density,
+    Large,
+    Free,
+    Size,
+}
 
 /// Run lengths and grids of a preset.
 #[derive(Debug, Clone, PartialEq)]
@@ -55,7 +66,7 @@ impl Preset {
                 name: "default",
                 density_n: vec![4, 8, 16, 24, 32, 40, 60, 80, 100, 120, 140, 160],
                 density_time: 5_000.0,
-                large_n: 1000,
+                large_n: paper::LARGE_N,
                 large_time: 12_000.0,
                 size_n: vec![10, 20, 50, 100, 200, 500, 1000],
                 size_time: 6_000.0,
@@ -71,7 +82,7 @@ impl Preset {
                     160,
                 ],
                 density_time: 20_000.0,
-                large_n: 1000,
+                large_n: paper::LARGE_N,
                 large_time: 60_000.0,
                 size_n: vec![10, 20, 50, 100, 200, 500, 1000],
                 size_time: 25_000.0,
@@ -81,21 +92,6 @@ impl Preset {
             },
             other => bail!("preset must be one of quick, default, paper, got {other:?}"),
         })
-    }
-}
-
-/// The restitutions of the paper's figures.
-pub const RESTITUTIONS: [f64; 3] = [1.0, 0.8, 0.6];
-/// Figs. 1–3 show r = 0.6 and 0.8 (and the elastic reference).
-pub const DENSITY_L: f64 = 40.0;
-
-/// Base parameters of the paper (sigma = gamma = 0.2, T_b = m = 1).
-pub fn paper_params(n: usize, length: f64, restitution: f64) -> Params {
-    Params {
-        n,
-        length,
-        restitution,
-        ..Params::default()
     }
 }
 
@@ -144,21 +140,13 @@ fn spec(
     }
 }
 
-/// Which point groups the selected figures need.
-pub fn groups_for(figures: &[u32]) -> (bool, bool, bool) {
-    let density = figures.iter().any(|f| matches!(f, 1..=3));
-    let size = figures.contains(&5);
-    let large = figures.iter().any(|f| matches!(f, 4 | 6..=10));
-    (density, large, size)
-}
-
 pub fn density_points(p: &Preset, seed: u64) -> Vec<PointSpec> {
     let mut v = Vec::new();
     for r in RESTITUTIONS {
         for &n in &p.density_n {
             v.push(spec(
                 density_name(r, n),
-                paper_params(n, DENSITY_L, r),
+                paper::params(n, DENSITY_L, r),
                 p.density_time,
                 p,
                 seed,
@@ -169,14 +157,15 @@ pub fn density_points(p: &Preset, seed: u64) -> Vec<PointSpec> {
     v
 }
 
-pub fn large_points(p: &Preset, seed: u64, figures: &[u32]) -> Vec<PointSpec> {
+/// The large system at every restitution, and the free rods if `free`.
+pub fn large_points(p: &Preset, seed: u64, free: bool) -> Vec<PointSpec> {
     let n = p.large_n;
     let mut v: Vec<PointSpec> = RESTITUTIONS
         .iter()
         .map(|&r| {
             spec(
                 large_name(Some(r)),
-                paper_params(n, n as f64, r),
+                paper::params(n, n as f64, r),
                 p.large_time,
                 p,
                 seed,
@@ -187,10 +176,10 @@ pub fn large_points(p: &Preset, seed: u64, figures: &[u32]) -> Vec<PointSpec> {
     for s in &mut v {
         s.controls.warmup = p.large_warmup;
     }
-    if figures.contains(&10) {
+    if free {
         let free = Params {
             collisions: false,
-            ..paper_params(n, n as f64, 1.0)
+            ..paper::params(n, n as f64, 1.0)
         };
         let obs = ObserverConfig {
             msd: true,
@@ -209,7 +198,7 @@ pub fn size_points(p: &Preset, seed: u64) -> Vec<PointSpec> {
         for &n in &p.size_n {
             v.push(spec(
                 size_name(r, n),
-                paper_params(n, n as f64, r),
+                paper::params(n, n as f64, r),
                 p.size_time,
                 p,
                 seed,
@@ -231,7 +220,7 @@ mod tests {
             let rs: Vec<f64> = p
                 .density_n
                 .iter()
-                .map(|&n| n as f64 * 0.2 / DENSITY_L)
+                .map(|&n| n as f64 * paper::SIGMA / DENSITY_L)
                 .collect();
             assert!(rs.iter().all(|&x| x < 1.0));
             if name != "quick" {
@@ -239,7 +228,7 @@ mod tests {
                     rs[0] <= 0.02 + 1e-12 && *rs.last().unwrap() >= 0.8 - 1e-12,
                     "{name}: {rs:?}"
                 );
-                assert_eq!(p.large_n, 1000);
+                assert_eq!(p.large_n, paper::LARGE_N);
                 assert!(p.size_n[0] <= 10 && *p.size_n.last().unwrap() >= 1000);
             }
         }
