@@ -1,7 +1,8 @@
 //! The whole `reproduce` pipeline on the `quick` preset (seconds): every
-//! file exists and is well-formed, the exact (elastic) checks pass, and the
-//! figures are functions of their saved data (re-rendering from the CSV and
-//! JSON gives the same bytes).
+//! file exists and is well-formed, the exact (elastic) checks pass, the
+//! captions conclude from the checks, and the figures are functions of
+//! their saved data (re-rendering from the CSV and JSON gives the same
+//! bytes).
 
 use assert_cmd::Command;
 use std::path::Path;
@@ -78,6 +79,32 @@ fn quick_preset_pipeline() {
     for c in &checks {
         assert!(c["figure"].as_str().unwrap().starts_with("fig"));
         assert!(c["value"].is_number(), "{c}");
+    }
+    // Captions take their conclusions from the checks: a caption says a
+    // claim is "not seen here" exactly when a check of its figure fails
+    // (the quick preset fails a few approximate ones, e.g. the Harris law).
+    for (k, name) in FIGURES.iter().enumerate() {
+        let spec: serde_json::Value =
+            serde_json::from_slice(&read(&out.join(format!("{name}.json")))).unwrap();
+        let caption = spec["caption"].as_str().unwrap();
+        let label = format!("fig{}", k + 1);
+        let failed: Vec<&str> = checks
+            .iter()
+            .filter(|c| c["figure"] == label.as_str() && c["pass"] == false)
+            .map(|c| c["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(
+            caption.contains("not seen here"),
+            !failed.is_empty(),
+            "{name}: failed {failed:?}; caption: {caption}"
+        );
+        // ... and quotes the failing check with its numbers.
+        if !failed.is_empty() {
+            assert!(
+                failed.iter().any(|f| caption.contains(&format!("{f}: "))),
+                "{name}: none of {failed:?} in the caption"
+            );
+        }
     }
     // Figures are functions of their saved data.
     let before: Vec<(Vec<u8>, Vec<u8>)> = FIGURES
