@@ -2,7 +2,7 @@
 //! system, against the exponential law of the same mean; the exact elastic
 //! collision rate.
 
-use super::{exact, Check, CheckKind, Checked, FigureChecks};
+use super::{approximate, exact, Check, Checked, FigureChecks};
 use crate::reproduce::data::Data;
 use crate::reproduce::{paper, plan};
 use anyhow::Result;
@@ -88,21 +88,14 @@ impl FigureChecks for CollisionTimePdf {
             let tau = c.mean_interval;
             let dist = distance_to_exponential(&c.t, &c.pdf, tau);
             distance.push((c.r, dist, tau));
-            near_exponential.push(
-                Check::new(
-                    &format!("collision times near exponential, r = {}: total-variation distance to e^{{-t/⟨t⟩}}/⟨t⟩", c.r),
-                    fig,
-                    CheckKind::Approximate,
-                    dist,
-                    f64::NAN,
-                    0.0,
-                    f64::INFINITY,
-                )
-                .pass(dist < MAX_DISTANCE)
-                .note(&format!(
-                    "paper: P(t) appears to follow the exponential law (pass: distance < {MAX_DISTANCE})"
-                )),
-            );
+            near_exponential.push(approximate(
+                &format!("collision times near exponential, r = {}: total-variation distance to e^{{-t/⟨t⟩}}/⟨t⟩", c.r),
+                fig,
+                Estimate::new(dist, f64::NAN),
+                0.0,
+                dist < MAX_DISTANCE,
+                &format!("paper: P(t) appears to follow the exponential law (pass: distance < {MAX_DISTANCE})"),
+            ));
         }
         CollisionTimePdfOutcome {
             near_exponential,

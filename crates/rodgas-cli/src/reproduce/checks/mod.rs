@@ -82,51 +82,52 @@ pub fn exact(name: &str, fig: &str, e: Estimate, theory: f64) -> Check {
 
 /// An approximate check: passes when the relative deviation is within `rel`.
 pub fn approx(name: &str, fig: &str, e: Estimate, theory: f64, rel: f64, note: &str) -> Check {
-    let ok = ((e.mean - theory) / theory).abs() <= rel;
-    Check::new(
+    let pass = ((e.mean - theory) / theory).abs() <= rel;
+    let rule = format!("within {:.0}% of the formula", rel * 100.0);
+    approximate(
         name,
         fig,
-        CheckKind::Approximate,
-        e.mean,
-        e.stderr,
+        e,
         theory,
-        f64::INFINITY,
+        pass,
+        &format!("{note} (pass: {rule})"),
     )
-    .pass(ok)
-    .note(&format!(
-        "{note} (pass: within {:.0}% of the formula)",
-        rel * 100.0
-    ))
 }
 
 /// A qualitative claim: `value` exceeds `threshold` by more than 2 standard errors.
 pub fn exceeds(name: &str, fig: &str, e: Estimate, threshold: f64, note: &str) -> Check {
-    Check::new(
-        name,
-        fig,
-        CheckKind::Approximate,
-        e.mean,
-        e.stderr,
-        threshold,
-        f64::INFINITY,
-    )
-    .pass(e.mean - 2.0 * e.stderr > threshold)
-    .note(&format!("{note} (pass: value > reference + 2 stderr)"))
+    let pass = e.mean - 2.0 * e.stderr > threshold;
+    let note = format!("{note} (pass: value > reference + 2 stderr)");
+    approximate(name, fig, e, threshold, pass, &note)
 }
 
 /// A qualitative claim: `value` lies below `threshold` by more than 2 standard errors.
 pub fn below(name: &str, fig: &str, e: Estimate, threshold: f64, note: &str) -> Check {
+    let pass = e.mean + 2.0 * e.stderr < threshold;
+    let note = format!("{note} (pass: value + 2 stderr < reference)");
+    approximate(name, fig, e, threshold, pass, &note)
+}
+
+/// An approximate check of `e` against `reference` whose verdict is `pass`.
+pub fn approximate(
+    name: &str,
+    fig: &str,
+    e: Estimate,
+    reference: f64,
+    pass: bool,
+    note: &str,
+) -> Check {
     Check::new(
         name,
         fig,
         CheckKind::Approximate,
         e.mean,
         e.stderr,
-        threshold,
+        reference,
         f64::INFINITY,
     )
-    .pass(e.mean + 2.0 * e.stderr < threshold)
-    .note(&format!("{note} (pass: value + 2 stderr < reference)"))
+    .pass(pass)
+    .note(note)
 }
 
 /// A claimed monotonic decrease of y(x) (x ascending): the check's value
@@ -140,33 +141,16 @@ pub fn decreases(name: &str, fig: &str, x: &[f64], y: &[Estimate], note: &str) -
         .map(|k| (k, step(y[k - 1], y[k])))
         .max_by(|a, b| (a.1.mean / a.1.stderr).total_cmp(&(b.1.mean / b.1.stderr)));
     let Some((k, rise)) = rise else {
-        return Check::new(
-            name,
-            fig,
-            CheckKind::Approximate,
-            f64::NAN,
-            f64::NAN,
-            0.0,
-            0.0,
-        )
-        .note("fewer than two points");
+        let none = Estimate::new(f64::NAN, f64::NAN);
+        return approximate(name, fig, none, 0.0, false, "fewer than two points");
     };
     let change = step(y[0], y[y.len() - 1]);
     let ok = rise.mean / rise.stderr < TREND_Z && -change.mean / change.stderr > TREND_Z;
-    Check::new(
-        name,
-        fig,
-        CheckKind::Approximate,
-        rise.mean,
-        rise.stderr,
-        0.0,
-        f64::INFINITY,
-    )
-    .pass(ok)
-    .note(&format!(
+    let note = format!(
         "{note}; value: the largest rise between neighbours ({:.3} → {:.3}); change from first to last {:.4} ± {:.4} (pass: no rise above {TREND_Z} stderr, fall from first to last above {TREND_Z} stderr)",
         x[k - 1], x[k], change.mean, change.stderr
-    ))
+    );
+    approximate(name, fig, rise, 0.0, ok, &note)
 }
 
 /// The estimate of restitution r in a list of (r, estimate); NaN when absent.
