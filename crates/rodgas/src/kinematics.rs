@@ -7,6 +7,11 @@
 //! speed. The forms below use `expm1`/`ln_1p`, so they stay exact to rounding
 //! as gamma -> 0.
 
+/// Approach speed, in units of sqrt(T_b/m) (of sqrt(1/m) when T_b = 0),
+/// above which a collision counts as "fast": the rate of fast collisions
+/// does not depend on the collapse guard (DESIGN §3).
+pub const FAST_COLLISION_SPEED: f64 = 1e-3;
+
 /// phi(t) = (1 - e^{-gamma t})/gamma \[time\]: the distance covered per unit of
 /// initial velocity in a friction flight of duration t.
 #[inline(always)]

@@ -26,6 +26,7 @@
 //! assert!((t.value.mean - 1.0).abs() < 6.0 * t.value.stderr + 0.05);
 //! ```
 
+pub mod bath;
 pub mod engine;
 pub mod kinematics;
 pub mod noise;
@@ -37,7 +38,8 @@ pub mod state;
 pub mod stats;
 pub mod theory;
 
-pub use engine::{Counters, Engine, EngineError};
+pub use bath::Bath;
+pub use engine::{Collision, Counters, Engine, EngineError};
 pub use params::{BathKind, Controls, Guard, ParamError, Params};
 pub use state::State;
 pub use stats::Estimate;

@@ -90,33 +90,18 @@ impl StepKey {
         }
     }
 
-    /// A bath kick from rod `rod`'s SplitMix64 stream: one standard normal
-    /// deviate, the first Gaussian of `self.rod(rod).gaussian()`, bit for
-    /// bit (tested), computed with the stream in registers on the fast
-    /// path. Earlier versions of the engine used it; the engine now uses
-    /// the cheaper [`StepKey::kick_wyrand`], so a seed's realization differs
-    /// from those earlier runs (statistically the same).
-    #[inline(always)]
-    pub fn kick(self, rod: u64) -> f64 {
-        let state = (self.0 ^ rod.wrapping_mul(K_ROD)).wrapping_add(GOLDEN);
-        match ziggurat_fast(mix64(state)) {
-            Ok(x) => x,
-            Err((layer, u, x)) => Stream { state }.gaussian_edge(layer, u, x),
-        }
-    }
-
     /// The engine's bath kick of rod `rod` in this step (its innermost
-    /// random number): the same ziggurat as [`StepKey::kick`] fed by the
-    /// (rod + 1)-th output of wyrand
+    /// random number): one standard normal deviate, by the same ziggurat as
+    /// [`Stream::gaussian`] fed by the (rod + 1)-th output of wyrand
     /// (Wang Yi's generator from wyhash, the one of the `fastrand` crate,
     /// which passes BigCrush and PractRand) seeded with this step's key:
     /// with s = key + (rod + 1) W, the bits are mum(s, s ^ M), the two
     /// halves of a 64x64 -> 128-bit product xored, one multiply instead of
-    /// the two of the SplitMix64 finaliser. It passes the statistical tests
-    /// below (quantiles to 4 sigma, moments, rod and step correlations) and
-    /// makes the paper point's finish pass about 20% faster (BENCHMARKS.md).
+    /// the two of the SplitMix64 finaliser (about 20% off the paper point's
+    /// finish pass, BENCHMARKS.md). It passes the statistical tests below
+    /// (quantiles to 4 sigma, moments, rod and step correlations).
     #[inline(always)]
-    pub fn kick_wyrand(self, rod: u64) -> f64 {
+    pub fn kick(self, rod: u64) -> f64 {
         let s = self
             .0
             .wrapping_add(rod.wrapping_add(1).wrapping_mul(WY_INC));
@@ -263,8 +248,6 @@ mod tests {
                 let mut a = noise.stream(step, rod, Purpose::Kick);
                 let mut b = a.clone();
                 let g: f64 = StandardNormal.sample(&mut b);
-                let kick = noise.step_key(step, Purpose::Kick).kick(rod);
-                assert_eq!(kick.to_bits(), g.to_bits(), "step {step} rod {rod}");
                 assert_eq!(a.gaussian().to_bits(), g.to_bits(), "step {step} rod {rod}");
                 // Both streams consumed the same number of outputs.
                 assert_eq!(a.next_u64(), b.next_u64());
@@ -299,7 +282,7 @@ mod tests {
         for s in 0..steps {
             let key = noise.step_key(s, Purpose::Kick);
             for r in 0..rods {
-                let g = key.kick_wyrand(r);
+                let g = key.kick(r);
                 for (b, (z, _)) in below.iter_mut().zip(&quantiles) {
                     *b += (g < *z) as u64;
                 }
@@ -348,9 +331,7 @@ mod tests {
     #[test]
     fn kick_moments_and_independence() {
         let noise = Noise::new(777);
-        assert_independent_normals(500, 1000, |s, r| {
-            noise.step_key(s, Purpose::Kick).kick_wyrand(r)
-        });
+        assert_independent_normals(500, 1000, |s, r| noise.step_key(s, Purpose::Kick).kick(r));
     }
 
     /// The rods' streams' first Gaussians.

@@ -13,6 +13,7 @@ pub use table::{
     param, sweepable_keys, Field, ParamKind, ParamSpec, ParamValue, Section, PARAMETERS,
 };
 
+use crate::bath::Bath;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -132,7 +133,7 @@ fn positive(name: &str, x: f64) -> Result<(), ParamError> {
     }
 }
 
-fn non_negative(name: &str, x: f64) -> Result<(), ParamError> {
+pub(crate) fn non_negative(name: &str, x: f64) -> Result<(), ParamError> {
     finite(name, x)?;
     if x >= 0.0 {
         Ok(())
@@ -165,9 +166,7 @@ impl Params {
         }
         non_negative("gamma", self.gamma)?;
         non_negative("bath_temperature", self.bath_temperature)?;
-        if self.bath == BathKind::Andersen {
-            non_negative("andersen_rate", self.andersen_rate)?;
-        }
+        Bath::of(self).validate()?;
         if self.collisions && self.n as f64 * self.sigma >= self.length {
             return Err(ParamError::new(
                 "sigma",
@@ -194,23 +193,6 @@ impl Params {
     /// Mean free path lambda = (1 - rho sigma)/rho = F/N \[length\] (paper Eq. tauc).
     pub fn mean_free_path(&self) -> f64 {
         self.free_length() / self.n as f64
-    }
-
-    /// Friction rate applied during flights [1/time]: gamma for Kramers,
-    /// 0 for Andersen and kicks.
-    pub fn flight_friction(&self) -> f64 {
-        match self.bath {
-            BathKind::Kramers => self.gamma,
-            BathKind::Andersen | BathKind::Kicks => 0.0,
-        }
-    }
-
-    /// Whether the bath injects any energy at all.
-    pub fn bath_is_active(&self) -> bool {
-        match self.bath {
-            BathKind::Kramers | BathKind::Kicks => self.gamma > 0.0 && self.bath_temperature > 0.0,
-            BathKind::Andersen => self.andersen_rate > 0.0,
-        }
     }
 }
 
@@ -356,14 +338,12 @@ impl Controls {
             1.0
         };
         let tau_c = lambda * (p.mass / t_ref).sqrt();
-        if !p.bath_is_active() {
+        let bath = Bath::of(p);
+        if !bath.is_active() {
             return tau_c;
         }
         let mut dt = DT_OVER_TAU_C * tau_c;
-        let rate = match p.bath {
-            BathKind::Kramers | BathKind::Kicks => p.gamma,
-            BathKind::Andersen => p.andersen_rate,
-        };
+        let rate = bath.forcing_rate();
         if rate > 0.0 {
             dt = dt.min(DT_GAMMA / rate);
         }

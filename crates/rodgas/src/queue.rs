@@ -1,5 +1,8 @@
-//! The in-step event queue: a binary heap with lazy invalidation, and a
-//! plain sorted-Vec reference implementation that tests run against it.
+//! The in-step event queue. The engine uses [`BucketQueue`], a calendar
+//! queue with lazy invalidation; [`SortedVecQueue`] is the plain reference
+//! every queue is tested against. Two more queues, a binary heap
+//! (`HeapQueue`) and a tournament tree with one leaf per pair (`PairTree`),
+//! serve the comparison tests and the profiler (`examples/profile_md.rs`).
 //!
 //! An [`Event`] is 16 bytes of plain integers ordered lexicographically:
 //! the bits of its (non-negative) time key, which order like the keys
@@ -167,7 +170,9 @@ pub trait EventQueue {
     }
 }
 
-/// Binary heap (std's `BinaryHeap`), O(log n) push and pop.
+/// Binary heap (std's `BinaryHeap`), O(log n) push and pop. Test and
+/// profiling support.
+#[doc(hidden)]
 #[derive(Debug, Clone, Default)]
 pub struct HeapQueue {
     heap: BinaryHeap<Reverse<Event>>,
@@ -420,6 +425,10 @@ impl EventQueue for BucketQueue {
 ///
 /// Keys pack (time bits, tag, slot) into a `u128`: they order like the
 /// events (time, then tag), and the slot says whose event it is.
+///
+/// Test and profiling support (about 2x slower than the bucket queue at
+/// elastic MD points, BENCHMARKS.md).
+#[doc(hidden)]
 #[derive(Debug, Clone, Default)]
 pub struct PairTree {
     /// nodes[1] is the root, node k has children 2k and 2k + 1, the leaves

@@ -1,7 +1,7 @@
 //! The microscopic state: unwrapped positions and velocities of the rods.
 
 use crate::noise::{Noise, Purpose};
-use crate::params::Params;
+use crate::params::{ParamError, Params};
 
 /// Positions are *unwrapped* centre positions \[length\]: rods never pass, so
 /// label order is spatial order and x_0 < x_1 < ... < x_{N-1} < x_0 + L
@@ -112,12 +112,55 @@ impl State {
         self.mass * self.v.iter().sum::<f64>()
     }
 
+    /// Check that the state fits the state point `p`: N rods (as many
+    /// positions as velocities), the same ring length, rod length and mass,
+    /// a finite time and finite values, and with hard cores the hard-rod
+    /// invariants ([`State::check_hard_core`], to rounding: 1e-9 L).
+    /// The error names `state` and the rule broken.
+    pub fn validate(&self, p: &Params) -> Result<(), ParamError> {
+        let err = |rule: String| Err(ParamError::new("state", rule));
+        if self.x.len() != p.n || self.v.len() != p.n {
+            return err(format!(
+                "must hold n = {} rods, got {} positions and {} velocities",
+                p.n,
+                self.x.len(),
+                self.v.len()
+            ));
+        }
+        for (name, have, want) in [
+            ("length", self.length, p.length),
+            ("sigma", self.sigma, p.sigma),
+            ("mass", self.mass, p.mass),
+        ] {
+            if have != want {
+                return err(format!(
+                    "{name} must equal the parameters' {want}, got {have}"
+                ));
+            }
+        }
+        if !self.time.is_finite() {
+            return err(format!("time must be finite, got {}", self.time));
+        }
+        let check = if p.collisions {
+            self.check_hard_core(1e-9 * p.length)
+        } else {
+            self.check_finite()
+        };
+        check
+            .map_err(|e| ParamError::new("state", format!("must be a hard-rod configuration: {e}")))
+    }
+
+    fn check_finite(&self) -> Result<(), String> {
+        match (0..self.n()).find(|&i| !self.x[i].is_finite() || !self.v[i].is_finite()) {
+            Some(i) => Err(format!("rod {i} has a non-finite position or velocity")),
+            None => Ok(()),
+        }
+    }
+
     /// Check the hard-rod invariants: finite values, label order and no
     /// overlap beyond `tol` (absolute, in length units). N = 1 has no pair.
     pub fn check_hard_core(&self, tol: f64) -> Result<(), String> {
-        if let Some(i) = (0..self.n()).find(|&i| !self.x[i].is_finite() || !self.v[i].is_finite()) {
-            return Err(format!("rod {i} has a non-finite position or velocity"));
-        }
+        self.check_finite()?;
         if self.n() < 2 {
             return Ok(());
         }

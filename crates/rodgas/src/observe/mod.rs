@@ -6,7 +6,9 @@
 //! over, [`Observer::report`] turns what it accumulated into a [`Report`]:
 //! scalars with standard errors and tables with standard errors.
 
-use crate::params::{BathKind, ParamError, Params};
+use crate::bath::Bath;
+pub use crate::engine::Collision;
+use crate::params::{ParamError, Params};
 use crate::state::State;
 use crate::stats::Estimate;
 use serde::{Deserialize, Serialize};
@@ -234,11 +236,7 @@ impl Scales {
         };
         let thermal_speed = (temperature / p.mass).sqrt();
         let mean_free_time = mean_free_path / thermal_speed;
-        let bath_rate = match p.bath {
-            BathKind::Kramers => p.gamma,
-            BathKind::Andersen => p.andersen_rate,
-            BathKind::Kicks => 0.0,
-        };
+        let bath_rate = Bath::of(p).relaxation_rate().unwrap_or(0.0);
         let velocity_time = if bath_rate > 0.0 {
             mean_free_time.min(1.0 / bath_rate)
         } else {
@@ -375,23 +373,6 @@ impl Layout {
     pub fn block_of(&self, production_step: u64) -> usize {
         ((production_step / self.steps_per_block) as usize).min(self.blocks - 1)
     }
-}
-
-/// One collision, as the engine resolved it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Collision {
-    /// Absolute time of contact \[time\].
-    pub time: f64,
-    /// Left rod (label i-1, wrapping).
-    pub left: u32,
-    /// Right rod (label i).
-    pub right: u32,
-    /// Approach speed u = v_left - v_right before contact [length/time].
-    pub approach_speed: f64,
-    /// Impulse transferred m (1+r)/2 u [mass length/time].
-    pub impulse: f64,
-    /// Whether the collapse guard made it elastic.
-    pub guarded: bool,
 }
 
 /// What happened during one bath step.

@@ -2,7 +2,7 @@
 //! observables in summary.json.
 
 use super::*;
-use crate::engine::FAST_COLLISION_SPEED;
+use crate::kinematics::FAST_COLLISION_SPEED;
 use crate::params::{BathKind, Params};
 use serde::{Deserialize, Serialize};
 

@@ -1,0 +1,303 @@
+//! The stochastic bath: what each [`BathKind`] does to a rod, in one place.
+//!
+//! A [`Bath`] is built from the state point ([`Bath::of`]) and answers what
+//! the engine, the parameters, the observers and the closed forms ask:
+//!
+//! | quantity | kramers | andersen | kicks |
+//! | --- | --- | --- | --- |
+//! | [`Bath::flight_friction`] \[1/time\] | gamma | 0 | 0 |
+//! | [`Bath::kick_sd`] \[length/time\] | sqrt(T_b/m (1 - e^{-2 gamma tau})) | 0 | sqrt(2 gamma T_b tau/m) |
+//! | [`Bath::relaxation_rate`] \[1/time\] | gamma | nu | none |
+//! | [`Bath::energy_exchange_rate`] \[1/time\] | gamma | nu/2 | none |
+//! | [`Bath::forcing_rate`] \[1/time\] | gamma | nu | gamma |
+//! | [`Bath::thermalizes`] | gamma > 0 | nu > 0 | never |
+//! | [`Bath::is_active`] | gamma T_b > 0 | nu > 0 | gamma T_b > 0 |
+//! | [`Bath::redraws`] | none | rate nu, sd sqrt(T_b/m) | none |
+//!
+//! (gamma = `Params::gamma`, nu = `Params::andersen_rate`, T_b =
+//! `Params::bath_temperature`, m = `Params::mass`, tau the bath step.)
+//!
+//! Adding a bath: a variant of [`BathKind`] and one arm in each method below.
+
+use crate::noise::{Noise, Purpose};
+use crate::params::{non_negative, BathKind, ParamError, Params};
+
+/// The bath of one state point. Cheap to build and `Copy`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bath {
+    kind: BathKind,
+    /// gamma [1/time].
+    gamma: f64,
+    /// nu [1/time].
+    andersen_rate: f64,
+    /// T_b \[energy\].
+    temperature: f64,
+    /// m \[mass\].
+    mass: f64,
+}
+
+/// Velocity redraws at Poisson times (the Andersen thermostat): each rod,
+/// independently, at rate `rate`, gets a fresh velocity drawn from the
+/// Gaussian of standard deviation `speed_sd`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Redraws {
+    /// Redraws per rod and unit time nu [1/time].
+    pub rate: f64,
+    /// Standard deviation of a redrawn velocity sqrt(T_b/m) [length/time].
+    pub speed_sd: f64,
+}
+
+impl Bath {
+    /// The bath of state point `p`.
+    pub fn of(p: &Params) -> Self {
+        Self {
+            kind: p.bath,
+            gamma: p.gamma,
+            andersen_rate: p.andersen_rate,
+            temperature: p.bath_temperature,
+            mass: p.mass,
+        }
+    }
+
+    pub fn kind(&self) -> BathKind {
+        self.kind
+    }
+
+    /// Check the parameters only this bath uses; the message names the
+    /// parameter and the rule.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        match self.kind {
+            BathKind::Kramers | BathKind::Kicks => Ok(()),
+            BathKind::Andersen => non_negative("andersen_rate", self.andersen_rate),
+        }
+    }
+
+    /// Friction rate during the flights between kicks [1/time]: every rod
+    /// moves as v(t) = v0 e^{-rate t} (see [`crate::kinematics`]). gamma for
+    /// Kramers; 0 for Andersen and kicks (free flights).
+    pub fn flight_friction(&self) -> f64 {
+        match self.kind {
+            BathKind::Kramers => self.gamma,
+            BathKind::Andersen | BathKind::Kicks => 0.0,
+        }
+    }
+
+    /// Standard deviation of the Gaussian velocity kick added to every rod
+    /// at the end of each bath step of length `dt` \[time\], in
+    /// [length/time]; 0 when the bath does not kick. Kramers: the exact
+    /// Ornstein-Uhlenbeck increment, sqrt(T_b/m (1 - e^{-2 gamma dt}));
+    /// kicks: white noise of strength 2 gamma T_b/m, sqrt(2 gamma T_b dt/m)
+    /// (Williams & MacKintosh, PRE 54, R9 (1996)).
+    pub fn kick_sd(&self, dt: f64) -> f64 {
+        match self.kind {
+            BathKind::Kramers => {
+                (self.temperature / self.mass * -(-2.0 * self.gamma * dt).exp_m1()).sqrt()
+            }
+            BathKind::Kicks => (2.0 * self.gamma * self.temperature * dt / self.mass).sqrt(),
+            BathKind::Andersen => 0.0,
+        }
+    }
+
+    /// The rate at which a free rod's velocity decorrelates [1/time]:
+    /// <v(0) v(t)> ~ e^{-rate t}. gamma (Kramers), nu (Andersen); `None` for
+    /// the kicks bath, which has no stationary state for a free rod.
+    pub fn relaxation_rate(&self) -> Option<f64> {
+        match self.kind {
+            BathKind::Kramers => Some(self.gamma),
+            BathKind::Andersen => Some(self.andersen_rate),
+            BathKind::Kicks => None,
+        }
+    }
+
+    /// The rate g [1/time] of the energy balance with the bath,
+    /// d<m v^2/2>/dt = g (T_b - T) per rod at temperature T: gamma (Kramers),
+    /// nu/2 (Andersen: a redraw at rate nu replaces m v^2/2 by T_b/2 on
+    /// average). `None` for the kicks bath, which heats at the constant
+    /// power gamma T_b per rod whatever T.
+    pub fn energy_exchange_rate(&self) -> Option<f64> {
+        match self.kind {
+            BathKind::Kramers => Some(self.gamma),
+            BathKind::Andersen => Some(0.5 * self.andersen_rate),
+            BathKind::Kicks => None,
+        }
+    }
+
+    /// The rate [1/time] at which the bath changes a rod's velocity by
+    /// about its thermal speed sqrt(T_b/m): gamma (Kramers and kicks), nu
+    /// (Andersen). The default bath step resolves it
+    /// (`Controls::default_dt`: tau <= DT_GAMMA / rate).
+    pub fn forcing_rate(&self) -> f64 {
+        match self.kind {
+            BathKind::Kramers | BathKind::Kicks => self.gamma,
+            BathKind::Andersen => self.andersen_rate,
+        }
+    }
+
+    /// Whether the bath alone brings a free rod's velocities to the
+    /// Maxwellian at T_b (a stationary state): Kramers with gamma > 0,
+    /// Andersen with nu > 0; the kicks bath never does.
+    pub fn thermalizes(&self) -> bool {
+        match self.kind {
+            BathKind::Kramers => self.gamma > 0.0,
+            BathKind::Andersen => self.andersen_rate > 0.0,
+            BathKind::Kicks => false,
+        }
+    }
+
+    /// Whether the bath acts on the rods at all (without it the dynamics
+    /// is event-driven molecular dynamics).
+    pub fn is_active(&self) -> bool {
+        match self.kind {
+            BathKind::Kramers | BathKind::Kicks => self.gamma > 0.0 && self.temperature > 0.0,
+            BathKind::Andersen => self.andersen_rate > 0.0,
+        }
+    }
+
+    /// The velocity redraws the engine schedules as events within a bath
+    /// step: Andersen with nu > 0; `None` otherwise.
+    pub fn redraws(&self) -> Option<Redraws> {
+        match self.kind {
+            BathKind::Andersen if self.andersen_rate > 0.0 => Some(Redraws {
+                rate: self.andersen_rate,
+                speed_sd: (self.temperature / self.mass).sqrt(),
+            }),
+            BathKind::Kramers | BathKind::Andersen | BathKind::Kicks => None,
+        }
+    }
+}
+
+/// The redraw clock of every rod: its next redraw time and how many it has
+/// had. A rod's k-th redraw uses the noise stream (k, rod, Andersen), so the
+/// sequence does not depend on how the rods are processed.
+#[derive(Debug, Clone)]
+pub(crate) struct RedrawClock {
+    /// Absolute time of each rod's next redraw \[time\].
+    next: Vec<f64>,
+    /// Redraws so far per rod.
+    count: Vec<u64>,
+    redraws: Redraws,
+}
+
+impl RedrawClock {
+    /// The first redraw times of `n` rods (exponential waits from time 0).
+    pub(crate) fn new(redraws: Redraws, n: usize, noise: &Noise) -> Self {
+        let key = noise.step_key(u64::MAX, Purpose::Andersen);
+        Self {
+            next: (0..n)
+                .map(|i| key.rod(i as u64).exponential() / redraws.rate)
+                .collect(),
+            count: vec![0; n],
+            redraws,
+        }
+    }
+
+    /// Absolute time of each rod's next redraw \[time\].
+    #[inline]
+    pub(crate) fn next_times(&self) -> &[f64] {
+        &self.next
+    }
+
+    /// Redraw rod `k` now (at its scheduled time): returns its new velocity
+    /// [length/time] and moves its next redraw an exponential wait on.
+    #[inline]
+    pub(crate) fn redraw(&mut self, k: usize, noise: &Noise) -> f64 {
+        let count = self.count[k];
+        let mut st = noise.stream(count, k as u64, Purpose::Andersen);
+        let w = self.redraws.speed_sd * st.gaussian();
+        self.count[k] = count + 1;
+        self.next[k] += st.exponential() / self.redraws.rate;
+        w
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bath(kind: BathKind) -> Bath {
+        Bath::of(&Params {
+            bath: kind,
+            gamma: 0.3,
+            andersen_rate: 0.7,
+            bath_temperature: 2.0,
+            mass: 4.0,
+            ..Params::default()
+        })
+    }
+
+    /// The kick variances are those of the Ornstein-Uhlenbeck process
+    /// (exact over a step) and of white noise, and agree as gamma dt -> 0.
+    #[test]
+    fn kick_variances() {
+        let dt = 0.01;
+        let k = bath(BathKind::Kramers).kick_sd(dt);
+        let expected = 2.0 / 4.0 * (1.0 - (-2.0 * 0.3 * dt).exp());
+        assert!((k * k - expected).abs() < 1e-15);
+        let w = bath(BathKind::Kicks).kick_sd(dt);
+        assert!((w * w - 2.0 * 0.3 * 2.0 * dt / 4.0).abs() < 1e-15);
+        assert!((k / w - 1.0).abs() < 0.3 * dt);
+        assert_eq!(bath(BathKind::Andersen).kick_sd(dt), 0.0);
+    }
+
+    #[test]
+    fn rates_and_redraws() {
+        let (kr, an, ki) = (
+            bath(BathKind::Kramers),
+            bath(BathKind::Andersen),
+            bath(BathKind::Kicks),
+        );
+        assert_eq!(
+            (
+                kr.flight_friction(),
+                an.flight_friction(),
+                ki.flight_friction()
+            ),
+            (0.3, 0.0, 0.0)
+        );
+        assert_eq!(
+            (
+                kr.relaxation_rate(),
+                an.relaxation_rate(),
+                ki.relaxation_rate()
+            ),
+            (Some(0.3), Some(0.7), None)
+        );
+        assert_eq!(an.energy_exchange_rate(), Some(0.35));
+        assert_eq!(
+            (kr.forcing_rate(), an.forcing_rate(), ki.forcing_rate()),
+            (0.3, 0.7, 0.3)
+        );
+        assert!(kr.thermalizes() && an.thermalizes() && !ki.thermalizes());
+        assert_eq!(kr.redraws(), None);
+        assert_eq!(
+            an.redraws(),
+            Some(Redraws {
+                rate: 0.7,
+                speed_sd: (0.5f64).sqrt()
+            })
+        );
+        let off = Bath::of(&Params {
+            bath: BathKind::Andersen,
+            andersen_rate: 0.0,
+            ..Params::default()
+        });
+        assert!(off.redraws().is_none() && !off.is_active() && !off.thermalizes());
+        let cold = Bath::of(&Params {
+            bath_temperature: 0.0,
+            ..Params::default()
+        });
+        assert!(!cold.is_active() && cold.thermalizes());
+    }
+
+    #[test]
+    fn andersen_rate_is_checked_for_andersen_only() {
+        let mut p = Params {
+            andersen_rate: -1.0,
+            ..Params::default()
+        };
+        assert!(Bath::of(&p).validate().is_ok());
+        p.bath = BathKind::Andersen;
+        let e = Bath::of(&p).validate().unwrap_err().to_string();
+        assert_eq!(e, "andersen_rate must be >= 0, got -1");
+    }
+}

@@ -1,0 +1,447 @@
+//! One bath step: friction flights, collisions in exact time order, the
+//! collapse guard, and the bath kicks — on one core or on many, with the
+//! same numbers.
+//!
+//! **Virtual states.** Within a step every rod's trajectory is stored as a
+//! virtual initial condition (x0, v0) at the step start, such that
+//! x(t) = x0 + v0 phi(t), v(t) = v0 e^{-gamma t} (see [`crate::kinematics`]).
+//! A collision at t* changes a rod's velocity to w; its new virtual state is
+//! v0 = w e^{gamma t*}, x0 = x(t*) - v0 phi(t*). Every pair's gap is then
+//! g(t) = G - U phi(t) with G, U from virtual values, and all contact times
+//! come from one closed form with no per-rod clock.
+//!
+//! **A step** has three phases, each in its own module:
+//! 1. *segments* (`segments.rs`, no transcendental): each pair (i-1, i) is
+//!    a *candidate* if it closes within the step (g < u phi(tau)), and a
+//!    *cut* if it cannot close whatever collisions happen: collisions mix
+//!    velocities convexly, so velocities stay within [v_min, v_max] of the
+//!    step start and a gap g >= (v_max - v_min) phi(tau) never closes. Cuts
+//!    split the ring into segments that evolve independently during the
+//!    step. The candidates were found by the previous step's finish pass;
+//!    cuts are looked for only next to them (in a dilute gas nearly every
+//!    gap is a cut).
+//! 2. *events* (`dispatch.rs` hands each segment to `run_segment`, on
+//!    threads when worth it): a segment holding a candidate runs its own
+//!    event loop (`event_loop.rs`) — events keyed by flight factor phi(t)
+//!    (no logarithm to schedule, no exponential to collide), a calendar
+//!    queue with lazy invalidation by per-pair counters (O(1) per event),
+//!    the TC collapse guard, and the bath's redraws ([`Bath::redraws`]).
+//!    Segments are independent, so the result does not depend on how they
+//!    are spread over threads (nor on whether the ring is split at all).
+//!    Without any cut the whole ring is one loop. Elastic rods (r = 1) need
+//!    no event loop: each segment, or the whole ring, is ordered by its free
+//!    "ghost" trajectories (Jepsen's construction, `ghosts.rs`), one swap per
+//!    collision ([`Engine::set_ghosts`]).
+//! 3. *finish* (`finish.rs`, O(N)): end the flights, add the bath kick
+//!    ([`Bath::kick_sd`]) drawn from the counter-based noise keyed by (seed,
+//!    step, rod) ([`crate::noise::StepKey::kick`]), and test every pair for
+//!    the next step's candidates.
+//!
+//! **Speed.** The finish pass is the floor of the cost per rod-step (one
+//! Gaussian per rod); the event loop the cost per collision. Both are
+//! written so that the compiler keeps their state in registers and does
+//! not branch on random outcomes where it can be avoided; each trick is
+//! explained where it is used, and BENCHMARKS.md has the figures.
+//!
+//! Every reduction (sums of impulses, counts) runs in a fixed order (segment
+//! order, tile order), so a run is bit-identical for any number of threads.
+
+mod dispatch;
+mod event_loop;
+mod finish;
+mod ghosts;
+mod segments;
+
+use crate::bath::{Bath, RedrawClock};
+use crate::kinematics::{flight_distance_factor, FAST_COLLISION_SPEED};
+use crate::noise::Noise;
+use crate::params::{Controls, ParamError, Params};
+use crate::queue::{BucketQueue, EventQueue};
+use crate::state::State;
+use ghosts::GhostScratch;
+use segments::Segment;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// Counts of what the engine did.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Counters {
+    /// Bath steps taken (warm-up included).
+    pub steps: u64,
+    /// Collisions resolved.
+    pub collisions: u64,
+    /// Collisions faster than [`FAST_COLLISION_SPEED`] sqrt(T_b/m).
+    pub fast_collisions: u64,
+    /// Collisions the TC guard made elastic. At r = 1 the guard changes
+    /// nothing and the ghost ordering (see [`Engine::set_ghosts`]) does not
+    /// evaluate it, so elastic runs count 0 here unless collisions are
+    /// recorded or the ghosts are off.
+    pub guard_triggers: u64,
+    /// Andersen redraws.
+    pub andersen_events: u64,
+    /// Queued events made obsolete before their time (a rod of the pair
+    /// changed velocity first): discarded when popped by lazy queues,
+    /// replaced in place by the pair tree; the count is the same.
+    pub stale_events: u64,
+    /// Largest number of collisions in one step.
+    pub max_collisions_in_step: u64,
+}
+
+/// One collision, as the engine resolved it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Collision {
+    /// Absolute time of contact \[time\].
+    pub time: f64,
+    /// Left rod (label i-1, wrapping).
+    pub left: u32,
+    /// Right rod (label i).
+    pub right: u32,
+    /// Approach speed u = v_left - v_right before contact [length/time].
+    pub approach_speed: f64,
+    /// Impulse transferred m (1+r)/2 u [mass length/time].
+    pub impulse: f64,
+    /// Whether the collapse guard made it elastic.
+    pub guarded: bool,
+}
+
+/// Why the engine cannot go on. After an error the engine is left mid-step
+/// and every later [`Engine::step`] returns the same error.
+#[derive(Debug, Clone, Error, PartialEq)]
+pub enum EngineError {
+    #[error("invalid parameter: {0}")]
+    Param(#[from] ParamError),
+    #[error("inelastic collapse: more than {limit} events in bath step {step} (time {time}); raise guard.tc or lower dt")]
+    Collapse { step: u64, time: f64, limit: u64 },
+}
+
+/// Rods per tile of the O(N) passes. Fixed (not derived from the thread
+/// count) because partial sums are added tile by tile.
+pub const TILE: usize = 8192;
+
+/// Constants of the dynamics shared by every phase of a step.
+#[derive(Debug, Clone, Copy)]
+struct Consts {
+    n: usize,
+    length: f64,
+    sigma: f64,
+    mass: f64,
+    restitution: f64,
+    /// Friction during flights [1/time] ([`Bath::flight_friction`]).
+    gamma: f64,
+    /// Bath step tau \[time\].
+    dt: f64,
+    /// phi(tau) \[time\].
+    phi_dt: f64,
+    /// e^{-gamma tau}.
+    decay_dt: f64,
+    /// phi_2(tau) \[time\].
+    phi2_dt: f64,
+    /// Standard deviation of the end-of-step kick [length/time] (0: none).
+    kick_sd: f64,
+    /// TC guard contact time \[time\].
+    tc: f64,
+    /// Approach speed above which a collision is "fast" [length/time].
+    fast_speed: f64,
+    max_events: u64,
+    record: bool,
+    /// Hard cores on (false: free rods, only redraw events).
+    collisions: bool,
+}
+
+/// What the event loops of one step added up.
+#[derive(Debug, Clone, Copy, Default)]
+struct Totals {
+    collisions: u64,
+    fast: u64,
+    guard: u64,
+    stale: u64,
+    andersen: u64,
+    events: u64,
+    impulse: f64,
+    kinetic_correction: f64,
+}
+
+impl Totals {
+    fn add(&mut self, o: &Totals) {
+        self.collisions += o.collisions;
+        self.fast += o.fast;
+        self.guard += o.guard;
+        self.stale += o.stale;
+        self.andersen += o.andersen;
+        self.events += o.events;
+        self.impulse += o.impulse;
+        self.kinetic_correction += o.kinetic_correction;
+    }
+}
+
+/// The event-driven engine for one system.
+#[derive(Debug, Clone)]
+pub struct Engine<Q: EventQueue = BucketQueue> {
+    params: Params,
+    c: Consts,
+    noise: Noise,
+    state: State,
+    step: u64,
+    /// Per-pair schedule counters (lazy invalidation of queued events).
+    version: Vec<u32>,
+    /// Absolute time of each rod's last collision (for the TC guard).
+    last_collision: Vec<f64>,
+    /// The bath's redraw times, when it redraws ([`Bath::redraws`]).
+    andersen: Option<RedrawClock>,
+    /// Smallest and largest velocity (after the last kick).
+    v_range: (f64, f64),
+    /// Queue of the loops run on this thread.
+    queue: Q,
+    collisions: Vec<Collision>,
+    counters: Counters,
+    /// Expected number of queued events of a ring loop (running mean).
+    expected_events: usize,
+    parallel: bool,
+    /// Split the ring at cuts (see [`Engine::set_segments`]).
+    segmented: bool,
+    /// Elastic segments by ghost ordering (see [`Engine::set_ghosts`]).
+    ghosts: bool,
+    /// Scratch for the ghost ordering on this thread.
+    ghost_scratch: GhostScratch,
+    /// Candidate pairs of the current state, in pair order (found by the
+    /// finish pass of the previous step, or by [`Engine::find_candidates`]).
+    candidates: Vec<u32>,
+    /// Per-tile candidate lists of the finish pass (the first pair of each
+    /// tile, whose rods lie in two tiles, is tested after the pass).
+    tile_candidates: Vec<Vec<u32>>,
+    /// The candidates in segment order (each segment holds a range of it).
+    order: Vec<u32>,
+    segments: Vec<Segment>,
+    /// The error a step returned: the state is mid-step, so no step runs
+    /// after it.
+    failed: Option<EngineError>,
+}
+
+/// What one call of [`Engine::step`] reports.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct StepTotals {
+    pub collisions: u64,
+    pub fast_collisions: u64,
+    /// Sum of collision impulses [mass length/time].
+    pub impulse_sum: f64,
+    /// Integral over the step of sum_i m v_i^2 [energy time].
+    pub kinetic_integral: f64,
+    /// Number of independent event loops (segments) run in the step.
+    pub segments: usize,
+}
+
+/// Whether pair (gap g, approach speed u) closes within the step:
+/// [`crate::kinematics::collides_within`] with the tests the other way
+/// round. The sign of u is random at every pair, so testing it first would
+/// make every test pay a misprediction every other pair; g < u phi(tau)
+/// alone already implies u > 0 for g >= 0, so the second test is almost
+/// always true when it is reached.
+#[inline(always)]
+fn closes(g: f64, u: f64, phi_dt: f64) -> bool {
+    g < u * phi_dt && u > 0.0
+}
+
+impl Engine<BucketQueue> {
+    /// A new system in an equilibrium hard-rod configuration ([`State::equilibrium`]) with Maxwellian velocities.
+    pub fn new(params: &Params, controls: &Controls) -> Result<Self, EngineError> {
+        Self::with_queue(params, controls, BucketQueue::default())
+    }
+}
+
+impl<Q: EventQueue + Default + Send> Engine<Q> {
+    /// As [`Engine::new`] with a chosen event queue (tests compare queues).
+    pub fn with_queue(params: &Params, controls: &Controls, queue: Q) -> Result<Self, EngineError> {
+        params.validate()?;
+        controls.validate(params)?;
+        let noise = Noise::new(controls.seed);
+        let state = State::equilibrium(params, &noise);
+        Self::from_state(params, controls, state, queue)
+    }
+
+    /// Start from a given state. The state must fit the parameters
+    /// ([`State::validate`]: N rods, the same L, sigma and m, finite values,
+    /// and with hard cores no overlap); otherwise an error says what is wrong.
+    pub fn from_state(
+        params: &Params,
+        controls: &Controls,
+        state: State,
+        queue: Q,
+    ) -> Result<Self, EngineError> {
+        params.validate()?;
+        controls.validate(params)?;
+        state.validate(params)?;
+        let dt = controls.resolved_dt(params);
+        let bath = Bath::of(params);
+        let gamma = bath.flight_friction();
+        let t_scale = if params.bath_temperature > 0.0 {
+            params.bath_temperature
+        } else {
+            1.0
+        };
+        let n = params.n;
+        let c = Consts {
+            n,
+            length: params.length,
+            sigma: params.sigma,
+            mass: params.mass,
+            restitution: params.restitution,
+            gamma,
+            dt,
+            phi_dt: flight_distance_factor(gamma, dt),
+            decay_dt: (-gamma * dt).exp(),
+            phi2_dt: flight_distance_factor(2.0 * gamma, dt),
+            kick_sd: bath.kick_sd(dt),
+            tc: controls.resolved_tc(params),
+            fast_speed: FAST_COLLISION_SPEED * (t_scale / params.mass).sqrt(),
+            max_events: controls.guard.max_events_per_step,
+            record: false,
+            collisions: params.collisions && n > 1,
+        };
+        let noise = Noise::new(controls.seed);
+        let andersen = bath.redraws().map(|r| RedrawClock::new(r, n, &noise));
+        let v_range = velocity_range(&state.v);
+        let mut engine = Self {
+            params: params.clone(),
+            c,
+            noise,
+            state,
+            step: 0,
+            version: vec![0; n],
+            last_collision: vec![f64::NEG_INFINITY; n],
+            andersen,
+            v_range,
+            queue,
+            collisions: Vec::new(),
+            counters: Counters::default(),
+            expected_events: n / 8 + 8,
+            parallel: true,
+            segmented: true,
+            ghosts: true,
+            ghost_scratch: GhostScratch::default(),
+            candidates: Vec::new(),
+            tile_candidates: Vec::new(),
+            order: Vec::new(),
+            segments: Vec::new(),
+            failed: None,
+        };
+        engine.find_candidates();
+        Ok(engine)
+    }
+
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+    /// Bath step tau in use \[time\].
+    pub fn dt(&self) -> f64 {
+        self.c.dt
+    }
+    /// TC guard contact time in use \[time\].
+    pub fn tc(&self) -> f64 {
+        self.c.tc
+    }
+    pub fn counters(&self) -> Counters {
+        self.counters
+    }
+    /// Record every collision of each step (for observers that want them).
+    pub fn set_record_collisions(&mut self, on: bool) {
+        self.c.record = on;
+    }
+    /// The collisions of the last step (when recording): grouped by
+    /// segment, in time order within each, so in time order for every rod.
+    pub fn last_collisions(&self) -> &[Collision] {
+        &self.collisions
+    }
+    /// Use the ambient rayon thread pool (default) or stay on the calling
+    /// thread. Results are identical either way.
+    pub fn set_parallel(&mut self, on: bool) {
+        self.parallel = on;
+    }
+    /// Test support: split the ring into independent segments at the cuts
+    /// (default) or run every step as one loop over the whole ring. The
+    /// state evolves bit for bit the same either way (only the order in
+    /// which the step's sums of impulses are added can differ in the last
+    /// bits).
+    #[doc(hidden)]
+    pub fn set_segments(&mut self, on: bool) {
+        self.segmented = on;
+    }
+    /// For elastic rods (r = 1, any Kramers or kick bath, or none), run
+    /// every segment bounded by cuts by ordering its free ghost trajectories
+    /// (Jepsen's construction; default) or through the event loop like any
+    /// other restitution. Both give the same state up to rounding and the
+    /// same collision counts; the ghost ordering is several times faster per
+    /// collision. A whole ring without a cut is ordered too as long as no
+    /// two rods can move apart by half the reduced ring length L - N sigma
+    /// in one step. The event loop still runs with redraws (Andersen) and
+    /// while collisions are recorded (the ordering does not know their
+    /// order in time).
+    pub fn set_ghosts(&mut self, on: bool) {
+        self.ghosts = on;
+    }
+
+    /// Advance the system by one bath step. After an error the state is
+    /// left mid-step, and this and every later call return that error.
+    pub fn step(&mut self) -> Result<StepTotals, EngineError> {
+        if let Some(e) = &self.failed {
+            return Err(e.clone());
+        }
+        self.collisions.clear();
+        let mut totals = Totals::default();
+        self.build_segments();
+        let n_segments = self.segments.len();
+        if n_segments > 0 {
+            if let Err(e) = self.run_segments(&mut totals) {
+                self.failed = Some(e.clone());
+                return Err(e);
+            }
+        }
+        let kin = self.finish();
+        self.state.time += self.c.dt;
+        self.step += 1;
+        self.counters.steps += 1;
+        self.counters.collisions += totals.collisions;
+        self.counters.fast_collisions += totals.fast;
+        self.counters.guard_triggers += totals.guard;
+        self.counters.stale_events += totals.stale;
+        self.counters.andersen_events += totals.andersen;
+        self.counters.max_collisions_in_step =
+            self.counters.max_collisions_in_step.max(totals.collisions);
+        Ok(StepTotals {
+            collisions: totals.collisions,
+            fast_collisions: totals.fast,
+            impulse_sum: totals.impulse,
+            kinetic_integral: self.c.mass * (kin * self.c.phi2_dt + totals.kinetic_correction),
+            segments: n_segments,
+        })
+    }
+
+    /// Phase 1 without a previous finish pass (first step): the candidate
+    /// pairs of the current state, in pair order.
+    fn find_candidates(&mut self) {
+        self.candidates.clear();
+        if !self.c.collisions {
+            return;
+        }
+        let (x, v) = (&self.state.x, &self.state.v);
+        let c = &self.c;
+        let wrap = x[0] + c.length - x[c.n - 1] - c.sigma;
+        if closes(wrap, v[c.n - 1] - v[0], c.phi_dt) {
+            self.candidates.push(0);
+        }
+        for i in 1..c.n {
+            if closes(x[i] - x[i - 1] - c.sigma, v[i - 1] - v[i], c.phi_dt) {
+                self.candidates.push(i as u32);
+            }
+        }
+    }
+}
+
+fn velocity_range(v: &[f64]) -> (f64, f64) {
+    v.iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &w| {
+            (lo.min(w), hi.max(w))
+        })
+}
