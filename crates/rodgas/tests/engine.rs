@@ -380,3 +380,103 @@ proptest! {
         prop_assert_eq!(a.counters().collisions, b.counters().collisions);
     }
 }
+
+/// After an error the state is mid-step: the engine returns the same error
+/// on every later step and changes nothing (it does not go on from the
+/// mid-step state). The setup is `event_cap_turns_collapse_into_error`'s.
+#[test]
+fn errored_engine_refuses_further_steps() {
+    let p = Params {
+        n: 3,
+        length: 10.0,
+        sigma: 1.0,
+        gamma: 0.0,
+        bath_temperature: 0.0,
+        restitution: 0.0,
+        ..Params::default()
+    };
+    let s = State {
+        x: vec![0.0, 1.0, 2.0 + 1e-12],
+        v: vec![0.0, 0.0, -1.0],
+        time: 0.0,
+        length: 10.0,
+        sigma: 1.0,
+        mass: 1.0,
+    };
+    let mut c = controls(0.5, 0);
+    c.guard.tc = Some(0.0);
+    c.guard.max_events_per_step = 10;
+    let mut e = Engine::from_state(&p, &c, s, HeapQueue::default()).unwrap();
+    let first = e.step().unwrap_err();
+    let (state, counters) = (e.state().clone(), e.counters());
+    for _ in 0..20 {
+        assert_eq!(e.step().unwrap_err(), first);
+        assert_eq!(e.state(), &state);
+        assert_eq!(e.counters(), counters);
+    }
+}
+
+/// `Engine::from_state` checks the state against the parameters and
+/// returns an error naming `state` (never panics) for each way a state can
+/// be wrong.
+#[test]
+fn from_state_rejects_states_that_do_not_fit() {
+    let p = Params {
+        n: 3,
+        length: 10.0,
+        sigma: 1.0,
+        ..Params::default()
+    };
+    let good = State {
+        x: vec![0.0, 2.0, 5.0],
+        v: vec![0.5, -0.5, 0.1],
+        time: 0.0,
+        length: 10.0,
+        sigma: 1.0,
+        mass: 1.0,
+    };
+    let c = controls(0.01, 0);
+    assert!(Engine::from_state(&p, &c, good.clone(), HeapQueue::default()).is_ok());
+    let with = |f: &dyn Fn(&mut State)| {
+        let mut s = good.clone();
+        f(&mut s);
+        s
+    };
+    let cases: Vec<(State, &str)> = vec![
+        (with(&|s| s.x.truncate(2)), "must hold n = 3 rods"),
+        (with(&|s| s.v.truncate(1)), "must hold n = 3 rods"),
+        (with(&|s| s.v.push(0.0)), "must hold n = 3 rods"),
+        (with(&|s| s.x[1] = 0.5), "overlap of pair (0, 1)"),
+        (with(&|s| s.x.swap(0, 1)), "overlap of pair (0, 1)"),
+        // Rod 2 within sigma of rod 0 a ring length on.
+        (with(&|s| s.x[2] = 9.5), "overlap of pair (2, 0)"),
+        (with(&|s| s.x[1] = f64::NAN), "rod 1 has a non-finite"),
+        (with(&|s| s.v[2] = f64::INFINITY), "rod 2 has a non-finite"),
+        (with(&|s| s.time = f64::NAN), "time must be finite"),
+        (with(&|s| s.length = 12.0), "length must equal"),
+        (with(&|s| s.sigma = 0.5), "sigma must equal"),
+        (with(&|s| s.mass = 2.0), "mass must equal"),
+    ];
+    for (s, msg) in cases {
+        let err = Engine::from_state(&p, &c, s.clone(), HeapQueue::default())
+            .err()
+            .unwrap_or_else(|| panic!("accepted {s:?}"));
+        let text = err.to_string();
+        assert!(
+            text.starts_with("invalid parameter: state ") && text.contains(msg),
+            "{text:?} should name the state and contain {msg:?}"
+        );
+    }
+    // Free rods pass through each other: any order, but finite values.
+    let free = Params {
+        collisions: false,
+        ..p
+    };
+    let crossed = with(&|s| s.x = vec![5.0, 0.0, 0.5]);
+    assert!(Engine::from_state(&free, &c, crossed.clone(), HeapQueue::default()).is_ok());
+    let bad = State {
+        v: vec![0.0, f64::NAN, 0.0],
+        ..crossed
+    };
+    assert!(Engine::from_state(&free, &c, bad, HeapQueue::default()).is_err());
+}
