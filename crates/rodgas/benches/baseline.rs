@@ -1,8 +1,8 @@
-//! A straightforward heap-per-step implementation of the same scheme, kept
-//! as the performance baseline of issue 5: every step allocates a fresh
-//! binary heap, computes every approaching pair's contact time with a
-//! logarithm, keeps real (not virtual) rod states with per-rod clocks and
-//! draws its Gaussians from one sequential generator.
+//! A straightforward heap-per-step implementation of the same scheme, the
+//! performance baseline the engine is measured against: every step
+//! allocates a fresh binary heap, computes every approaching pair's contact
+//! time with a logarithm, keeps real (not virtual) rod states with per-rod
+//! clocks and draws its Gaussians from one sequential generator.
 
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};

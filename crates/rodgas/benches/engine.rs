@@ -1,7 +1,8 @@
-//! Engine throughput (issues 2 and 5).
+//! Engine throughput against its performance targets (rod-steps and
+//! collisions per second, scaling with N and threads).
 //!
 //! `cargo bench -p rodgas --bench engine` runs the criterion groups (one
-//! per target of issue 5: rod-steps per second and collisions per second)
+//! per target: rod-steps per second and collisions per second)
 //! and then the comparison table; `cargo bench -p rodgas --bench engine --
 //! comparisons` runs only the table, and any other argument is a criterion
 //! filter (the table is then skipped).
@@ -13,7 +14,7 @@
 //! (other processes on the machine only ever slow a repetition down): the
 //! engine against the heap-per-step baseline, N = 10^6 against N = 10^3,
 //! 2 threads against 1, replicas in parallel against replicas in sequence,
-//! and prints every target of issue 5 as met or not met.
+//! and prints every target as met or not met.
 
 #[path = "baseline.rs"]
 mod baseline;
@@ -362,7 +363,7 @@ fn comparisons() {
         r1 / r2 >= 1.8,
     );
 
-    // Issue 3: every observer on at its default sampling vs the scalars only,
+    // Every observer on at its default sampling vs the scalars only,
     // the same run (run::run: warm-up, production, observers), one thread.
     let p = paper(1000);
     let c = rodgas::Controls {

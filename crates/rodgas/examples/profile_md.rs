@@ -1,4 +1,4 @@
-//! Profiling driver for the engine (issue 5), for `perf record` or
+//! Profiling driver for the engine, for `perf record` or
 //! `valgrind --tool=callgrind`:
 //!
 //! `cargo run --release --example profile_md -- POINT STEPS [DT]`

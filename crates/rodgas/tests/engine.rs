@@ -171,10 +171,10 @@ fn wrap_pair_collides_across_the_seam() {
     assert!((c[0].time - 1.0).abs() < 1e-14);
 }
 
-/// r = 0 with three rods in contact: a zero-time cascade that the TC guard
-/// ends; the engine neither hangs nor overlaps, and counts the triggers.
-#[test]
-fn sticky_cascade_is_guarded() {
+/// r = 0 with three rods in contact, without bath: rod 2 runs into the
+/// touching pair (0, 1), a zero-time cascade. TC guard time `tc` (0: off)
+/// and event cap `max_events`.
+fn touching_cascade(tc: f64, max_events: u64) -> Engine<HeapQueue> {
     let p = Params {
         n: 3,
         length: 10.0,
@@ -193,8 +193,16 @@ fn sticky_cascade_is_guarded() {
         mass: 1.0,
     };
     let mut c = controls(0.5, 0);
-    c.guard.tc = Some(1e-6);
-    let mut e = Engine::from_state(&p, &c, s, HeapQueue::default()).unwrap();
+    c.guard.tc = Some(tc);
+    c.guard.max_events_per_step = max_events;
+    Engine::from_state(&p, &c, s, HeapQueue::default()).unwrap()
+}
+
+/// The touching cascade with the TC guard on: the guard ends it; the
+/// engine neither hangs nor overlaps, and counts the triggers.
+#[test]
+fn sticky_cascade_is_guarded() {
+    let mut e = touching_cascade(1e-6, Controls::default().guard.max_events_per_step);
     for _ in 0..10 {
         e.step().unwrap();
         e.state().check_hard_core(1e-9).unwrap();
@@ -208,27 +216,7 @@ fn sticky_cascade_is_guarded() {
 /// until the velocity differences round to zero.)
 #[test]
 fn event_cap_turns_collapse_into_error() {
-    let p = Params {
-        n: 3,
-        length: 10.0,
-        sigma: 1.0,
-        gamma: 0.0,
-        bath_temperature: 0.0,
-        restitution: 0.0,
-        ..Params::default()
-    };
-    let s = State {
-        x: vec![0.0, 1.0, 2.0 + 1e-12],
-        v: vec![0.0, 0.0, -1.0],
-        time: 0.0,
-        length: 10.0,
-        sigma: 1.0,
-        mass: 1.0,
-    };
-    let mut c = controls(0.5, 0);
-    c.guard.tc = Some(0.0); // guard off
-    c.guard.max_events_per_step = 10;
-    let mut e = Engine::from_state(&p, &c, s, HeapQueue::default()).unwrap();
+    let mut e = touching_cascade(0.0, 10);
     let err = (0..5).map(|_| e.step()).find_map(|r| r.err());
     assert!(
         matches!(err, Some(rodgas::EngineError::Collapse { .. })),
@@ -383,30 +371,11 @@ proptest! {
 
 /// After an error the state is mid-step: the engine returns the same error
 /// on every later step and changes nothing (it does not go on from the
-/// mid-step state). The setup is `event_cap_turns_collapse_into_error`'s.
+/// mid-step state). The unguarded touching cascade, capped at 10 events,
+/// fails in its first step.
 #[test]
 fn errored_engine_refuses_further_steps() {
-    let p = Params {
-        n: 3,
-        length: 10.0,
-        sigma: 1.0,
-        gamma: 0.0,
-        bath_temperature: 0.0,
-        restitution: 0.0,
-        ..Params::default()
-    };
-    let s = State {
-        x: vec![0.0, 1.0, 2.0 + 1e-12],
-        v: vec![0.0, 0.0, -1.0],
-        time: 0.0,
-        length: 10.0,
-        sigma: 1.0,
-        mass: 1.0,
-    };
-    let mut c = controls(0.5, 0);
-    c.guard.tc = Some(0.0);
-    c.guard.max_events_per_step = 10;
-    let mut e = Engine::from_state(&p, &c, s, HeapQueue::default()).unwrap();
+    let mut e = touching_cascade(0.0, 10);
     let first = e.step().unwrap_err();
     let (state, counters) = (e.state().clone(), e.counters());
     for _ in 0..20 {

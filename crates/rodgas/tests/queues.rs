@@ -78,10 +78,10 @@ fn large_ring_all_queues_agree() {
     assert_eq!(run::<PairTree>(&p, &c), (h, ch));
 }
 
-/// Regression (a segment across the seam once ran on copies of its rods
-/// without the ring length added across the seam, and missed or invented
-/// contacts there): splitting the ring into segments changes no number of
-/// the state, at a point with many segments and with one, for every bath.
+/// Regression test for segments across the seam, whose rods past rod N - 1
+/// lie a ring length on (without it, contacts there are missed or
+/// invented): splitting the ring into segments changes no number of the
+/// state, at a point with many segments and with one, for every bath.
 #[test]
 fn segments_do_not_change_the_state() {
     for (bath, gamma, tb, dt) in [

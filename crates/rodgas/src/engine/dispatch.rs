@@ -106,6 +106,20 @@ fn run_segment<Q: EventQueue>(
     .run(candidates)
 }
 
+/// What the segments run on the calling thread use: the engine's queue,
+/// collision list and ghost scratch.
+struct Here<'a, Q> {
+    queue: &'a mut Q,
+    collisions: &'a mut Vec<Collision>,
+    scratch: &'a mut GhostScratch,
+}
+
+impl<Q: EventQueue> Here<'_, Q> {
+    fn run(&mut self, ctx: &StepContext, job: Job) -> Result<Totals, EngineError> {
+        run_segment(ctx, job, self.queue, self.collisions, self.scratch)
+    }
+}
+
 /// The first `len` elements after skipping `skip` of `rest`, which keeps
 /// what follows them.
 fn split_off<'a, T>(rest: &mut &'a mut [T], skip: usize, len: usize) -> &'a mut [T] {
@@ -155,6 +169,11 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             && rayon::current_num_threads() > 1
             && (n_work >= 2 * TILE || n_candidates >= 256)
             && inner().nth(1).is_some();
+        let mut here = Here {
+            queue: &mut self.queue,
+            collisions: &mut self.collisions,
+            scratch: &mut self.ghost_scratch,
+        };
         let mut rest = Rods {
             x: &mut self.state.x,
             v: &mut self.state.v,
@@ -194,19 +213,12 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             for r in out {
                 let (t, coll) = r?;
                 totals.add(&t);
-                self.collisions.extend_from_slice(&coll);
+                here.collisions.extend_from_slice(&coll);
             }
         } else {
             // In order on this thread: collisions go straight to the list.
             for job in jobs {
-                let t = run_segment(
-                    &ctx,
-                    job,
-                    &mut self.queue,
-                    &mut self.collisions,
-                    &mut self.ghost_scratch,
-                )?;
-                totals.add(&t);
+                totals.add(&here.run(&ctx, job)?);
             }
         }
         for seg in segments.iter().filter(|s| s.wraps(n)) {
@@ -226,13 +238,7 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                     None
                 },
             };
-            let t = run_segment(
-                &ctx,
-                job,
-                &mut self.queue,
-                &mut self.collisions,
-                &mut self.ghost_scratch,
-            )?;
+            let t = here.run(&ctx, job)?;
             if seg.ring && !ctx.orders_ghosts(seg) {
                 let pushed = t.events + t.stale;
                 self.expected_events = (self.expected_events + pushed as usize).div_ceil(2);
