@@ -8,6 +8,8 @@
 //!
 //! Main types:
 //! - [`Params`] (the state point) and [`Controls`] (bath step, durations, seed);
+//! - [`Bath`]: what the chosen bath does (flight friction, kick size,
+//!   relaxation rates, Andersen redraws), asked by everything else;
 //! - [`Engine`]: exact, time-ordered collisions with piecewise-exact
 //!   Ornstein-Uhlenbeck flights; it changes the [`State`];
 //! - [`observe::Observer`]: read-only measurements such as [`observe::Thermo`];

@@ -48,7 +48,7 @@ struct Job<'a> {
     ring: bool,
     rods: Rods<'a>,
     /// The bath's redraw clock (the whole ring only).
-    andersen: Option<&'a mut RedrawClock>,
+    redraws: Option<&'a mut RedrawClock>,
 }
 
 /// Advance one segment to the end of the step (ghost ordering or event
@@ -65,7 +65,7 @@ fn run_segment<Q: EventQueue>(
         first,
         ring,
         rods,
-        andersen,
+        redraws,
     } = job;
     let c = &ctx.c;
     if ctx.orders_ghosts(seg) {
@@ -86,7 +86,7 @@ fn run_segment<Q: EventQueue>(
         first_pair: first,
         pairs: len,
         n: c.n,
-        rods: if andersen.is_some() { c.n } else { 0 },
+        rods: if redraws.is_some() { c.n } else { 0 },
     });
     EventLoop {
         frame: Frame {
@@ -97,7 +97,7 @@ fn run_segment<Q: EventQueue>(
             t0: ctx.t0,
         },
         rods,
-        andersen,
+        redraws,
         noise: ctx.noise,
         queue,
         collisions,
@@ -156,7 +156,7 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             t0: self.state.time,
             step: self.step,
             // Elastic rods of equal mass: segments by ghost ordering.
-            ghosts: self.ghosts && c.restitution == 1.0 && !c.record && self.andersen.is_none(),
+            ghosts: self.ghosts && c.restitution == 1.0 && !c.record && self.redraws.is_none(),
             ring_ghosts: (self.v_range.1 - self.v_range.0) * c.phi_dt < 0.5 * free_length,
             ring_expected: self.expected_events,
         };
@@ -195,7 +195,7 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                     last: split_off(&mut rest.last, skip, seg.len),
                     version: split_off(&mut rest.version, skip, seg.len),
                 },
-                andersen: None,
+                redraws: None,
             }
         });
         if threads {
@@ -232,8 +232,8 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
                     last: &mut self.last_collision,
                     version: &mut self.version,
                 },
-                andersen: if seg.ring {
-                    self.andersen.as_mut()
+                redraws: if seg.ring {
+                    self.redraws.as_mut()
                 } else {
                     None
                 },

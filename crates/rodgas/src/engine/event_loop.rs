@@ -34,7 +34,7 @@ pub(super) struct EventLoop<'a, Q: EventQueue> {
     pub(super) frame: Frame,
     pub(super) rods: Rods<'a>,
     /// The bath's redraw clock (rings only).
-    pub(super) andersen: Option<&'a mut RedrawClock>,
+    pub(super) redraws: Option<&'a mut RedrawClock>,
     pub(super) noise: &'a Noise,
     pub(super) queue: &'a mut Q,
     pub(super) collisions: &'a mut Vec<Collision>,
@@ -275,7 +275,7 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
                 0.0,
             );
         }
-        if let Some(a) = self.andersen.as_deref() {
+        if let Some(a) = self.redraws.as_deref() {
             let t_end = f.t0 + f.c.dt;
             for (i, &t) in a.next_times().iter().enumerate() {
                 if t < t_end {
@@ -303,7 +303,7 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
         let mut t = *tot;
         let EventLoop {
             rods,
-            andersen,
+            redraws,
             noise,
             queue,
             collisions,
@@ -317,7 +317,7 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
             };
             match ev.kind() {
                 EventKind::Andersen { rod } => {
-                    let a = andersen
+                    let a = redraws
                         .as_deref_mut()
                         .expect("redraw event without a redraw clock");
                     redraw(

@@ -187,7 +187,7 @@ pub struct Engine<Q: EventQueue = BucketQueue> {
     /// Absolute time of each rod's last collision (for the TC guard).
     last_collision: Vec<f64>,
     /// The bath's redraw times, when it redraws ([`Bath::redraws`]).
-    andersen: Option<RedrawClock>,
+    redraws: Option<RedrawClock>,
     /// Smallest and largest velocity (after the last kick).
     v_range: (f64, f64),
     /// Queue of the loops run on this thread.
@@ -298,7 +298,7 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             collisions: params.collisions && n > 1,
         };
         let noise = Noise::new(controls.seed);
-        let andersen = bath.redraws().map(|r| RedrawClock::new(r, n, &noise));
+        let redraws = bath.redraws().map(|r| RedrawClock::new(r, n, &noise));
         let v_range = velocity_range(&state.v);
         let mut engine = Self {
             params: params.clone(),
@@ -308,7 +308,7 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             step: 0,
             version: vec![0; n],
             last_collision: vec![f64::NEG_INFINITY; n],
-            andersen,
+            redraws,
             v_range,
             queue,
             collisions: Vec::new(),

@@ -63,50 +63,63 @@ impl Walk<'_> {
     /// are not cuts before pair p + d, the first cut (d = max: none found).
     fn cuts_ahead(&self, p: usize, max: usize) -> usize {
         let n = self.x.len();
-        let (mut d, mut q) = (0, p);
-        while d < max {
-            if q == 0 {
-                if self.is_cut(0) {
-                    return d;
-                }
-                (d, q) = (d + 1, 1);
-                continue;
-            }
-            let end = n.min(q + (max - d));
-            let (sigma, cut) = (self.sigma, self.cut_gap);
+        let (sigma, cut) = (self.sigma, self.cut_gap);
+        self.walk(p, max, 1, |q, left| {
+            let end = n.min(q + left);
             match self.x[q - 1..end]
                 .windows(2)
                 .position(|w| w[1] - w[0] - sigma >= cut)
             {
-                Some(k) => return d + k,
-                None => (d, q) = (d + end - q, if end == n { 0 } else { end }),
+                Some(k) => Ok(k),
+                None => Err((end - q, if end == n { 0 } else { end })),
             }
-        }
-        max
+        })
     }
 
     /// As [`Walk::cuts_ahead`] backwards: pairs p, p - 1, ..., p - d + 1
     /// are not cuts, pair p - d (mod N) is.
     fn cuts_back(&self, p: usize, max: usize) -> usize {
         let n = self.x.len();
+        let (sigma, cut) = (self.sigma, self.cut_gap);
+        self.walk(p, max, n - 1, |q, left| {
+            // Pairs q, q - 1, ..., start (start >= 1).
+            let start = 1.max((q + 1).saturating_sub(left));
+            match self.x[start - 1..=q]
+                .windows(2)
+                .rposition(|w| w[1] - w[0] - sigma >= cut)
+            {
+                Some(k) => Ok(q - (start + k)),
+                None => Err((q + 1 - start, start - 1)),
+            }
+        })
+    }
+
+    /// The walk of [`Walk::cuts_ahead`] and [`Walk::cuts_back`] from pair p,
+    /// at most `max` pairs: the seam pair 0 is tested apart (the walk goes
+    /// on at pair `after_seam`), and `scan(q, left)` scans up to `left`
+    /// pairs from pair q >= 1 within the array: `Ok(k)` if k pairs come
+    /// before a cut, or `Err((k, next))` if k pairs are not cuts and the
+    /// walk goes on at pair `next`.
+    #[inline(always)]
+    fn walk(
+        &self,
+        p: usize,
+        max: usize,
+        after_seam: usize,
+        scan: impl Fn(usize, usize) -> Result<usize, (usize, usize)>,
+    ) -> usize {
         let (mut d, mut q) = (0, p);
         while d < max {
             if q == 0 {
                 if self.is_cut(0) {
                     return d;
                 }
-                (d, q) = (d + 1, n - 1);
+                (d, q) = (d + 1, after_seam);
                 continue;
             }
-            // Pairs q, q - 1, ..., start (start >= 1).
-            let start = 1.max((q + 1).saturating_sub(max - d));
-            let (sigma, cut) = (self.sigma, self.cut_gap);
-            match self.x[start - 1..=q]
-                .windows(2)
-                .rposition(|w| w[1] - w[0] - sigma >= cut)
-            {
-                Some(k) => return d + (q - (start + k)),
-                None => (d, q) = (d + q + 1 - start, start - 1),
+            match scan(q, max - d) {
+                Ok(k) => return d + k,
+                Err((k, next)) => (d, q) = (d + k, next),
             }
         }
         max
@@ -130,14 +143,14 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
         self.segments.clear();
         self.order.clear();
         if self.candidates.is_empty() {
-            if self.andersen.is_some() {
+            if self.redraws.is_some() {
                 // Redraws (free rods, or no pair closing): one loop.
                 self.segments.push(Segment::ring(n, 0..0));
             }
             return;
         }
-        // Andersen redraws leave the velocity range: no cuts, one ring.
-        let cut_gap = if self.andersen.is_some() || !self.segmented {
+        // Redraws leave the velocity range: no cuts, one ring.
+        let cut_gap = if self.redraws.is_some() || !self.segmented {
             f64::INFINITY
         } else {
             // Rounding margin: relative on the bound, absolute on positions.
