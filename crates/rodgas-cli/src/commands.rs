@@ -1,9 +1,7 @@
 //! The subcommands. Each returns `Ok(Outcome)` or an error that `main`
 //! prints on one line as `error: ...` with exit status 2.
 
-use crate::output::{
-    fmt_estimate, fmt_human, render, state_point_line, write_run, Named, Staging, Summary,
-};
+use crate::output::{fmt_estimate, fmt_human, render, state_point_line};
 use crate::point::{simulate, PointSpec};
 use crate::progress::Bar;
 use crate::settings::{sweepable_keys, ControlArgs, PhysicsArgs, Settings, Value};
@@ -12,6 +10,7 @@ use crate::theory_adapter;
 use anyhow::{anyhow, bail, Context, Result};
 use clap::{Args, Parser, Subcommand};
 use rodgas::observe::ObserverConfig;
+use rodgas::results::{Named, Observable, Staging, Summary};
 use std::io::Write;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -157,7 +156,7 @@ pub fn run(args: &RunArgs, stop: &AtomicBool) -> Result<Outcome> {
     let complete = sim.summary.run.info.complete;
     let mut text = render(&sim.summary);
     if let (Some(staging), Some(dir)) = (staging, &args.out) {
-        write_run(staging, &sim.summary, &sim.tables)?;
+        staging.write(&sim)?;
         text.push_str(&format!(
             "\nwrote {} (summary.json{})\n",
             dir.display(),
@@ -169,7 +168,7 @@ pub fn run(args: &RunArgs, stop: &AtomicBool) -> Result<Outcome> {
                     sim.tables.len(),
                     sim.tables
                         .iter()
-                        .map(|t| t.name.as_str())
+                        .map(|t| t.name())
                         .collect::<Vec<_>>()
                         .join(", ")
                 )
@@ -326,10 +325,7 @@ pub fn sweep(args: &SweepArgs, stop: &AtomicBool) -> Result<Outcome> {
     }
     match manifest.collect(&out) {
         Ok(summaries) => {
-            crate::output::write_atomic(
-                &out.join(SWEEP_CSV),
-                &sweep::sweep_csv(&key, &summaries)?,
-            )?;
+            sweep::write_file(&out.join(SWEEP_CSV), &sweep::sweep_csv(&key, &summaries)?)?;
             print_out(&render_sweep(&key, &manifest, &summaries))?;
             print_out(&format!("\nwrote {}\n", out.join(SWEEP_CSV).display()))?;
         }
@@ -362,10 +358,15 @@ fn merge(args: &SweepArgs, dir: &std::path::Path) -> Result<Outcome> {
 }
 
 fn render_sweep(key: &str, m: &Manifest, summaries: &[Summary]) -> String {
-    let mut names: Vec<&str> = ["temperature", "pressure", "collision_rate"]
-        .into_iter()
-        .filter(|n| summaries.iter().any(|s| s.observables.get(n).is_some()))
-        .collect();
+    let mut names: Vec<&str> = [
+        Observable::Temperature,
+        Observable::Pressure,
+        Observable::CollisionRate,
+    ]
+    .into_iter()
+    .filter(|&o| summaries.iter().any(|s| s.get(o).is_some()))
+    .map(Observable::name)
+    .collect();
     if names.is_empty() {
         if let Some(s) = summaries.first() {
             names = s.observables.names().take(3).collect();

@@ -7,8 +7,9 @@
 //! the library and writes files.
 //!
 //! - [`settings`]: raw flags and TOML -> validated `Params`/`Controls`/`ObserverConfig`;
-//! - [`point`]: run one state point into a [`output::Summary`] and its tables;
-//! - [`output`]: summary.json, CSV and NPY writers, atomic folder commits, the stdout table;
+//! - [`point`]: run one state point into a [`rodgas::results::RunFolder`]
+//!   (summary.json and its tables, written and read by `rodgas::results`);
+//! - [`output`]: numbers and the run's table for people (stdout);
 //! - [`sweep`]: [`sweep::run_points`] (parallel, reusable, resumable) and sweep.csv;
 //! - [`commands`]: the subcommands and their clap definitions.
 

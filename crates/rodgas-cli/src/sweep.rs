@@ -15,12 +15,11 @@
 //! OUT/points/<k>_<key>=<value>/  summary.json, NAME.csv, NAME.npy per point
 //! ```
 
-use crate::output::{fmt_csv, write_atomic, write_run, Staging, Summary};
 use crate::point::{simulate, PointSpec};
 use crate::progress::Bar;
 use anyhow::{anyhow, bail, Context, Result};
 use rayon::prelude::*;
-use rodgas::observe::{Column, Table};
+use rodgas::results::{fmt_csv, load_table, Staging, Summary, Table, TableKind, SUMMARY};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -61,46 +60,16 @@ pub struct PointResult {
 }
 
 impl PointResult {
-    /// A table of this point, read back from its CSV (units from summary.json).
-    pub fn table(&self, name: &str) -> Result<Table> {
-        read_table(&self.dir, &self.summary, name)
+    /// A table of this point, read back from its folder.
+    pub fn table(&self, kind: TableKind) -> Result<Table> {
+        Ok(load_table(&self.dir, &self.summary, kind)?)
     }
 }
 
-/// Read a table written by a run from `dir/NAME.csv`.
-pub fn read_table(dir: &Path, summary: &Summary, name: &str) -> Result<Table> {
-    let info = summary
-        .tables
-        .get(name)
-        .ok_or_else(|| anyhow!("{} has no table {name}", dir.display()))?;
-    let path = dir.join(format!("{name}.csv"));
-    let mut r =
-        csv::Reader::from_path(&path).with_context(|| format!("cannot read {}", path.display()))?;
-    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); info.columns.len()];
-    for rec in r.records() {
-        let rec = rec.with_context(|| format!("cannot read {}", path.display()))?;
-        for (c, field) in cols.iter_mut().zip(rec.iter()) {
-            c.push(
-                field
-                    .parse()
-                    .with_context(|| format!("{}: bad number {field}", path.display()))?,
-            );
-        }
-    }
-    Ok(Table {
-        name: name.to_string(),
-        columns: info
-            .columns
-            .iter()
-            .zip(&info.units)
-            .zip(cols)
-            .map(|((n, u), values)| Column {
-                name: n.clone(),
-                unit: u.clone(),
-                values,
-            })
-            .collect(),
-    })
+/// Write a file atomically (see [`rodgas::results::write_atomic`]).
+pub fn write_file(path: &Path, bytes: &[u8]) -> Result<()> {
+    rodgas::results::write_atomic(path, bytes)
+        .with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// How [`run_points`] runs.
@@ -121,7 +90,7 @@ pub struct RunOptions<'a> {
 
 /// Whether `dir/summary.json` holds a finished run of `spec`.
 pub fn finished_summary(dir: &Path, spec: &PointSpec) -> Option<Summary> {
-    let s = Summary::read(&dir.join("summary.json")).ok()?;
+    let s = Summary::read(&dir.join(SUMMARY)).ok()?;
     s.is_finished_run_of(&spec.params, &spec.controls, &spec.observers)
         .then_some(s)
 }
@@ -194,7 +163,7 @@ pub fn run_points(points: &[PointSpec], out: &Path, opts: &RunOptions) -> Result
                 !opts.stop.load(Ordering::SeqCst)
             })?;
             let complete = sim.summary.run.info.complete;
-            write_run(staging, &sim.summary, &sim.tables)?;
+            staging.write(&sim)?;
             let mut n = finished.lock().unwrap();
             *n += 1;
             bar.set_message(format!("{}/{to_run} points", *n));
@@ -275,7 +244,7 @@ impl Manifest {
     pub fn write(&self, out: &Path) -> Result<()> {
         let mut v = serde_json::to_vec_pretty(self)?;
         v.push(b'\n');
-        write_atomic(&out.join(MANIFEST), &v)
+        write_file(&out.join(MANIFEST), &v)
     }
 
     /// The finished summaries of every point, or an error listing the
@@ -372,7 +341,7 @@ pub fn sweep_csv(swept: &str, summaries: &[Summary]) -> Result<Vec<u8>> {
 pub fn merge(out: &Path) -> Result<(Manifest, Vec<Summary>)> {
     let m = Manifest::read(out)?;
     let summaries = m.collect(out)?;
-    write_atomic(&out.join(SWEEP_CSV), &sweep_csv(&m.swept, &summaries)?)?;
+    write_file(&out.join(SWEEP_CSV), &sweep_csv(&m.swept, &summaries)?)?;
     Ok((m, summaries))
 }
 

@@ -417,7 +417,7 @@ fn run_out_writes_well_formed_summary_and_tables() {
             })
             .collect();
         let npy = std::fs::read(out.join(format!("{name}.npy"))).unwrap();
-        let ((rows, ncols), off) = rodgas_cli::output::parse_npy_header(&npy).unwrap();
+        let ((rows, ncols), off) = rodgas::results::parse_npy_header(&npy).unwrap();
         assert_eq!(
             (rows, ncols),
             (info["rows"].as_u64().unwrap() as usize, cols.len())
@@ -819,12 +819,22 @@ fn ctrl_c_writes_partial_results_and_exits_130() {
 fn numpy_reads_the_npy_files() {
     let tmp = tempfile::tempdir().unwrap();
     // a synthetic table with awkward values
-    let t = rodgas::observe::Table::new("synthetic")
-        .with("a", "1", vec![0.1, -2.5e-300, f64::NAN])
-        .with("b", "1", vec![1e300, 0.0, -0.0]);
+    use rodgas::results::{Column, Table, TableKind};
+    let col = |name: &str, values: Vec<f64>| Column {
+        name: name.into(),
+        unit: "1".into(),
+        values,
+    };
+    let t = Table {
+        kind: TableKind::Msd,
+        columns: vec![
+            col("a", vec![0.1, -2.5e-300, f64::NAN]),
+            col("b", vec![1e300, 0.0, -0.0]),
+        ],
+    };
     std::fs::write(
         tmp.path().join("synthetic.npy"),
-        rodgas_cli::output::table_npy(&t),
+        rodgas::results::table_npy(&t),
     )
     .unwrap();
     let script = format!(

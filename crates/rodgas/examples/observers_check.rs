@@ -1,6 +1,6 @@
 //! Observers at the paper's state point (N = 1000, L = 1000, sigma = 0.2,
-//! gamma = 0.2, T_b = 1): the numbers of issue 3's closing note and the
-//! cost of the observers against the bare engine.
+//! gamma = 0.2, T_b = 1): every observer's headline numbers against the
+//! closed forms, and the cost of the observers against the bare engine.
 //!
 //! cargo run --release -p rodgas --example observers_check -- [r] [time] [warmup] [bare|all|both] [csv-dir]
 //!
@@ -13,8 +13,9 @@
 //! and prints the CPU-time ratio (Linux: this thread's CPU time from
 //! /proc/thread-self/schedstat, so other jobs on the machine matter less).
 
-use rodgas::observe::{build, Observer, ObserverConfig, Report, Table, Thermo};
-use rodgas::{run, Controls, Estimate, Params};
+use rodgas::observe::{build, Observer, ObserverConfig, Thermo};
+use rodgas::results::{table_csv, Observable, TableKind};
+use rodgas::{run, Controls, Params};
 use std::f64::consts::PI;
 
 fn cpu_seconds() -> f64 {
@@ -28,43 +29,6 @@ fn cpu_seconds() -> f64 {
                 .unwrap()
                 .as_secs_f64()
         })
-}
-
-fn table<'a>(reports: &'a [Report], name: &str) -> &'a Table {
-    reports
-        .iter()
-        .flat_map(|r| &r.tables)
-        .find(|t| t.name == name)
-        .unwrap()
-}
-
-fn scalar(reports: &[Report], name: &str) -> Estimate {
-    reports
-        .iter()
-        .flat_map(|r| &r.scalars)
-        .find(|s| s.name == name)
-        .unwrap()
-        .value
-}
-
-fn write_csv(dir: &str, t: &Table) {
-    let mut s = t
-        .columns
-        .iter()
-        .map(|c| c.name.as_str())
-        .collect::<Vec<_>>()
-        .join(",");
-    s.push('\n');
-    for i in 0..t.rows() {
-        let row: Vec<String> = t
-            .columns
-            .iter()
-            .map(|c| format!("{:e}", c.values[i]))
-            .collect();
-        s.push_str(&row.join(","));
-        s.push('\n');
-    }
-    std::fs::write(format!("{dir}/{}.csv", t.name), s).unwrap();
 }
 
 /// Percus's exact S(k) of hard rods (paper Eq. sk_elastic).
@@ -130,31 +94,31 @@ fn main() {
         "all observers: {all_cpu:.2} s CPU; ratio {:.3}",
         all_cpu / bare_cpu
     );
-    let rep = &out.reports;
     if let Some(dir) = csv {
         std::fs::create_dir_all(dir).unwrap();
-        for t in rep.iter().flat_map(|r| &r.tables) {
-            write_csv(dir, t);
+        for t in out.reports.iter().flat_map(|r| &r.tables) {
+            std::fs::write(format!("{dir}/{}", t.kind.csv_file()), table_csv(t)).unwrap();
         }
     }
-    let pe = |name: &str| {
-        let e = scalar(rep, name);
-        println!("{name:36} {:.5} ± {:.5}", e.mean, e.stderr);
+    let table = |kind: TableKind| out.table(kind).unwrap();
+    let pe = |o: Observable| {
+        let e = out.get(o).unwrap();
+        println!("{:36} {:.5} ± {:.5}", o.name(), e.mean, e.stderr);
         e
     };
-    let tg = pe("temperature");
-    let m2 = pe("velocity_moment_2");
-    pe("velocity_moment_4");
-    pe("kurtosis");
-    pe("velocity_pdf_outside_fraction");
-    pe("spacing_pdf_outside_fraction");
-    pe("mean_collision_interval");
-    pe("collision_time_pdf_outside_fraction");
-    pe("collision_rate");
+    let tg = pe(Observable::Temperature);
+    let m2 = pe(Observable::VelocityMoment2);
+    pe(Observable::VelocityMoment4);
+    pe(Observable::Kurtosis);
+    pe(Observable::VelocityPdfOutsideFraction);
+    pe(Observable::SpacingPdfOutsideFraction);
+    pe(Observable::MeanCollisionInterval);
+    pe(Observable::CollisionTimePdfOutsideFraction);
+    pe(Observable::CollisionRate);
     let _ = m2;
     let rho = p.density();
     let lambda = p.mean_free_path();
-    let sk = table(rep, "structure_factor");
+    let sk = table(TableKind::StructureFactor);
     println!("S(k), smallest k (elastic Percus value alongside):");
     for i in 0..5 {
         let k = sk.column("k").unwrap()[i];
@@ -165,7 +129,7 @@ fn main() {
             percus(k, rho, p.sigma)
         );
     }
-    let sv = table(rep, "velocity_structure");
+    let sv = table(TableKind::VelocityStructure);
     println!(
         "S_v(k), smallest k (elastic: T_b/m = {}; measured <v^2> = {:.4}):",
         p.bath_temperature, tg.mean
@@ -178,7 +142,7 @@ fn main() {
             sv.column("stderr").unwrap()[i]
         );
     }
-    let sp = table(rep, "spacing_pdf");
+    let sp = table(TableKind::SpacingPdf);
     println!("spacing pdf vs exponential exp(-(dx - sigma)/lambda)/lambda (bin averages), lambda = {lambda}:");
     let (dx, pdf, err) = (
         sp.column("dx").unwrap(),
@@ -198,7 +162,7 @@ fn main() {
             pdf[i] / expo
         );
     }
-    let ct = table(rep, "collision_time_pdf");
+    let ct = table(TableKind::CollisionTimePdf);
     println!("collision-time pdf (first bins, and at t = 5, 10 tau_c):");
     for i in [0usize, 1, 2, 50, 100] {
         println!(
@@ -208,7 +172,7 @@ fn main() {
             ct.column("stderr").unwrap()[i]
         );
     }
-    let msd = table(rep, "msd");
+    let msd = table(TableKind::Msd);
     let d0 = p.bath_temperature / (p.mass * p.gamma);
     // Elastic single file with the free OU ghost MSD W(t) (see
     // tests/observers_physics.rs): 2 lambda sqrt(W/(2 pi)) -> Harris.

@@ -14,18 +14,32 @@
 //!   Ornstein-Uhlenbeck flights; it changes the [`State`];
 //! - [`observe::Observer`]: read-only measurements such as [`observe::Thermo`];
 //! - [`run::run`]: warm-up, production, block-averaged errors;
+//! - [`results`]: typed observables ([`results::Observable`],
+//!   [`results::TableKind`]), the run summary and the run folder (write and
+//!   [`results::load`]);
 //! - [`theory`]: the closed forms, each citing its source.
 //!
 //! ```
-//! use rodgas::{observe::{Observer, Thermo}, run, Controls, Params};
+//! use rodgas::observe::{Observer, ObserverConfig, Thermo};
+//! use rodgas::results::{Observable, RunFolder};
+//! use rodgas::{run, Controls, Params};
 //! let p = Params { n: 20, length: 20.0, restitution: 1.0, ..Params::default() };
 //! let c = Controls { warmup: 20.0, time: 200.0, dt: Some(0.01), seed: 3, ..Controls::default() };
 //! let layout = run::layout(&p, &c).unwrap();
 //! let mut thermo = Thermo::new(&layout);
 //! let out = run::run(&p, &c, &mut [&mut thermo as &mut dyn Observer], |_| true).unwrap();
-//! let t = out.reports[0].scalars.iter().find(|s| s.name == "temperature").unwrap();
+//! let t = out.get(Observable::Temperature).unwrap();
 //! // Elastic rods in a Kramers bath equilibrate at T_g = T_b = 1.
-//! assert!((t.value.mean - 1.0).abs() < 6.0 * t.value.stderr + 0.05);
+//! assert!((t.mean - 1.0).abs() < 6.0 * t.stderr + 0.05);
+//!
+//! // The run folder (summary.json, NAME.csv, NAME.npy) and back.
+//! let dir = std::env::temp_dir().join(format!("rodgas-doc-{}", std::process::id()));
+//! let folder = RunFolder::from_outcome(&p, &c, &ObserverConfig::scalars_only(), out, 0.0);
+//! rodgas::results::write(&dir, &folder).unwrap();
+//! let back = rodgas::results::load(&dir).unwrap();
+//! assert_eq!(back.get(Observable::Temperature), Some(t));
+//! assert_eq!(back.summary.observables.get("temperature").unwrap().unit, Observable::Temperature.unit());
+//! std::fs::remove_dir_all(&dir).unwrap();
 //! ```
 
 pub mod bath;
@@ -35,6 +49,7 @@ pub mod noise;
 pub mod observe;
 pub mod params;
 pub mod queue;
+pub mod results;
 pub mod run;
 pub mod state;
 pub mod stats;

@@ -1,9 +1,40 @@
 //! The run loop: warm-up, production, observers, progress and interruption.
 
 use crate::engine::{Counters, Engine, EngineError};
-use crate::observe::{Layout, Observer, Report, StepInfo};
+use crate::observe::{Observer, StepInfo};
 use crate::params::{Controls, ParamError, Params};
+use crate::results::{Observable, Report, Table, TableKind};
+use crate::stats::Estimate;
 use serde::{Deserialize, Serialize};
+
+/// How the production run is laid out in time; fixed before it starts so
+/// observers can size their accumulators.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Layout {
+    /// Bath step tau \[time\].
+    pub dt: f64,
+    /// Warm-up steps (not observed).
+    pub warmup_steps: u64,
+    /// Number of blocks for error bars.
+    pub blocks: usize,
+    /// Steps per block; production = blocks * steps_per_block steps.
+    pub steps_per_block: u64,
+}
+
+impl Layout {
+    pub fn production_steps(&self) -> u64 {
+        self.blocks as u64 * self.steps_per_block
+    }
+    /// Observed time t_obs \[time\].
+    pub fn production_time(&self) -> f64 {
+        self.production_steps() as f64 * self.dt
+    }
+    /// Block of a production step.
+    #[inline]
+    pub fn block_of(&self, production_step: u64) -> usize {
+        ((production_step / self.steps_per_block) as usize).min(self.blocks - 1)
+    }
+}
 
 /// The time layout of a run from its parameters: warm-up steps, blocks and
 /// steps per block (production is rounded to whole blocks).
@@ -59,6 +90,19 @@ pub struct RunOutcome {
     pub run: RunInfo,
     pub counters: Counters,
     pub reports: Vec<Report>,
+}
+
+impl RunOutcome {
+    /// A scalar's value from the first observer that reported it (as in
+    /// `summary.json`).
+    pub fn get(&self, observable: Observable) -> Option<Estimate> {
+        self.reports.iter().find_map(|r| r.get(observable))
+    }
+
+    /// A table from the first observer that reported it.
+    pub fn table(&self, kind: TableKind) -> Option<&Table> {
+        self.reports.iter().find_map(|r| r.table(kind))
+    }
 }
 
 /// Run a state point: warm-up, then `layout.production_steps()` observed

@@ -3,22 +3,15 @@
 //! check is a z-score against the block-averaged standard error plus a
 //! relative bound.
 
-use rodgas::observe::{Observer, Thermo};
+use rodgas::observe::{build, Observer, ObserverConfig, Thermo};
+use rodgas::results::Observable;
 use rodgas::{run, BathKind, Controls, Estimate, Params};
 
-fn scalars(p: &Params, c: &Controls) -> impl Fn(&str) -> Estimate {
+fn scalars(p: &Params, c: &Controls) -> impl Fn(Observable) -> Estimate {
     let layout = run::layout(p, c).unwrap();
     let mut thermo = Thermo::new(&layout);
     let out = run::run(p, c, &mut [&mut thermo as &mut dyn Observer], |_| true).unwrap();
-    let report = out.reports[0].clone();
-    move |name: &str| {
-        report
-            .scalars
-            .iter()
-            .find(|s| s.name == name)
-            .unwrap_or_else(|| panic!("no {name}"))
-            .value
-    }
+    move |o: Observable| out.get(o).unwrap_or_else(|| panic!("no {o}"))
 }
 
 /// |value - expected| < 6 stderr and < `rel` relative (HOOMD's assert_close).
@@ -47,30 +40,31 @@ fn assert_close(name: &str, e: Estimate, expected: f64, rel: f64) {
 
 /// Exact results for N elastic rods on a ring at temperature T (DESIGN §4):
 /// P = T (1/L + (N-1)/(L - N sigma)) from the configurational integral
-/// L F^{N-1}/(N-1)!; collision rate per rod (N-1)/F sqrt(T/(pi m)) (contact
-/// density of one gap, (N-1)/F, times the mean approach speed of two
-/// Maxwellians sqrt(T/(pi m))); kurtosis 3; energy fluctuation 2/N.
+/// L F^{N-1}/(N-1)!; `collision_rate` (each collision once, M_c/(N t_obs):
+/// the rate of one neighbour pair) (N-1)/F sqrt(T/(pi m)) (contact density
+/// of one gap, (N-1)/F, times the mean approach speed of two Maxwellians
+/// sqrt(T/(pi m))); kurtosis 3; energy fluctuation 2/N.
 fn check_equilibrium(p: &Params, c: &Controls, rel: f64) {
     let s = scalars(p, c);
     let (n, t) = (p.n as f64, p.bath_temperature);
     let f = p.free_length();
-    assert_close("temperature", s("temperature"), t, rel);
+    assert_close("temperature", s(Observable::Temperature), t, rel);
     assert_close(
         "pressure",
-        s("pressure"),
+        s(Observable::Pressure),
         t * (1.0 / p.length + (n - 1.0) / f),
         rel,
     );
     assert_close(
         "collision_rate",
-        s("collision_rate"),
+        s(Observable::CollisionRate),
         (n - 1.0) / f * (t / (std::f64::consts::PI * p.mass)).sqrt(),
         rel,
     );
-    assert_close("kurtosis", s("kurtosis"), 3.0, rel);
+    assert_close("kurtosis", s(Observable::Kurtosis), 3.0, rel);
     assert_close(
         "energy_fluctuation",
-        s("energy_fluctuation"),
+        s(Observable::EnergyFluctuation),
         2.0 / n,
         5.0 * rel,
     );
@@ -150,13 +144,71 @@ fn free_mode_is_exact_ou() {
         ..Controls::default()
     };
     let s = scalars(&p, &c);
-    assert_close("temperature", s("temperature"), 1.0, 0.01);
-    assert_close("kurtosis", s("kurtosis"), 3.0, 0.01);
+    assert_close("temperature", s(Observable::Temperature), 1.0, 0.01);
+    assert_close("kurtosis", s(Observable::Kurtosis), 3.0, 0.01);
     assert_close(
         "energy_fluctuation",
-        s("energy_fluctuation"),
+        s(Observable::EnergyFluctuation),
         2.0 / 200.0,
         0.05,
     );
-    assert_eq!(s("collision_rate").mean, 0.0);
+    assert_eq!(s(Observable::CollisionRate).mean, 0.0);
+}
+
+/// `rod_collision_rate` = 2 M_c/(N t_obs) and `mean_collision_interval` (a
+/// rod's own mean time tau between two of its collisions) are inverses.
+/// Per rod the intervals span t_last - t_first in k - 1 intervals, so the
+/// product is (k/T)(T - 2 tau)/(k - 1) = 1 - tau/T + O((tau/T)^2) (the
+/// first and last, cut intervals: forward and backward recurrence times of
+/// mean tau for exponential free times, elastic rods). `collision_rate`
+/// counts each collision once: its product with tau is half of that.
+#[test]
+fn rod_collision_rate_is_the_inverse_of_a_rods_mean_interval() {
+    let p = Params {
+        n: 100,
+        length: 100.0,
+        restitution: 1.0,
+        ..Params::default()
+    };
+    let c = Controls {
+        warmup: 50.0,
+        time: 3_000.0,
+        seed: 15,
+        ..Controls::default()
+    };
+    let cfg = ObserverConfig {
+        collision_time_pdf: true,
+        ..ObserverConfig::scalars_only()
+    };
+    let layout = run::layout(&p, &c).unwrap();
+    let mut obs = build(&p, &layout, &cfg);
+    let mut refs: Vec<&mut dyn Observer> = obs
+        .iter_mut()
+        .map(|o| o.as_mut() as &mut dyn Observer)
+        .collect();
+    let out = run::run(&p, &c, &mut refs, |_| true).unwrap();
+    let rod = out.get(Observable::RodCollisionRate).unwrap();
+    let pair = out.get(Observable::CollisionRate).unwrap();
+    let tau = out.get(Observable::MeanCollisionInterval).unwrap();
+    assert_eq!(rod.mean, 2.0 * pair.mean);
+    assert_eq!(rod.stderr, 2.0 * pair.stderr);
+    // Relative error of the product from the two relative errors in
+    // quadrature: an upper bound, the two estimates being anti-correlated
+    // (more collisions in a block, shorter intervals).
+    let rel = ((rod.stderr / rod.mean).powi(2) + (tau.stderr / tau.mean).powi(2)).sqrt();
+    let product = Estimate::new(rod.mean * tau.mean, rod.mean * tau.mean * rel);
+    let expected = 1.0 - tau.mean / layout.production_time();
+    assert_close(
+        "rod_collision_rate * mean_collision_interval",
+        product,
+        expected,
+        0.01,
+    );
+    let half = Estimate::new(pair.mean * tau.mean, product.stderr / 2.0);
+    assert_close(
+        "collision_rate * mean_collision_interval",
+        half,
+        expected / 2.0,
+        0.01,
+    );
 }

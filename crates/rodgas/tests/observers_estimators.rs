@@ -14,8 +14,9 @@ use rodgas::observe::structure::ModesMethod;
 use rodgas::observe::Scales;
 use rodgas::observe::{
     build, Collision, CollisionTimePdf, DensityModes, Layout, Msd, Observer, ObserverConfig,
-    Report, SpacingPdf, StepInfo, StructureFactor, Table, VelocityPdf, VelocityStructure,
+    SpacingPdf, StepInfo, StructureFactor, VelocityPdf, VelocityStructure,
 };
+use rodgas::results::{Observable, Report, Table, TableKind};
 use rodgas::stats::{jackknife, Estimate};
 use rodgas::{BathKind, Params, State};
 use rustfft::num_complex::Complex64;
@@ -54,17 +55,17 @@ fn state(x: Vec<f64>, v: Vec<f64>, length: f64, sigma: f64) -> State {
     }
 }
 
-fn table<'a>(r: &'a Report, name: &str) -> &'a Table {
-    r.tables.iter().find(|t| t.name == name).unwrap()
+fn table(r: &Report, kind: TableKind) -> &Table {
+    r.table(kind).unwrap_or_else(|| panic!("no table {kind}"))
 }
 
 fn col<'a>(t: &'a Table, name: &str) -> &'a [f64] {
     t.column(name)
-        .unwrap_or_else(|| panic!("{} has no column {name}", t.name))
+        .unwrap_or_else(|| panic!("{} has no column {name}", t.kind))
 }
 
-fn scalar(r: &Report, name: &str) -> Estimate {
-    r.scalars.iter().find(|s| s.name == name).unwrap().value
+fn scalar(r: &Report, o: Observable) -> Estimate {
+    r.get(o).unwrap_or_else(|| panic!("no scalar {o}"))
 }
 
 /// Hard-rod-like configuration: sorted positions with gaps >= sigma,
@@ -155,7 +156,7 @@ fn structure_factor_observer_matches_direct_block_averages() {
         }
     }
     let r = obs.report(&Params::default(), &lay);
-    let t = table(&r, "structure_factor");
+    let t = table(&r, TableKind::StructureFactor);
     assert_eq!(t.rows(), n_max);
     let (k, s, e) = (col(t, "k"), col(t, "s"), col(t, "stderr"));
     for m in 0..n_max {
@@ -216,7 +217,7 @@ fn velocity_structure_fft_matches_direct_sum() {
             }
         }
         let r = obs.report(&Params::default(), &lay);
-        let t = table(&r, "velocity_structure");
+        let t = table(&r, TableKind::VelocityStructure);
         assert_eq!(t.rows(), w);
         for m in 0..w {
             let vals: Vec<f64> = (0..lay.blocks)
@@ -287,7 +288,7 @@ fn msd_multiple_tau_equals_sum_over_its_origins() {
         let n = 5;
         let path = random_walk(&mut rng, n, steps);
         let r = drive_msd_spaced(&lay, &path, base, every, spacing);
-        let t = table(&r, "msd");
+        let t = table(&r, TableKind::Msd);
         let samples: Vec<usize> = (0..steps).step_by(every as usize).collect();
         let mut expected_rows = 0;
         let mut level_scale = 1usize;
@@ -369,7 +370,7 @@ fn msd_of_ballistic_motion_equals_all_origin_average() {
         .map(|s| (0..n).map(|i| 5.0 * i as f64 + b[i] * s as f64).collect())
         .collect();
     let r = drive_msd(&lay, &path, 5, 1);
-    let t = table(&r, "msd");
+    let t = table(&r, TableKind::Msd);
     let b2 = b.iter().map(|x| x * x).sum::<f64>() / n as f64;
     for (&tt, &m) in col(t, "t").iter().zip(col(t, "msd")) {
         let lag = tt / lay.dt;
@@ -394,7 +395,7 @@ fn msd_of_random_walk_agrees_with_all_origin_average() {
     let n = 20;
     let path = random_walk(&mut rng, n, lay.production_steps() as usize);
     let r = drive_msd(&lay, &path, 8, 1);
-    let t = table(&r, "msd");
+    let t = table(&r, TableKind::Msd);
     for row in 0..t.rows() {
         let lag = (col(t, "t")[row] / lay.dt).round();
         let (m, e) = (col(t, "msd")[row], col(t, "stderr")[row]);
@@ -439,8 +440,8 @@ fn msd_default_origins_are_a_twentieth_of_the_velocity_time() {
     };
     let samples = lay.production_steps();
     // Origins at lag 1 sample: multiples of s below samples - 1.
-    let origins_at_lag_1 = |r: &Report| col(table(r, "msd"), "n_origins")[0];
-    let lag_1 = |r: &Report| col(table(r, "msd"), "t")[0];
+    let origins_at_lag_1 = |r: &Report| col(table(r, TableKind::Msd), "n_origins")[0];
+    let lag_1 = |r: &Report| col(table(r, TableKind::Msd), "t")[0];
     let r = built_msd(&p, &lay, ObserverConfig::all());
     assert!(
         (lag_1(&r) - lay.dt).abs() < 1e-15,
@@ -531,7 +532,7 @@ fn velocity_pdf_matches_direct_counts() {
         }
     }
     let r = obs.report(&Params::default(), &lay);
-    let t = table(&r, "velocity_pdf");
+    let t = table(&r, TableKind::VelocityPdf);
     for k in 0..bins {
         let vals: Vec<f64> = (0..lay.blocks)
             .map(|b| counts[b][k] / (totals[b] * w))
@@ -544,19 +545,21 @@ fn velocity_pdf_matches_direct_counts() {
     for p in 0..5 {
         let vals: Vec<f64> = (0..lay.blocks).map(|b| mom[b][p] / samples[b]).collect();
         let want = Estimate::of_samples(&vals);
-        let name = if p < 4 {
-            format!("velocity_moment_{}", p + 1)
-        } else {
-            "velocity_pdf_outside_fraction".to_string()
-        };
-        let got = scalar(&r, &name);
+        let name = [
+            Observable::VelocityMoment1,
+            Observable::VelocityMoment2,
+            Observable::VelocityMoment3,
+            Observable::VelocityMoment4,
+            Observable::VelocityPdfOutsideFraction,
+        ][p];
+        let got = scalar(&r, name);
         assert!((got.mean - want.mean).abs() < 1e-12, "{name}");
         assert!((got.stderr - want.stderr).abs() < 1e-12, "{name}");
     }
     // The Gaussian column: bin averages of N(<v>, <v^2> - <v>^2), which sum
     // to the probability mass inside the range.
-    let m1 = scalar(&r, "velocity_moment_1").mean;
-    let var = scalar(&r, "velocity_moment_2").mean - m1 * m1;
+    let m1 = scalar(&r, Observable::VelocityMoment1).mean;
+    let var = scalar(&r, Observable::VelocityMoment2).mean - m1 * m1;
     let g = col(t, "gaussian");
     let x = col(t, "v")[5];
     let point = (-(x - m1).powi(2) / (2.0 * var)).exp() / (2.0 * PI * var).sqrt();
@@ -618,7 +621,7 @@ fn spacing_pdf_matches_direct_counts_with_and_without_sorting() {
             }
         }
         let r = obs.report(&Params::default(), &lay);
-        let t = table(&r, "spacing_pdf");
+        let t = table(&r, TableKind::SpacingPdf);
         let mut inside = 0.0;
         for k in 0..bins {
             let vals: Vec<f64> = (0..lay.blocks)
@@ -632,7 +635,7 @@ fn spacing_pdf_matches_direct_counts_with_and_without_sorting() {
             assert!((col(t, "stderr")[k] - want.stderr).abs() < 1e-12);
             inside += counts.iter().map(|c| c[k]).sum::<f64>();
         }
-        let out = scalar(&r, "spacing_pdf_outside_fraction").mean;
+        let out = scalar(&r, Observable::SpacingPdfOutsideFraction).mean;
         assert!((out - (1.0 - inside / totals.iter().sum::<f64>())).abs() < 1e-12);
     }
 }
@@ -684,7 +687,7 @@ fn collision_time_pdf_matches_direct_intervals() {
         }
     }
     let r = obs.report(&Params::default(), &lay);
-    let t = table(&r, "collision_time_pdf");
+    let t = table(&r, TableKind::CollisionTimePdf);
     let w = hi / bins as f64;
     for k in 0..bins {
         let vals: Vec<f64> = per_block.iter().map(|e| e.0[k] / (e.2 * w)).collect();
@@ -694,9 +697,9 @@ fn collision_time_pdf_matches_direct_intervals() {
     }
     let groups: Vec<Vec<f64>> = per_block.iter().map(|e| vec![e.1, e.2, e.3]).collect();
     let mean = jackknife(&groups, |m| m[0] / m[1]);
-    let got = scalar(&r, "mean_collision_interval");
+    let got = scalar(&r, Observable::MeanCollisionInterval);
     assert!((got.mean - mean.mean).abs() < 1e-12 && (got.stderr - mean.stderr).abs() < 1e-12);
-    let out = scalar(&r, "collision_time_pdf_outside_fraction");
+    let out = scalar(&r, Observable::CollisionTimePdfOutsideFraction);
     assert!((out.mean - jackknife(&groups, |m| m[2] / m[1]).mean).abs() < 1e-12);
 }
 

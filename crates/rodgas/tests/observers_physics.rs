@@ -12,13 +12,15 @@
 // Reference computations index several parallel arrays by bin or lag.
 #![allow(clippy::needless_range_loop)]
 
-use rodgas::observe::{build, Observer, ObserverConfig, Report, Table};
+use rodgas::observe::{build, Observer, ObserverConfig};
+use rodgas::results::{Observable, Table, TableKind};
+use rodgas::run::RunOutcome;
 use rodgas::stats::max_z_bonferroni;
 use rodgas::{run, Controls, Estimate, Params};
 use std::f64::consts::PI;
 
 struct Run {
-    reports: Vec<Report>,
+    out: RunOutcome,
 }
 
 impl Run {
@@ -38,30 +40,21 @@ impl Run {
             .collect();
         let out = run::run(p, c, &mut refs, |_| true).unwrap();
         assert!(out.run.complete);
-        Self {
-            reports: out.reports,
-        }
+        Self { out }
     }
 
-    fn table(&self, name: &str) -> &Table {
-        self.reports
-            .iter()
-            .flat_map(|r| &r.tables)
-            .find(|t| t.name == name)
-            .unwrap_or_else(|| panic!("no table {name}"))
+    fn table(&self, kind: TableKind) -> &Table {
+        self.out
+            .table(kind)
+            .unwrap_or_else(|| panic!("no table {kind}"))
     }
 
-    fn col(&self, table: &str, col: &str) -> Vec<f64> {
+    fn col(&self, table: TableKind, col: &str) -> Vec<f64> {
         self.table(table).column(col).unwrap().to_vec()
     }
 
-    fn scalar(&self, name: &str) -> Estimate {
-        self.reports
-            .iter()
-            .flat_map(|r| &r.scalars)
-            .find(|s| s.name == name)
-            .unwrap_or_else(|| panic!("no scalar {name}"))
-            .value
+    fn scalar(&self, o: Observable) -> Estimate {
+        self.out.get(o).unwrap_or_else(|| panic!("no scalar {o}"))
     }
 }
 
@@ -182,8 +175,14 @@ fn check_elastic_distributions(p: &Params, run: &Run, spacing_rel: f64) {
     let m = p.mass;
     // Velocity pdf: Maxwellian at T_b, moments 0, T/m, 0, 3 (T/m)^2.
     let moments = [0.0, t / m, 0.0, 3.0 * (t / m).powi(2)];
+    let names = [
+        Observable::VelocityMoment1,
+        Observable::VelocityMoment2,
+        Observable::VelocityMoment3,
+        Observable::VelocityMoment4,
+    ];
     for (k, &want) in moments.iter().enumerate() {
-        let e = run.scalar(&format!("velocity_moment_{}", k + 1));
+        let e = run.scalar(names[k]);
         eprintln!(
             "<v^{}> = {:.5} ± {:.5} (exact {want})",
             k + 1,
@@ -193,13 +192,13 @@ fn check_elastic_distributions(p: &Params, run: &Run, spacing_rel: f64) {
         let rel = if want != 0.0 { Some(0.02) } else { None };
         assert_close(&format!("<v^{}>", k + 1), e.mean, e.stderr, want, 6.0, rel);
     }
-    let kurt = run.scalar("kurtosis");
+    let kurt = run.scalar(Observable::Kurtosis);
     eprintln!("kurtosis = {:.4} ± {:.4}", kurt.mean, kurt.stderr);
     assert_close("kurtosis", kurt.mean, kurt.stderr, 3.0, 6.0, Some(0.02));
     let (v, pdf, err) = (
-        run.col("velocity_pdf", "v"),
-        run.col("velocity_pdf", "pdf"),
-        run.col("velocity_pdf", "stderr"),
+        run.col(TableKind::VelocityPdf, "v"),
+        run.col(TableKind::VelocityPdf, "pdf"),
+        run.col(TableKind::VelocityPdf, "stderr"),
     );
     let w = v[1] - v[0];
     let mut z = Vec::new();
@@ -225,15 +224,15 @@ fn check_elastic_distributions(p: &Params, run: &Run, spacing_rel: f64) {
     }
     let (max, chi2) = z_summary("velocity pdf vs Maxwellian", &z);
     assert!(max < 6.0 && chi2 < 2.0);
-    let gauss = run.col("velocity_pdf", "gaussian");
+    let gauss = run.col(TableKind::VelocityPdf, "gaussian");
     let i0 = v.len() / 2;
     assert!((gauss[i0] / maxwell_bin(t, m, v[i0] - w / 2.0, v[i0] + w / 2.0) - 1.0).abs() < 0.02);
 
     // Spacing pdf: finite-N exact form, bin by bin.
     let (dx, pdf, err) = (
-        run.col("spacing_pdf", "dx"),
-        run.col("spacing_pdf", "pdf"),
-        run.col("spacing_pdf", "stderr"),
+        run.col(TableKind::SpacingPdf, "dx"),
+        run.col(TableKind::SpacingPdf, "pdf"),
+        run.col(TableKind::SpacingPdf, "stderr"),
     );
     let w = dx[1] - dx[0];
     let free = p.free_length();
@@ -259,8 +258,8 @@ fn check_elastic_distributions(p: &Params, run: &Run, spacing_rel: f64) {
 
     // S_v(k) flat at T_b/m (independent Maxwellian velocities).
     let (s_v, err) = (
-        run.col("velocity_structure", "s_v"),
-        run.col("velocity_structure", "stderr"),
+        run.col(TableKind::VelocityStructure, "s_v"),
+        run.col(TableKind::VelocityStructure, "stderr"),
     );
     let z: Vec<f64> = s_v.iter().zip(&err).map(|(s, e)| (s - t / m) / e).collect();
     let (max, chi2) = z_summary("S_v(k) vs T_b/m", &z);
@@ -272,7 +271,7 @@ fn check_elastic_distributions(p: &Params, run: &Run, spacing_rel: f64) {
     // per-rod collision frequency 2 (N-1)/F sqrt(T/(pi m)) (contact density
     // of a gap times the mean approach speed, two rods per collision).
     let want = free / (2.0 * (p.n as f64 - 1.0)) * (PI * m / t).sqrt();
-    let e = run.scalar("mean_collision_interval");
+    let e = run.scalar(Observable::MeanCollisionInterval);
     eprintln!(
         "mean collision interval {:.5} ± {:.5} vs {want:.5}",
         e.mean, e.stderr
@@ -303,9 +302,9 @@ fn elastic_small_system_matches_exact_hard_rod_forms() {
     let run = Run::new(&p, &c, &ObserverConfig::all());
     check_elastic_distributions(&p, &run, 0.02);
     let (k, s, err) = (
-        run.col("structure_factor", "k"),
-        run.col("structure_factor", "s"),
-        run.col("structure_factor", "stderr"),
+        run.col(TableKind::StructureFactor, "k"),
+        run.col(TableKind::StructureFactor, "s"),
+        run.col(TableKind::StructureFactor, "stderr"),
     );
     assert!(k.last().unwrap() * p.sigma >= 4.0 * PI - 1e-9);
     for n in 1..=4 {
@@ -372,10 +371,10 @@ fn free_rods_msd_matches_ornstein_uhlenbeck_at_all_lags() {
     };
     let run = Run::new(&p, &c, &cfg);
     let (t, r, err, groups) = (
-        run.col("msd", "t"),
-        run.col("msd", "msd"),
-        run.col("msd", "stderr"),
-        run.col("msd", "error_groups"),
+        run.col(TableKind::Msd, "t"),
+        run.col(TableKind::Msd, "msd"),
+        run.col(TableKind::Msd, "stderr"),
+        run.col(TableKind::Msd, "error_groups"),
     );
     let d0 = p.bath_temperature / (p.mass * p.gamma);
     let exact = |t: f64| 2.0 * d0 * (t + (-p.gamma * t).exp_m1() / p.gamma);
@@ -466,9 +465,9 @@ fn free_rods_spacing_and_structure_are_ideal() {
     };
     let run = Run::new(&p, &c, &cfg);
     let (dx, pdf, err) = (
-        run.col("spacing_pdf", "dx"),
-        run.col("spacing_pdf", "pdf"),
-        run.col("spacing_pdf", "stderr"),
+        run.col(TableKind::SpacingPdf, "dx"),
+        run.col(TableKind::SpacingPdf, "pdf"),
+        run.col(TableKind::SpacingPdf, "stderr"),
     );
     assert!(dx[0] > 0.0 && dx[0] < p.sigma, "free spacings start at 0");
     let w = dx[1] - dx[0];
@@ -482,8 +481,8 @@ fn free_rods_spacing_and_structure_are_ideal() {
     let (max, chi2) = z_summary("free spacing pdf", &z);
     assert!(max < 6.0 && chi2 < 2.0);
     let (s, err) = (
-        run.col("structure_factor", "s"),
-        run.col("structure_factor", "stderr"),
+        run.col(TableKind::StructureFactor, "s"),
+        run.col(TableKind::StructureFactor, "stderr"),
     );
     let z: Vec<f64> = s.iter().zip(&err).map(|(s, e)| (s - 1.0) / e).collect();
     let (max, chi2) = z_summary("free S(k) vs 1", &z);
@@ -507,9 +506,9 @@ fn elastic_large_system_structure_factor_matches_percus() {
     let run = Run::new(&p, &c, &ObserverConfig::all());
     check_elastic_distributions(&p, &run, 0.01);
     let (k, s, err) = (
-        run.col("structure_factor", "k"),
-        run.col("structure_factor", "s"),
-        run.col("structure_factor", "stderr"),
+        run.col(TableKind::StructureFactor, "k"),
+        run.col(TableKind::StructureFactor, "s"),
+        run.col(TableKind::StructureFactor, "stderr"),
     );
     let rho = p.density();
     let fast: Vec<usize> = (0..k.len()).filter(|&i| k[i] >= 0.3).collect();
@@ -583,9 +582,9 @@ fn elastic_single_file_msd_approaches_harris() {
     };
     let run = Run::new(&p, &c, &cfg);
     let (t, r, err) = (
-        run.col("msd", "t"),
-        run.col("msd", "msd"),
-        run.col("msd", "stderr"),
+        run.col(TableKind::Msd, "t"),
+        run.col(TableKind::Msd, "msd"),
+        run.col(TableKind::Msd, "stderr"),
     );
     let lambda = p.mean_free_path();
     let d0 = p.bath_temperature / (p.mass * p.gamma);

@@ -3,32 +3,26 @@
 //! Run with:
 //!   cargo test --release -p rodgas --test validation -- --ignored --nocapture
 //!
-//! They print the numbers quoted in BENCHMARKS.md / the issue notes.
+//! They print the numbers quoted in BENCHMARKS.md.
 
 use rodgas::observe::{Observer, Thermo};
+use rodgas::results::Observable;
 use rodgas::{run, Controls, Estimate, Params};
 
-fn scalars(p: &Params, c: &Controls) -> (impl Fn(&str) -> Estimate, rodgas::Counters, f64) {
+fn scalars(p: &Params, c: &Controls) -> (impl Fn(Observable) -> Estimate, rodgas::Counters, f64) {
     let layout = run::layout(p, c).unwrap();
     let mut thermo = Thermo::new(&layout);
     let out = run::run(p, c, &mut [&mut thermo as &mut dyn Observer], |_| true).unwrap();
-    let report = out.reports[0].clone();
+    let (counters, dt) = (out.counters, out.run.dt);
     (
-        move |name: &str| {
-            report
-                .scalars
-                .iter()
-                .find(|s| s.name == name)
-                .unwrap()
-                .value
-        },
-        out.counters,
-        out.run.dt,
+        move |o: Observable| out.get(o).unwrap_or_else(|| panic!("no {o}")),
+        counters,
+        dt,
     )
 }
 
-/// The state point at which an independent implementation collapsed with
-/// dt = 0.01 (issue 2): r = 0.6, N = 80, L = 40, sigma = gamma = 0.2, T_b = 1.
+/// A state point where an independent implementation collapsed with
+/// dt = 0.01: r = 0.6, N = 80, L = 40, sigma = gamma = 0.2, T_b = 1.
 fn collapse_point() -> Params {
     Params {
         n: 80,
@@ -78,15 +72,15 @@ fn dt_convergence_at_collapse_point() {
         let (s, counters, _) = scalars(&p, &c);
         eprintln!(
             "dt = {dt:<7} T_g = {:.5} ± {:.5}  P = {:.5} ± {:.5}  guard triggers = {}",
-            s("temperature").mean,
-            s("temperature").stderr,
-            s("pressure").mean,
-            s("pressure").stderr,
+            s(Observable::Temperature).mean,
+            s(Observable::Temperature).stderr,
+            s(Observable::Pressure).mean,
+            s(Observable::Pressure).stderr,
             counters.guard_triggers
         );
         xs.push(dt);
-        ts.push(s("temperature"));
-        ps.push(s("pressure"));
+        ts.push(s(Observable::Temperature));
+        ps.push(s(Observable::Pressure));
     }
     let c = Controls {
         warmup: 200.0,
@@ -95,7 +89,7 @@ fn dt_convergence_at_collapse_point() {
         ..Controls::default()
     };
     let (s, counters, dt0) = scalars(&p, &c);
-    let (t_def, p_def) = (s("temperature"), s("pressure"));
+    let (t_def, p_def) = (s(Observable::Temperature), s(Observable::Pressure));
     eprintln!(
         "default dt = {dt0:.5}: T_g = {:.5} ± {:.5}  P = {:.5} ± {:.5}  guard triggers = {}",
         t_def.mean, t_def.stderr, p_def.mean, p_def.stderr, counters.guard_triggers
@@ -142,16 +136,16 @@ fn guard_default_leaves_observables_unchanged() {
         eprintln!(
             "t_c = {:.2e}: T_g = {:.5} ± {:.5}  P = {:.5} ± {:.5}  rate = {:.4}  fast rate = {:.4}  triggers = {} of {} collisions",
             tc0 * factor,
-            s("temperature").mean,
-            s("temperature").stderr,
-            s("pressure").mean,
-            s("pressure").stderr,
-            s("collision_rate").mean,
-            s("collision_rate_fast").mean,
+            s(Observable::Temperature).mean,
+            s(Observable::Temperature).stderr,
+            s(Observable::Pressure).mean,
+            s(Observable::Pressure).stderr,
+            s(Observable::CollisionRate).mean,
+            s(Observable::CollisionRateFast).mean,
             counters.guard_triggers,
             counters.collisions
         );
-        results.push((s("temperature"), s("pressure")));
+        results.push((s(Observable::Temperature), s(Observable::Pressure)));
     }
     let (t0, p0) = results[0];
     for (t, pr) in &results[1..] {

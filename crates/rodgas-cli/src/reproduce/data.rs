@@ -6,7 +6,7 @@ use super::plan::Preset;
 use crate::point::PointSpec;
 use crate::sweep::PointResult;
 use anyhow::{anyhow, Result};
-use rodgas::observe::Table;
+use rodgas::results::{Observable, Table, TableKind};
 use rodgas::run::RunInfo;
 use rodgas::{Estimate, Params};
 use std::collections::HashMap;
@@ -61,14 +61,11 @@ impl Data {
     }
 
     /// An observable of a point, as (mean, standard error).
-    pub fn obs(&self, name: &str, key: &str) -> Result<Estimate> {
-        let p = self.point(name)?;
-        let o = p
+    pub fn obs(&self, name: &str, key: Observable) -> Result<Estimate> {
+        self.point(name)?
             .summary
-            .observables
             .get(key)
-            .ok_or_else(|| anyhow!("point {name} has no observable {key}"))?;
-        Ok(Estimate::new(o.mean, o.stderr))
+            .ok_or_else(|| anyhow!("point {name} has no observable {key}"))
     }
 
     pub fn params(&self, name: &str) -> Result<Params> {
@@ -80,7 +77,7 @@ impl Data {
         Ok(&self.point(name)?.summary.run.info)
     }
 
-    pub fn table(&self, name: &str, table: &str) -> Result<Table> {
+    pub fn table(&self, name: &str, table: TableKind) -> Result<Table> {
         self.point(name)?.table(table)
     }
 
@@ -88,7 +85,7 @@ impl Data {
     pub fn columns<const K: usize>(
         &self,
         name: &str,
-        table: &str,
+        table: TableKind,
         columns: [&str; K],
     ) -> Result<[Vec<f64>; K]> {
         let t = self.table(name, table)?;
@@ -106,7 +103,7 @@ impl Data {
         rs: &[f64],
         ns: &[usize],
         name: fn(f64, usize) -> String,
-        key: &str,
+        key: Observable,
     ) -> Result<Vec<Sweep>> {
         rs.iter()
             .map(|&r| {
@@ -131,5 +128,5 @@ impl Data {
 pub fn column(t: &Table, name: &str) -> Result<Vec<f64>> {
     t.column(name)
         .map(|c| c.to_vec())
-        .ok_or_else(|| anyhow!("table {} has no column {name}", t.name))
+        .ok_or_else(|| anyhow!("table {} has no column {name}", t.kind))
 }

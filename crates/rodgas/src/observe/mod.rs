@@ -4,14 +4,18 @@
 //! production bath step it gets `&State` (positions, velocities) and a
 //! [`StepInfo`] (the step's collisions and time integrals). When the run is
 //! over, [`Observer::report`] turns what it accumulated into a [`Report`]:
-//! scalars with standard errors and tables with standard errors.
+//! scalars with standard errors and tables with standard errors, typed by
+//! [`crate::results::Observable`] and [`crate::results::TableKind`] (declare
+//! a new one there).
 
 use crate::bath::Bath;
 pub use crate::engine::Collision;
 use crate::params::{ParamError, Params};
+use crate::results::Report;
 use crate::state::State;
-use crate::stats::Estimate;
 use serde::{Deserialize, Serialize};
+
+pub use crate::run::Layout;
 
 pub mod msd;
 pub mod pdf;
@@ -346,35 +350,6 @@ pub fn build(p: &Params, layout: &Layout, cfg: &ObserverConfig) -> Vec<Box<dyn O
     v
 }
 
-/// How the production run is laid out in time; fixed before it starts so
-/// observers can size their accumulators.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Layout {
-    /// Bath step tau \[time\].
-    pub dt: f64,
-    /// Warm-up steps (not observed).
-    pub warmup_steps: u64,
-    /// Number of blocks for error bars.
-    pub blocks: usize,
-    /// Steps per block; production = blocks * steps_per_block steps.
-    pub steps_per_block: u64,
-}
-
-impl Layout {
-    pub fn production_steps(&self) -> u64 {
-        self.blocks as u64 * self.steps_per_block
-    }
-    /// Observed time t_obs \[time\].
-    pub fn production_time(&self) -> f64 {
-        self.production_steps() as f64 * self.dt
-    }
-    /// Block of a production step.
-    #[inline]
-    pub fn block_of(&self, production_step: u64) -> usize {
-        ((production_step / self.steps_per_block) as usize).min(self.blocks - 1)
-    }
-}
-
 /// What happened during one bath step.
 #[derive(Debug, Clone, Copy)]
 pub struct StepInfo<'a> {
@@ -410,77 +385,4 @@ pub trait Observer {
     fn observe(&mut self, state: &State, step: &StepInfo);
     /// The finished measurement.
     fn report(&self, params: &Params, layout: &Layout) -> Report;
-}
-
-/// A named scalar with its units.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Scalar {
-    pub name: String,
-    pub unit: String,
-    pub value: Estimate,
-}
-
-/// A named table: columns of equal length, each with units. Written as
-/// `NAME.csv` (header row) and `NAME.npy` (2-D float64, same columns).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Table {
-    pub name: String,
-    pub columns: Vec<Column>,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Column {
-    pub name: String,
-    pub unit: String,
-    pub values: Vec<f64>,
-}
-
-impl Table {
-    pub fn new(name: impl Into<String>) -> Self {
-        Self {
-            name: name.into(),
-            columns: Vec::new(),
-        }
-    }
-    pub fn with(mut self, name: &str, unit: &str, values: Vec<f64>) -> Self {
-        if let Some(c) = self.columns.first() {
-            assert_eq!(
-                c.values.len(),
-                values.len(),
-                "column {name} has the wrong length"
-            );
-        }
-        self.columns.push(Column {
-            name: name.into(),
-            unit: unit.into(),
-            values,
-        });
-        self
-    }
-    pub fn rows(&self) -> usize {
-        self.columns.first().map_or(0, |c| c.values.len())
-    }
-    pub fn column(&self, name: &str) -> Option<&[f64]> {
-        self.columns
-            .iter()
-            .find(|c| c.name == name)
-            .map(|c| c.values.as_slice())
-    }
-}
-
-/// What an observer reports.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct Report {
-    pub scalars: Vec<Scalar>,
-    pub tables: Vec<Table>,
-}
-
-impl Report {
-    pub fn scalar(&mut self, name: &str, unit: &str, value: Estimate) {
-        self.scalars.push(Scalar {
-            name: name.into(),
-            unit: unit.into(),
-            value,
-        });
-    }
 }

@@ -41,8 +41,9 @@
 //! long lags low until the warm-up exceeds the lag (see
 //! [`super::StructureFactor`]).
 
-use super::{Layout, Observer, Report, StepInfo, Table};
+use super::{Layout, Observer, StepInfo};
 use crate::params::Params;
+use crate::results::{Report, Table, TableKind};
 use crate::state::State;
 use crate::stats::jackknife;
 
@@ -288,14 +289,10 @@ impl Observer for Msd {
             groups.push(grouped.len() as f64);
         }
         let mut r = Report::default();
-        r.tables.push(
-            Table::new("msd")
-                .with("t", "time", t)
-                .with("msd", "length^2", msd)
-                .with("stderr", "length^2", err)
-                .with("n_origins", "1", origins)
-                .with("error_groups", "1", groups),
-        );
+        r.push_table(Table::new(
+            TableKind::Msd,
+            vec![t, msd, err, origins, groups],
+        ));
         r
     }
 }

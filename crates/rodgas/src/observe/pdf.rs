@@ -5,8 +5,9 @@
 //! outside the range count in the normalisation (the pdf integrates to
 //! 1 - outside fraction), and the outside fraction is reported.
 
-use super::{Layout, Observer, Report, StepInfo, Table};
+use super::{Layout, Observer, StepInfo};
 use crate::params::Params;
+use crate::results::{Observable, Report, Table, TableKind};
 use crate::state::State;
 use crate::stats::{jackknife, BlockAverager, BlockedHistogram, Estimate};
 
@@ -86,20 +87,16 @@ impl Observer for VelocityPdf {
 
     fn report(&self, _p: &Params, _layout: &Layout) -> Report {
         let mut r = Report::default();
-        let units = [
-            "length/time",
-            "(length/time)^2",
-            "(length/time)^3",
-            "(length/time)^4",
+        let moments = [
+            Observable::VelocityMoment1,
+            Observable::VelocityMoment2,
+            Observable::VelocityMoment3,
+            Observable::VelocityMoment4,
         ];
-        for (k, unit) in units.iter().enumerate() {
-            r.scalar(
-                &format!("velocity_moment_{}", k + 1),
-                unit,
-                self.moments.mean(k),
-            );
+        for (k, o) in moments.into_iter().enumerate() {
+            r.push(o, self.moments.mean(k));
         }
-        r.scalar("velocity_pdf_outside_fraction", "1", self.moments.mean(4));
+        r.push(Observable::VelocityPdfOutsideFraction, self.moments.mean(4));
         let d = self.hist.finish();
         let mean = self.moments.mean(0).mean;
         let var = self.moments.mean(1).mean - mean * mean;
@@ -114,13 +111,10 @@ impl Observer for VelocityPdf {
                 })
             })
             .collect();
-        r.tables.push(
-            Table::new("velocity_pdf")
-                .with("v", "length/time", d.centers)
-                .with("pdf", "time/length", d.density)
-                .with("stderr", "time/length", d.stderr)
-                .with("gaussian", "time/length", gaussian),
-        );
+        r.push_table(Table::new(
+            TableKind::VelocityPdf,
+            vec![d.centers, d.density, d.stderr, gaussian],
+        ));
         r
     }
 }
@@ -199,14 +193,12 @@ impl Observer for SpacingPdf {
 
     fn report(&self, _p: &Params, _layout: &Layout) -> Report {
         let mut r = Report::default();
-        r.scalar("spacing_pdf_outside_fraction", "1", self.outside.mean(0));
+        r.push(Observable::SpacingPdfOutsideFraction, self.outside.mean(0));
         let d = self.hist.finish();
-        r.tables.push(
-            Table::new("spacing_pdf")
-                .with("dx", "length", d.centers)
-                .with("pdf", "1/length", d.density)
-                .with("stderr", "1/length", d.stderr),
-        );
+        r.push_table(Table::new(
+            TableKind::SpacingPdf,
+            vec![d.centers, d.density, d.stderr],
+        ));
         r
     }
 }
@@ -220,7 +212,9 @@ impl Observer for SpacingPdf {
 ///
 /// Table `collision_time_pdf`: `t` (bin centre), `pdf`, `stderr`. Scalars
 /// `mean_collision_interval` (all intervals, in range or not; jackknife
-/// over blocks of the ratio sum/count) and `collision_time_pdf_outside_fraction`.
+/// over blocks of the ratio sum/count: a rod's own mean time between
+/// collisions, the inverse of `rod_collision_rate` and twice the inverse
+/// of `collision_rate`) and `collision_time_pdf_outside_fraction`.
 #[derive(Debug, Clone)]
 pub struct CollisionTimePdf {
     hist: BlockedHistogram,
@@ -296,15 +290,13 @@ impl Observer for CollisionTimePdf {
                 jackknife(&blocks, |m| m[2] / m[1]),
             )
         };
-        r.scalar("mean_collision_interval", "time", mean);
-        r.scalar("collision_time_pdf_outside_fraction", "1", outside);
+        r.push(Observable::MeanCollisionInterval, mean);
+        r.push(Observable::CollisionTimePdfOutsideFraction, outside);
         let d = self.hist.finish();
-        r.tables.push(
-            Table::new("collision_time_pdf")
-                .with("t", "time", d.centers)
-                .with("pdf", "1/time", d.density)
-                .with("stderr", "1/time", d.stderr),
-        );
+        r.push_table(Table::new(
+            TableKind::CollisionTimePdf,
+            vec![d.centers, d.density, d.stderr],
+        ));
         r
     }
 }

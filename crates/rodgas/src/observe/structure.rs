@@ -15,8 +15,9 @@
 //! relative to sum_j |1| = N; tests/observers_estimators.rs checks
 //! |S_nufft - S_direct| < 1e-8 max(S, 1) on random configurations.
 
-use super::{Layout, Observer, Report, StepInfo, Table};
+use super::{Layout, Observer, StepInfo};
 use crate::params::Params;
+use crate::results::{Report, Table, TableKind};
 use crate::state::State;
 use crate::stats::StreamingBlockMeans;
 use rustfft::num_complex::Complex64;
@@ -356,12 +357,7 @@ impl Observer for StructureFactor {
         let (s, e) = self.blocks.estimates();
         let k = (1..=w).map(|n| 2.0 * PI * n as f64 / self.length).collect();
         let mut r = Report::default();
-        r.tables.push(
-            Table::new("structure_factor")
-                .with("k", "1/length", k)
-                .with("s", "1", s)
-                .with("stderr", "1", e),
-        );
+        r.push_table(Table::new(TableKind::StructureFactor, vec![k, s, e]));
         r
     }
 }
@@ -436,12 +432,7 @@ impl Observer for VelocityStructure {
         let (s, e) = self.blocks.estimates();
         let k = (1..=w).map(|j| 2.0 * PI * j as f64 / n).collect();
         let mut r = Report::default();
-        r.tables.push(
-            Table::new("velocity_structure")
-                .with("k", "1/label", k)
-                .with("s_v", "(length/time)^2", s)
-                .with("stderr", "(length/time)^2", e),
-        );
+        r.push_table(Table::new(TableKind::VelocityStructure, vec![k, s, e]));
         r
     }
 }

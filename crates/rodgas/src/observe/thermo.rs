@@ -1,10 +1,11 @@
 //! The scalar thermodynamics of DESIGN §3: temperature, pressure (kinetic
 //! and collisional), collision rates, kurtosis and energy fluctuation.
 
-use super::{Layout, Observer, Report, StepInfo};
+use super::{Layout, Observer, StepInfo};
 use crate::params::Params;
+use crate::results::{Observable, Report};
 use crate::state::State;
-use crate::stats::BlockAverager;
+use crate::stats::{BlockAverager, Estimate};
 
 // Series sampled once per bath step.
 const T_TIME: usize = 0; // kinetic_integral / (N dt) = time average of m v^2 over the step
@@ -12,7 +13,7 @@ const V2: usize = 1; // snapshot (1/N) sum v^2
 const V4: usize = 2; // snapshot (1/N) sum v^4
 const E: usize = 3; // snapshot E = m sum v^2 / 2
 const E2: usize = 4; // E^2
-const RATE: usize = 5; // collisions / (N dt)
+const RATE: usize = 5; // collisions / (N dt), each collision once
 const FAST_RATE: usize = 6; // fast collisions / (N dt)
 const IMPULSE_RATE: usize = 7; // sum of impulses / dt
 const WIDTH: usize = 8;
@@ -83,41 +84,40 @@ impl Observer for Thermo {
         let b = &self.blocks;
         let mut r = Report::default();
         let mass = p.mass;
-        r.scalar(
-            "temperature",
-            "energy (k_B = 1)",
-            b.jackknife(|m| mass * m[V2]),
-        );
-        r.scalar(
-            "pressure",
-            "energy/length",
+        r.push(Observable::Temperature, b.jackknife(|m| mass * m[V2]));
+        r.push(
+            Observable::Pressure,
             b.jackknife(|m| rho * mass * m[V2] + coll * m[IMPULSE_RATE]),
         );
-        r.scalar(
-            "pressure_kinetic",
-            "energy/length",
+        r.push(
+            Observable::PressureKinetic,
             b.jackknife(|m| rho * mass * m[V2]),
         );
-        r.scalar(
-            "pressure_collisional",
-            "energy/length",
+        r.push(
+            Observable::PressureCollisional,
             b.jackknife(|m| coll * m[IMPULSE_RATE]),
         );
-        r.scalar("collision_rate", "1/time (per rod)", b.mean(RATE));
-        r.scalar("collision_rate_fast", "1/time (per rod)", b.mean(FAST_RATE));
-        r.scalar("kurtosis", "1", b.jackknife(|m| m[V4] / (m[V2] * m[V2])));
-        r.scalar(
-            "energy_fluctuation",
-            "1",
+        // Each collision counted once: M_c/(N t_obs).
+        let rate = b.mean(RATE);
+        r.push(Observable::CollisionRate, rate);
+        // Each collision counted for both rods: 2 M_c/(N t_obs), the rate
+        // at which one rod collides (doubling is exact in floating point).
+        r.push(
+            Observable::RodCollisionRate,
+            Estimate::new(2.0 * rate.mean, 2.0 * rate.stderr),
+        );
+        r.push(Observable::CollisionRateFast, b.mean(FAST_RATE));
+        r.push(
+            Observable::Kurtosis,
+            b.jackknife(|m| m[V4] / (m[V2] * m[V2])),
+        );
+        r.push(
+            Observable::EnergyFluctuation,
             b.jackknife(|m| (m[E2] - m[E] * m[E]) / (m[E] * m[E])),
         );
         // Diagnostic: time average of m v^2 along the in-step trajectory
         // (below `temperature` by O(gamma dt) T_b: noise arrives at step ends).
-        r.scalar(
-            "temperature_in_step_average",
-            "energy (k_B = 1)",
-            b.mean(T_TIME),
-        );
+        r.push(Observable::TemperatureInStepAverage, b.mean(T_TIME));
         r
     }
 }

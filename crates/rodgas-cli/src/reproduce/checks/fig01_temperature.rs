@@ -4,6 +4,7 @@ use super::{approx, decreases, exact, Check, Checked, FigureChecks};
 use crate::reproduce::data::{Data, Sweep, SweepPoint};
 use crate::reproduce::{paper, plan};
 use anyhow::Result;
+use rodgas::results::Observable;
 use rodgas::theory;
 
 /// Largest relative deviation from Eq. (Tg) that counts as agreement.
@@ -34,7 +35,7 @@ impl FigureChecks for Temperature {
             &paper::RESTITUTIONS,
             &d.preset.density_n,
             plan::density_name,
-            "temperature",
+            Observable::Temperature,
         )?;
         Ok(Self { curves })
     }

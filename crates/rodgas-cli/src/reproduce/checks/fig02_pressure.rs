@@ -5,6 +5,7 @@ use super::{approx, below, exact, ratio, Check, Checked, FigureChecks};
 use crate::reproduce::data::{Data, Sweep};
 use crate::reproduce::{paper, plan};
 use anyhow::Result;
+use rodgas::results::Observable;
 use rodgas::{theory, Estimate};
 
 /// Largest relative deviation from Eq. (pressure) that counts as agreement.
@@ -35,7 +36,7 @@ impl FigureChecks for Pressure {
             &paper::RESTITUTIONS,
             &d.preset.density_n,
             plan::density_name,
-            "pressure",
+            Observable::Pressure,
         )?;
         Ok(Self { curves })
     }

@@ -6,6 +6,7 @@ use super::{approx, exact, exceeds, Check, Checked, FigureChecks};
 use crate::reproduce::data::{Data, Sweep};
 use crate::reproduce::{paper, plan};
 use anyhow::Result;
+use rodgas::results::Observable;
 use rodgas::{theory, Estimate};
 
 /// Largest relative deviation from the theory that counts as agreement.
@@ -72,7 +73,7 @@ impl FigureChecks for Compressibility {
             &[paper::STRONG, 1.0],
             &d.preset.density_n,
             plan::density_name,
-            "pressure",
+            Observable::Pressure,
         )?;
         let elastic = s.pop().expect("two sweeps");
         let strong = s.pop().expect("two sweeps");

@@ -5,6 +5,7 @@ use super::{approx, at, exact, exceeds, Check, Checked, FigureChecks};
 use crate::reproduce::data::Data;
 use crate::reproduce::{paper, plan};
 use anyhow::Result;
+use rodgas::results::{Observable, TableKind};
 use rodgas::Estimate;
 
 /// Largest relative deviation from the paper's kurtosis that counts as agreement.
@@ -52,16 +53,19 @@ impl FigureChecks for VelocityPdf {
             .iter()
             .map(|&r| {
                 let name = plan::large_name(Some(r));
-                let [v, pdf, stderr, gaussian] =
-                    d.columns(&name, "velocity_pdf", ["v", "pdf", "stderr", "gaussian"])?;
+                let [v, pdf, stderr, gaussian] = d.columns(
+                    &name,
+                    TableKind::VelocityPdf,
+                    ["v", "pdf", "stderr", "gaussian"],
+                )?;
                 Ok(VelocityCurve {
                     r,
                     v,
                     pdf,
                     stderr,
                     gaussian,
-                    second_moment: d.obs(&name, "velocity_moment_2")?.mean,
-                    kurtosis: d.obs(&name, "kurtosis")?,
+                    second_moment: d.obs(&name, Observable::VelocityMoment2)?.mean,
+                    kurtosis: d.obs(&name, Observable::Kurtosis)?,
                 })
             })
             .collect::<Result<_>>()?;
@@ -70,7 +74,7 @@ impl FigureChecks for VelocityPdf {
         Ok(Self {
             curves,
             n: p.n,
-            elastic_temperature: d.obs(&elastic, "temperature")?,
+            elastic_temperature: d.obs(&elastic, Observable::Temperature)?,
             bath_temperature: p.bath_temperature,
         })
     }

@@ -5,6 +5,7 @@ use super::{exact, exceeds, Check, Checked, FigureChecks};
 use crate::reproduce::data::{Data, Sweep};
 use crate::reproduce::{paper, plan};
 use anyhow::Result;
+use rodgas::results::Observable;
 use rodgas::Estimate;
 
 /// N (⟨E²⟩-⟨E⟩²)/⟨E⟩² of N independent Gaussian velocities (Eq. enerflut):
@@ -34,7 +35,7 @@ impl FigureChecks for EnergyFluctuations {
             &paper::RESTITUTIONS,
             &d.preset.size_n,
             plan::size_name,
-            "energy_fluctuation",
+            Observable::EnergyFluctuation,
         )?;
         Ok(Self { curves })
     }

@@ -5,6 +5,7 @@ use super::{chi2, chi2_check, exceeds, ratio, Check, Checked, FigureChecks};
 use crate::reproduce::data::Data;
 use crate::reproduce::{paper, plan};
 use anyhow::Result;
+use rodgas::results::TableKind;
 use rodgas::Estimate;
 
 /// Smallest wave numbers averaged for the small-k level of S_v.
@@ -47,7 +48,7 @@ impl FigureChecks for VelocityStructure {
             .map(|&r| {
                 let name = plan::large_name(Some(r));
                 let [k, s_v, stderr] =
-                    d.columns(&name, "velocity_structure", ["k", "s_v", "stderr"])?;
+                    d.columns(&name, TableKind::VelocityStructure, ["k", "s_v", "stderr"])?;
                 Ok(VelocityStructureCurve {
                     r,
                     k,

@@ -5,6 +5,7 @@ use super::{exceeds, max_z_check, ratio, Check, Checked, FigureChecks};
 use crate::reproduce::data::Data;
 use crate::reproduce::{paper, plan};
 use anyhow::Result;
+use rodgas::results::TableKind;
 use rodgas::{theory, Estimate, Params};
 
 /// Fewest expected gaps per block in a bin of the exact P(δx) check.
@@ -73,7 +74,7 @@ impl FigureChecks for SpacingPdf {
             .map(|&r| {
                 let [dx, pdf, stderr] = d.columns(
                     &plan::large_name(Some(r)),
-                    "spacing_pdf",
+                    TableKind::SpacingPdf,
                     ["dx", "pdf", "stderr"],
                 )?;
                 Ok(SpacingCurve { r, dx, pdf, stderr })

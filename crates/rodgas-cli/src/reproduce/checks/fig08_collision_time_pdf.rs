@@ -6,6 +6,7 @@ use super::{approximate, exact, Check, Checked, FigureChecks};
 use crate::reproduce::data::Data;
 use crate::reproduce::{paper, plan};
 use anyhow::Result;
+use rodgas::results::{Observable, TableKind};
 use rodgas::{theory, Estimate, Params};
 
 /// Largest total-variation distance to the exponential law that counts as
@@ -62,13 +63,13 @@ impl FigureChecks for CollisionTimePdf {
             .map(|&r| {
                 let name = plan::large_name(Some(r));
                 let [t, pdf, stderr] =
-                    d.columns(&name, "collision_time_pdf", ["t", "pdf", "stderr"])?;
+                    d.columns(&name, TableKind::CollisionTimePdf, ["t", "pdf", "stderr"])?;
                 Ok(CollisionTimeCurve {
                     r,
                     t,
                     pdf,
                     stderr,
-                    mean_interval: d.obs(&name, "mean_collision_interval")?.mean,
+                    mean_interval: d.obs(&name, Observable::MeanCollisionInterval)?.mean,
                 })
             })
             .collect::<Result<_>>()?;
@@ -76,7 +77,7 @@ impl FigureChecks for CollisionTimePdf {
         Ok(Self {
             curves,
             elastic: d.params(&name)?,
-            elastic_rate: d.obs(&name, "collision_rate")?,
+            elastic_rate: d.obs(&name, Observable::CollisionRate)?,
         })
     }
 

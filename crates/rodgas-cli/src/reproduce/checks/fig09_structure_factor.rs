@@ -5,6 +5,7 @@ use super::{chi2, chi2_check, exact, exceeds, filter3, ratio, Check, Checked, Fi
 use crate::reproduce::data::Data;
 use crate::reproduce::{paper, plan};
 use anyhow::Result;
+use rodgas::results::TableKind;
 use rodgas::{theory, Estimate, Params};
 
 /// Modes kept in a check relax at least this many times per block.
@@ -59,7 +60,8 @@ impl FigureChecks for StructureFactor {
             .iter()
             .map(|&r| {
                 let name = plan::large_name(Some(r));
-                let [k, s, stderr] = d.columns(&name, "structure_factor", ["k", "s", "stderr"])?;
+                let [k, s, stderr] =
+                    d.columns(&name, TableKind::StructureFactor, ["k", "s", "stderr"])?;
                 let info = d.info(&name)?;
                 Ok(StructureCurve {
                     r,

@@ -5,6 +5,7 @@ use super::{approx, exact, exceeds, max_z_check, ratio, Check, Checked, FigureCh
 use crate::reproduce::data::Data;
 use crate::reproduce::{paper, plan};
 use anyhow::Result;
+use rodgas::results::{Observable, TableKind};
 use rodgas::{theory, Estimate, Params};
 
 /// R(t) is compared with infinite-line laws up to this fraction of the
@@ -89,7 +90,7 @@ pub fn collective_diffusion(p: &Params) -> f64 {
 fn curve(d: &Data, name: &str, r: Option<f64>) -> Result<MsdCurve> {
     let [t, msd, stderr, origins, groups] = d.columns(
         name,
-        "msd",
+        TableKind::Msd,
         ["t", "msd", "stderr", "n_origins", "error_groups"],
     )?;
     Ok(MsdCurve {
@@ -118,8 +119,8 @@ impl FigureChecks for Msd {
             strong: curve(d, &strong, Some(paper::STRONG))?,
             free_params: d.params(&free)?,
             elastic_params: d.params(&elastic)?,
-            free_temperature: d.obs(&free, "temperature")?,
-            strong_temperature: d.obs(&strong, "temperature")?.mean,
+            free_temperature: d.obs(&free, Observable::Temperature)?,
+            strong_temperature: d.obs(&strong, Observable::Temperature)?.mean,
         })
     }
 

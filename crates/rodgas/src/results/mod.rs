@@ -1,0 +1,58 @@
+//! Typed results: what a run measured, and the run folder that holds it.
+//!
+//! - [`Observable`] and [`TableKind`] ([`observables`]): every scalar and
+//!   every table by name, with its unit (columns and units for tables) and a
+//!   one-line meaning. `Observable::Temperature.name()` is `"temperature"`,
+//!   the key in `summary.json`; theory, the CLI and the figures use the same
+//!   names through this type.
+//! - [`Report`], [`Scalar`], [`Table`], [`Column`] ([`table`]): what an
+//!   observer hands back, read by type: `report.get(Observable::Temperature)`,
+//!   `report.table(TableKind::Msd)`; [`crate::run::RunOutcome`] does the
+//!   same over the reports of all the observers of a run.
+//! - [`Summary`] ([`summary`]): `summary.json` (params, derived, controls,
+//!   observers, run, observables, counters, tables); [`RunFolder`] is a
+//!   summary with its tables, built from a run by [`RunFolder::from_outcome`].
+//! - [`write`], [`Staging`], [`write_atomic`] ([`folder`]): the run folder on
+//!   disk, committed atomically; [`load`] reads any run folder back (tables
+//!   from `NAME.npy`, or `NAME.csv` where there is no `.npy`), so that
+//!   `load(dir)` after `write(dir, &x)` gives `x` again, bit for bit.
+//!
+//! # Adding an observable or a table
+//! Declare it once, in [`observables`]: a line in the `Observable` list
+//! (name, unit, meaning) or in the `TableKind` list (name, columns with
+//! units, meaning). The observer then reports it with
+//! `report.push(Observable::NewThing, estimate)` or
+//! `report.push_table(Table::new(TableKind::NewTable, columns))`; the
+//! summary, the files and [`load`] follow with no further change.
+//!
+//! # The two collision rates
+//! A collision involves two rods. [`Observable::CollisionRate`] =
+//! M_c/(N t_obs) counts each of the M_c collisions once (the rate at which
+//! one given pair of neighbours collides); [`Observable::RodCollisionRate`]
+//! = 2 M_c/(N t_obs) is the rate at which one rod collides, the inverse of
+//! [`Observable::MeanCollisionInterval`], a rod's mean time between two of
+//! its collisions (the paper's tau_c). Their block errors are computed the
+//! same way (the second is twice the first, exactly).
+//!
+//! # Dependencies
+//! `summary.json` is read and written with `serde_json`, which the library
+//! needs for this module alone; CSV and NPY are written and parsed here
+//! without further crates.
+
+pub mod csv;
+pub mod error;
+pub mod folder;
+pub mod npy;
+pub mod observables;
+pub mod summary;
+pub mod table;
+
+pub use self::csv::{fmt_csv, table_csv};
+pub use error::ResultsError;
+pub use folder::{load, load_table, write, write_atomic, Staging, SUMMARY};
+pub use npy::{parse_npy_header, table_npy};
+pub use observables::{Observable, TableKind};
+pub use summary::{
+    nan_as_null, Derived, Named, ObservableEntry, RunFolder, RunSection, Summary, TableInfo,
+};
+pub use table::{Column, Report, Scalar, Table};

@@ -1,0 +1,203 @@
+//! The vocabulary of results: every scalar ([`Observable`]) and every table
+//! ([`TableKind`]) rodgas measures or computes, each with the name it has in
+//! `summary.json` (and in `rodgas theory --json`), its unit and a one-line
+//! meaning. This file is the one place where a new observable or table is
+//! declared: add a line to the list below, then report it from the observer
+//! (`report.push(Observable::NewThing, estimate)`).
+
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use std::fmt;
+
+/// Declares a `Copy` enum whose variants carry a name string and further
+/// string attributes, with `ALL`, `name()`, `from_name()`, `Display` and
+/// serde as the name string.
+macro_rules! vocabulary {
+    (
+        $(#[$meta:meta])*
+        pub enum $ty:ident ($attr:ident: $aty:ty) { $( $variant:ident = $name:literal, $value:expr, $meaning:literal; )* }
+    ) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        pub enum $ty {
+            $( #[doc = $meaning] #[doc = ""] #[doc = concat!("Name `", $name, "`.")] $variant, )*
+        }
+
+        impl $ty {
+            /// Every variant, in the order of declaration.
+            pub const ALL: &'static [$ty] = &[$($ty::$variant),*];
+
+            /// The name in `summary.json` (and in file names for tables).
+            pub const fn name(self) -> &'static str {
+                match self { $($ty::$variant => $name,)* }
+            }
+
+            /// The variant of a name, if there is one.
+            pub fn from_name(name: &str) -> Option<$ty> {
+                match name { $($name => Some($ty::$variant),)* _ => None }
+            }
+
+            /// One line saying what it is.
+            pub const fn meaning(self) -> &'static str {
+                match self { $($ty::$variant => $meaning,)* }
+            }
+
+            #[doc = concat!("The ", stringify!($attr), ".")]
+            pub const fn $attr(self) -> $aty {
+                match self { $($ty::$variant => $value,)* }
+            }
+        }
+
+        impl fmt::Display for $ty {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+
+        impl Serialize for $ty {
+            fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                s.serialize_str(self.name())
+            }
+        }
+
+        impl<'de> Deserialize<'de> for $ty {
+            fn deserialize<D: Deserializer<'de>>(d: D) -> Result<$ty, D::Error> {
+                let name = String::deserialize(d)?;
+                $ty::from_name(&name).ok_or_else(|| {
+                    serde::de::Error::custom(format!(concat!("unknown ", stringify!($ty), " {}"), name))
+                })
+            }
+        }
+    };
+}
+
+vocabulary! {
+    /// A scalar: measured by an observer (with a block-averaged standard
+    /// error) or given by a closed form of [`crate::theory`] (the references
+    /// at the end of the list, which no observer reports).
+    ///
+    /// Two collision rates, on purpose: [`Observable::CollisionRate`] counts
+    /// each collision once, M_c/(N t_obs), while a collision involves two
+    /// rods, so the rate at which one rod collides is
+    /// [`Observable::RodCollisionRate`] = 2 M_c/(N t_obs), the inverse of a
+    /// rod's mean time between collisions
+    /// ([`Observable::MeanCollisionInterval`], the paper's tau_c).
+    pub enum Observable (unit: &'static str) {
+        Temperature = "temperature", "energy (k_B = 1)",
+            "Granular temperature T_g = m <v^2> over rods, snapshots after every bath step.";
+        Pressure = "pressure", "energy/length",
+            "Pressure P = rho T_g + sigma/(L t_obs) * (sum of collision impulses) (virial).";
+        PressureKinetic = "pressure_kinetic", "energy/length",
+            "Kinetic term of the pressure, rho T_g.";
+        PressureCollisional = "pressure_collisional", "energy/length",
+            "Collisional (virial) term of the pressure, sigma/(L t_obs) * (sum of impulses).";
+        CollisionRate = "collision_rate", "1/time (per rod)",
+            "Collisions per unit time divided by N, M_c/(N t_obs): the rate at which one given pair of neighbours collides (N pairs on the ring); half of rod_collision_rate, the rate at which one rod collides.";
+        RodCollisionRate = "rod_collision_rate", "1/time",
+            "Rate at which one rod collides, 2 M_c/(N t_obs) (each collision involves two rods): the inverse of a rod's mean time between collisions, the paper's 1/tau_c.";
+        CollisionRateFast = "collision_rate_fast", "1/time (per rod)",
+            "As collision_rate (each collision once), for collisions with approach speed above 1e-3 sqrt(T_b/m); independent of how the collapse guard cuts a cascade off.";
+        Kurtosis = "kurtosis", "1",
+            "Velocity kurtosis <v^4>/<v^2>^2 (3 for a Gaussian).";
+        EnergyFluctuation = "energy_fluctuation", "1",
+            "Relative energy fluctuation (<E^2> - <E>^2)/<E>^2, E = m sum v_i^2/2 sampled in time.";
+        TemperatureInStepAverage = "temperature_in_step_average", "energy (k_B = 1)",
+            "Diagnostic: time average of m v^2 along the in-step trajectory (below temperature by O(gamma dt) T_b).";
+        VelocityMoment1 = "velocity_moment_1", "length/time",
+            "Velocity moment <v>, over rods and snapshots.";
+        VelocityMoment2 = "velocity_moment_2", "(length/time)^2",
+            "Velocity moment <v^2>, over rods and snapshots.";
+        VelocityMoment3 = "velocity_moment_3", "(length/time)^3",
+            "Velocity moment <v^3>, over rods and snapshots.";
+        VelocityMoment4 = "velocity_moment_4", "(length/time)^4",
+            "Velocity moment <v^4>, over rods and snapshots.";
+        VelocityPdfOutsideFraction = "velocity_pdf_outside_fraction", "1",
+            "Fraction of velocity samples outside the range of velocity_pdf.";
+        SpacingPdfOutsideFraction = "spacing_pdf_outside_fraction", "1",
+            "Fraction of spacings outside the range of spacing_pdf.";
+        MeanCollisionInterval = "mean_collision_interval", "time",
+            "Mean time between two successive collisions of the same rod (the paper's tau_c); the inverse of rod_collision_rate.";
+        CollisionTimePdfOutsideFraction = "collision_time_pdf_outside_fraction", "1",
+            "Fraction of collision intervals outside the range of collision_time_pdf.";
+        Compressibility = "compressibility", "length/energy",
+            "Isothermal compressibility chi_T = (1/rho) d rho/dP at fixed T_b (closed form; from a density sweep in the figures).";
+        CollisionRatePaper = "collision_rate_paper", "1/time (per rod)",
+            "Closed form: the paper's estimate 1/tau_c = sqrt(T_g/m)/lambda of the rate at which one rod collides (compare with rod_collision_rate).";
+        MeanFreeTime = "mean_free_time", "time",
+            "Closed form: the paper's tau_c = lambda sqrt(m/T_g).";
+        MeanFreePath = "mean_free_path", "length",
+            "Closed form: lambda = (L - N sigma)/N.";
+        PressureTonks = "pressure_tonks", "energy/length",
+            "Closed form: Tonks' pressure N T_b/(L - N sigma) of elastic rods.";
+        PressureElasticExact = "pressure_elastic_exact", "energy/length",
+            "Closed form: pressure of N elastic rods on a ring, T_b (1/L + (N-1)/(L - N sigma)).";
+        CompressibilityElastic = "compressibility_elastic", "length/energy",
+            "Closed form: elastic compressibility (1 - rho sigma)^2/(rho T_b).";
+        StructureFactorK0 = "structure_factor_k0", "1",
+            "Closed form: S(k -> 0).";
+        DiffusionCoefficientFree = "diffusion_coefficient_free", "length^2/time",
+            "Closed form: free-rod diffusion coefficient D0 = T_b/(m gamma) (Andersen: T_b/(m nu)).";
+    }
+}
+
+vocabulary! {
+    /// A table written beside `summary.json` as `NAME.csv` and `NAME.npy`:
+    /// its columns (name, unit) in order, and its meaning.
+    pub enum TableKind (columns: &'static [(&'static str, &'static str)]) {
+        VelocityPdf = "velocity_pdf",
+            &[("v", "length/time"), ("pdf", "time/length"), ("stderr", "time/length"), ("gaussian", "time/length")],
+            "Velocity distribution P(v) of single rods, with the Gaussian of the measured mean and variance averaged over each bin.";
+        SpacingPdf = "spacing_pdf",
+            &[("dx", "length"), ("pdf", "1/length"), ("stderr", "1/length")],
+            "Distribution P(dx) of the centre-to-centre spacings of neighbours.";
+        CollisionTimePdf = "collision_time_pdf",
+            &[("t", "time"), ("pdf", "1/time"), ("stderr", "1/time")],
+            "Distribution P(t) of the times between successive collisions of one rod.";
+        StructureFactor = "structure_factor",
+            &[("k", "1/length"), ("s", "1"), ("stderr", "1")],
+            "Static structure factor S(k) = <|sum_j e^{i k x_j}|^2>/N, k = 2 pi n/L.";
+        VelocityStructure = "velocity_structure",
+            &[("k", "1/label"), ("s_v", "(length/time)^2"), ("stderr", "(length/time)^2")],
+            "Velocity structure function S_v(k) = <|v~(k)|^2> over rod labels, k = 2 pi n/N.";
+        Msd = "msd",
+            &[("t", "time"), ("msd", "length^2"), ("stderr", "length^2"), ("n_origins", "1"), ("error_groups", "1")],
+            "Mean-square displacement R(t) of unwrapped positions, multiple-tau lags.";
+    }
+}
+
+impl TableKind {
+    /// The CSV file name, `NAME.csv`.
+    pub fn csv_file(self) -> String {
+        format!("{}.csv", self.name())
+    }
+
+    /// The NumPy file name, `NAME.npy`.
+    pub fn npy_file(self) -> String {
+        format!("{}.npy", self.name())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique_and_round_trip() {
+        for (i, o) in Observable::ALL.iter().enumerate() {
+            assert_eq!(Observable::from_name(o.name()), Some(*o));
+            assert!(!o.unit().is_empty() && !o.meaning().is_empty(), "{o}");
+            assert!(Observable::ALL[..i].iter().all(|p| p.name() != o.name()));
+        }
+        for t in TableKind::ALL {
+            assert_eq!(TableKind::from_name(t.name()), Some(*t));
+            assert!(!t.columns().is_empty());
+        }
+        assert_eq!(Observable::from_name("no_such_thing"), None);
+        assert_eq!(
+            serde_json::to_string(&Observable::RodCollisionRate).unwrap(),
+            "\"rod_collision_rate\""
+        );
+        let t: TableKind = serde_json::from_str("\"msd\"").unwrap();
+        assert_eq!(t, TableKind::Msd);
+        assert!(serde_json::from_str::<TableKind>("\"nope\"").is_err());
+    }
+}

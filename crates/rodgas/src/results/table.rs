@@ -1,0 +1,114 @@
+//! Tables and observer reports: what an observer hands back at the end of a
+//! run, typed by [`TableKind`] and [`Observable`].
+
+use super::observables::{Observable, TableKind};
+use crate::stats::Estimate;
+
+/// One column of a table: name, unit and values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Column {
+    pub name: String,
+    pub unit: String,
+    pub values: Vec<f64>,
+}
+
+/// A table: columns of equal length, each with its unit. Written as
+/// `NAME.csv` (header row) and `NAME.npy` (2-D float64, same columns).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    pub kind: TableKind,
+    pub columns: Vec<Column>,
+}
+
+impl Table {
+    /// A table of `kind` from the values of its columns, in the order of
+    /// [`TableKind::columns`] (which gives names and units).
+    ///
+    /// # Panics
+    /// If the number of columns is not the kind's, or their lengths differ
+    /// (a bug in the observer, not bad input).
+    pub fn new(kind: TableKind, values: Vec<Vec<f64>>) -> Self {
+        let spec = kind.columns();
+        assert_eq!(
+            values.len(),
+            spec.len(),
+            "table {kind} has {} columns, got {}",
+            spec.len(),
+            values.len()
+        );
+        let columns: Vec<Column> = spec
+            .iter()
+            .zip(values)
+            .map(|(&(name, unit), values)| Column {
+                name: name.into(),
+                unit: unit.into(),
+                values,
+            })
+            .collect();
+        for c in &columns {
+            assert_eq!(
+                c.values.len(),
+                columns[0].values.len(),
+                "table {kind}: column {} has the wrong length",
+                c.name
+            );
+        }
+        Self { kind, columns }
+    }
+
+    /// The name (`summary.json` key and file stem).
+    pub fn name(&self) -> &'static str {
+        self.kind.name()
+    }
+
+    pub fn rows(&self) -> usize {
+        self.columns.first().map_or(0, |c| c.values.len())
+    }
+
+    /// The values of a column by its name.
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.columns
+            .iter()
+            .find(|c| c.name == name)
+            .map(|c| c.values.as_slice())
+    }
+}
+
+/// A scalar an observer measured.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scalar {
+    pub observable: Observable,
+    pub value: Estimate,
+}
+
+/// What an observer reports: scalars with standard errors and tables.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Report {
+    pub scalars: Vec<Scalar>,
+    pub tables: Vec<Table>,
+}
+
+impl Report {
+    /// Add a scalar (its unit is [`Observable::unit`]).
+    pub fn push(&mut self, observable: Observable, value: Estimate) {
+        self.scalars.push(Scalar { observable, value });
+    }
+
+    /// Add a table.
+    pub fn push_table(&mut self, table: Table) {
+        self.tables.push(table);
+    }
+
+    /// The value of a scalar, if reported.
+    pub fn get(&self, observable: Observable) -> Option<Estimate> {
+        self.scalars
+            .iter()
+            .find(|s| s.observable == observable)
+            .map(|s| s.value)
+    }
+
+    /// A table, if reported.
+    pub fn table(&self, kind: TableKind) -> Option<&Table> {
+        self.tables.iter().find(|t| t.kind == kind)
+    }
+}
