@@ -2,7 +2,7 @@
 //! (summary and tables).
 
 use anyhow::Result;
-use rodgas::observe::{self, Observer, ObserverConfig};
+use rodgas::observe::ObserverConfig;
 use rodgas::results::RunFolder;
 use rodgas::run::Progress;
 use rodgas::{Controls, Params};
@@ -35,15 +35,10 @@ pub fn simulate(
     observers: &ObserverConfig,
     progress: impl FnMut(Progress) -> bool,
 ) -> Result<RunFolder> {
-    let layout = rodgas::run::layout(params, controls)?;
+    rodgas::run::layout(params, controls)?;
     validate_observers(observers)?;
-    let mut obs = observe::build(params, &layout, observers);
-    let mut refs: Vec<&mut dyn Observer> = obs
-        .iter_mut()
-        .map(|o| o.as_mut() as &mut dyn Observer)
-        .collect();
     let t0 = Instant::now();
-    let outcome = rodgas::run::run(params, controls, &mut refs, progress)?;
+    let outcome = rodgas::run::run_configured(params, controls, observers, progress)?;
     let wall = t0.elapsed().as_secs_f64();
     Ok(RunFolder::from_outcome(
         params, controls, observers, outcome, wall,

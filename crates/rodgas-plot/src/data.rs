@@ -173,23 +173,13 @@ pub fn metadata_json(spec: &FigureSpec) -> Result<String, PlotError> {
     })
 }
 
-/// Writes `bytes` to `path` through a temporary file in the same folder and a
-/// rename, so a reader never sees a partial file.
+/// Writes `bytes` to `path` atomically ([`rodgas::results::write_atomic`]:
+/// a temporary file in the same folder, fsync, rename), so a reader never
+/// sees a partial file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
-    let werr = |source| PlotError::Write {
+    rodgas::results::write_atomic(path, bytes).map_err(|source| PlotError::Write {
         path: path.to_path_buf(),
         source,
-    };
-    let file_name = path
-        .file_name()
-        .ok_or_else(|| werr(std::io::Error::other("no file name")))?
-        .to_string_lossy()
-        .into_owned();
-    let tmp = path.with_file_name(format!(".{file_name}.tmp"));
-    std::fs::write(&tmp, bytes).map_err(werr)?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        werr(e)
     })
 }
 

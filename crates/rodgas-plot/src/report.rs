@@ -30,16 +30,16 @@ pub struct Check {
     pub figure: String,
     pub kind: CheckKind,
     /// Measured value.
-    #[serde(with = "nullable_f64")]
+    #[serde(with = "rodgas::results::nan_as_null")]
     pub value: f64,
     /// Its standard error.
-    #[serde(with = "nullable_f64")]
+    #[serde(with = "rodgas::results::nan_as_null")]
     pub stderr: f64,
     /// The theory's value.
-    #[serde(with = "nullable_f64")]
+    #[serde(with = "rodgas::results::nan_as_null")]
     pub theory: f64,
     /// (value - theory) / stderr.
-    #[serde(with = "nullable_f64")]
+    #[serde(with = "rodgas::results::nan_as_null")]
     pub z: f64,
     pub pass: bool,
     #[serde(default)]
@@ -82,22 +82,6 @@ impl Check {
     pub fn pass(mut self, pass: bool) -> Check {
         self.pass = pass;
         self
-    }
-}
-
-mod nullable_f64 {
-    use serde::{Deserialize, Deserializer, Serializer};
-
-    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
-        if v.is_finite() {
-            s.serialize_f64(*v)
-        } else {
-            s.serialize_none()
-        }
-    }
-
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
     }
 }
 

@@ -13,7 +13,7 @@
 //! and prints the CPU-time ratio (Linux: this thread's CPU time from
 //! /proc/thread-self/schedstat, so other jobs on the machine matter less).
 
-use rodgas::observe::{build, Observer, ObserverConfig, Thermo};
+use rodgas::observe::{Observer, ObserverConfig, Thermo};
 use rodgas::results::{table_csv, Observable, TableKind};
 use rodgas::{run, Controls, Params};
 use std::f64::consts::PI;
@@ -79,16 +79,8 @@ fn main() {
     if mode == "bare" {
         return;
     }
-    let cfg = ObserverConfig::all();
-    let mut obs = build(&p, &layout, &cfg);
     let t0 = cpu_seconds();
-    let out = {
-        let mut refs: Vec<&mut dyn Observer> = obs
-            .iter_mut()
-            .map(|o| o.as_mut() as &mut dyn Observer)
-            .collect();
-        run::run(&p, &c, &mut refs, |_| true).unwrap()
-    };
+    let out = run::run_configured(&p, &c, &ObserverConfig::all(), |_| true).unwrap();
     let all_cpu = cpu_seconds() - t0;
     println!(
         "all observers: {all_cpu:.2} s CPU; ratio {:.3}",

@@ -1,7 +1,7 @@
 //! The run loop: warm-up, production, observers, progress and interruption.
 
 use crate::engine::{Counters, Engine, EngineError};
-use crate::observe::{Observer, StepInfo};
+use crate::observe::{Observer, ObserverConfig, StepInfo};
 use crate::params::{Controls, ParamError, Params};
 use crate::results::{Observable, Report, Table, TableKind};
 use crate::stats::Estimate;
@@ -187,4 +187,22 @@ pub fn run(
         counters: engine.counters(),
         reports,
     })
+}
+
+/// [`run`] with the observers of `cfg` ([`crate::observe::build`]: Thermo
+/// and the enabled ones); an invalid `cfg` is an error.
+pub fn run_configured(
+    p: &Params,
+    c: &Controls,
+    cfg: &ObserverConfig,
+    progress: impl FnMut(Progress) -> bool,
+) -> Result<RunOutcome, EngineError> {
+    cfg.validate()?;
+    let lay = layout(p, c)?;
+    let mut observers = crate::observe::build(p, &lay, cfg);
+    let mut refs: Vec<&mut dyn Observer> = observers
+        .iter_mut()
+        .map(|o| o.as_mut() as &mut dyn Observer)
+        .collect();
+    run(p, c, &mut refs, progress)
 }

@@ -3,7 +3,7 @@
 //! check is a z-score against the block-averaged standard error plus a
 //! relative bound.
 
-use rodgas::observe::{build, Observer, ObserverConfig, Thermo};
+use rodgas::observe::{Observer, ObserverConfig, Thermo};
 use rodgas::results::Observable;
 use rodgas::{run, BathKind, Controls, Estimate, Params};
 
@@ -180,13 +180,7 @@ fn rod_collision_rate_is_the_inverse_of_a_rods_mean_interval() {
         collision_time_pdf: true,
         ..ObserverConfig::scalars_only()
     };
-    let layout = run::layout(&p, &c).unwrap();
-    let mut obs = build(&p, &layout, &cfg);
-    let mut refs: Vec<&mut dyn Observer> = obs
-        .iter_mut()
-        .map(|o| o.as_mut() as &mut dyn Observer)
-        .collect();
-    let out = run::run(&p, &c, &mut refs, |_| true).unwrap();
+    let out = run::run_configured(&p, &c, &cfg, |_| true).unwrap();
     let rod = out.get(Observable::RodCollisionRate).unwrap();
     let pair = out.get(Observable::CollisionRate).unwrap();
     let tau = out.get(Observable::MeanCollisionInterval).unwrap();
@@ -197,7 +191,7 @@ fn rod_collision_rate_is_the_inverse_of_a_rods_mean_interval() {
     // (more collisions in a block, shorter intervals).
     let rel = ((rod.stderr / rod.mean).powi(2) + (tau.stderr / tau.mean).powi(2)).sqrt();
     let product = Estimate::new(rod.mean * tau.mean, rod.mean * tau.mean * rel);
-    let expected = 1.0 - tau.mean / layout.production_time();
+    let expected = 1.0 - tau.mean / out.run.production_time;
     assert_close(
         "rod_collision_rate * mean_collision_interval",
         product,

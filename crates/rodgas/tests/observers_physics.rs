@@ -12,7 +12,7 @@
 // Reference computations index several parallel arrays by bin or lag.
 #![allow(clippy::needless_range_loop)]
 
-use rodgas::observe::{build, Observer, ObserverConfig};
+use rodgas::observe::ObserverConfig;
 use rodgas::results::{Observable, Table, TableKind};
 use rodgas::run::RunOutcome;
 use rodgas::stats::max_z_bonferroni;
@@ -32,13 +32,7 @@ impl Run {
     /// would leave them underpopulated (S(k -> 0) = 0 on the lattice), which
     /// lowers S(k) at small k and R(t) at long lags.
     fn new(p: &Params, c: &Controls, cfg: &ObserverConfig) -> Self {
-        let layout = run::layout(p, c).unwrap();
-        let mut obs = build(p, &layout, cfg);
-        let mut refs: Vec<&mut dyn Observer> = obs
-            .iter_mut()
-            .map(|o| o.as_mut() as &mut dyn Observer)
-            .collect();
-        let out = run::run(p, c, &mut refs, |_| true).unwrap();
+        let out = run::run_configured(p, c, cfg, |_| true).unwrap();
         assert!(out.run.complete);
         Self { out }
     }

@@ -3,7 +3,7 @@
 //! recorded by earlier builds load, and broken or missing files are errors
 //! that name the file (never a panic).
 
-use rodgas::observe::{build, Observer, ObserverConfig};
+use rodgas::observe::ObserverConfig;
 use rodgas::results::{self, Observable, ResultsError, RunFolder, TableKind, SUMMARY};
 use rodgas::{run, Controls, Params};
 use std::path::Path;
@@ -25,13 +25,7 @@ fn folder() -> RunFolder {
         ..Controls::default()
     };
     let cfg = ObserverConfig::all();
-    let layout = run::layout(&p, &c).unwrap();
-    let mut obs = build(&p, &layout, &cfg);
-    let mut refs: Vec<&mut dyn Observer> = obs
-        .iter_mut()
-        .map(|o| o.as_mut() as &mut dyn Observer)
-        .collect();
-    let out = run::run(&p, &c, &mut refs, |_| true).unwrap();
+    let out = run::run_configured(&p, &c, &cfg, |_| true).unwrap();
     RunFolder::from_outcome(&p, &c, &cfg, out, 1.25)
 }
 
@@ -196,10 +190,7 @@ fn missing_and_corrupt_files_are_errors() {
     f.summary.tables.0[0].1.rows += 1;
     std::fs::write(dir.join(SUMMARY), f.summary.to_json().unwrap()).unwrap();
     assert!(load_err(&dir).contains("summary.json says"));
-    assert!(matches!(
-        results::load_table(&dir, &f.summary, TableKind::Msd),
-        Ok(_)
-    ));
+    assert!(results::load_table(&dir, &f.summary, TableKind::Msd).is_ok());
 }
 
 #[test]

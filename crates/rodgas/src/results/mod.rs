@@ -31,8 +31,13 @@
 //! one given pair of neighbours collides); [`Observable::RodCollisionRate`]
 //! = 2 M_c/(N t_obs) is the rate at which one rod collides, the inverse of
 //! [`Observable::MeanCollisionInterval`], a rod's mean time between two of
-//! its collisions (the paper's tau_c). Their block errors are computed the
-//! same way (the second is twice the first, exactly).
+//! its collisions: times the interval they give 1/2 and 1. The paper writes tau_c for
+//! both: its Eq. (tauc), lambda/v, and its collision-time pdf
+//! (1/tau_c) exp(-t/tau_c) mean a rod's own time (1/`rod_collision_rate`),
+//! while its derivation of Eq. (excpressure) writes (M_c/t_ob)/N, which is
+//! `collision_rate`. The two block errors are computed the same way (the
+//! second is twice the first, exactly). `collision_rate` keeps its name and
+//! values; its unit string "1/time (per rod)" is read with this meaning.
 //!
 //! # Dependencies
 //! `summary.json` is read and written with `serde_json`, which the library

@@ -80,7 +80,7 @@ vocabulary! {
     /// rods, so the rate at which one rod collides is
     /// [`Observable::RodCollisionRate`] = 2 M_c/(N t_obs), the inverse of a
     /// rod's mean time between collisions
-    /// ([`Observable::MeanCollisionInterval`], the paper's tau_c).
+    /// ([`Observable::MeanCollisionInterval`]).
     pub enum Observable (unit: &'static str) {
         Temperature = "temperature", "energy (k_B = 1)",
             "Granular temperature T_g = m <v^2> over rods, snapshots after every bath step.";
@@ -91,9 +91,9 @@ vocabulary! {
         PressureCollisional = "pressure_collisional", "energy/length",
             "Collisional (virial) term of the pressure, sigma/(L t_obs) * (sum of impulses).";
         CollisionRate = "collision_rate", "1/time (per rod)",
-            "Collisions per unit time divided by N, M_c/(N t_obs): the rate at which one given pair of neighbours collides (N pairs on the ring); half of rod_collision_rate, the rate at which one rod collides.";
+            "Collisions per unit time divided by N, M_c/(N t_obs), each collision counted once: the rate at which one given pair of neighbours collides (N pairs on the ring), and the paper's 'collision frequency per particle' of its Eq. (excpressure); half of rod_collision_rate.";
         RodCollisionRate = "rod_collision_rate", "1/time",
-            "Rate at which one rod collides, 2 M_c/(N t_obs) (each collision involves two rods): the inverse of a rod's mean time between collisions, the paper's 1/tau_c.";
+            "Rate at which one rod collides, 2 M_c/(N t_obs) (each collision involves two rods): the inverse of mean_collision_interval, as the tau_c of the paper's Eq. (tauc) and collision-time pdf is a rod's own time.";
         CollisionRateFast = "collision_rate_fast", "1/time (per rod)",
             "As collision_rate (each collision once), for collisions with approach speed above 1e-3 sqrt(T_b/m); independent of how the collapse guard cuts a cascade off.";
         Kurtosis = "kurtosis", "1",
@@ -115,13 +115,13 @@ vocabulary! {
         SpacingPdfOutsideFraction = "spacing_pdf_outside_fraction", "1",
             "Fraction of spacings outside the range of spacing_pdf.";
         MeanCollisionInterval = "mean_collision_interval", "time",
-            "Mean time between two successive collisions of the same rod (the paper's tau_c); the inverse of rod_collision_rate.";
+            "Mean time between two successive collisions of the same rod (the tau_c of the paper's collision-time pdf); the inverse of rod_collision_rate.";
         CollisionTimePdfOutsideFraction = "collision_time_pdf_outside_fraction", "1",
             "Fraction of collision intervals outside the range of collision_time_pdf.";
         Compressibility = "compressibility", "length/energy",
             "Isothermal compressibility chi_T = (1/rho) d rho/dP at fixed T_b (closed form; from a density sweep in the figures).";
         CollisionRatePaper = "collision_rate_paper", "1/time (per rod)",
-            "Closed form: the paper's estimate 1/tau_c = sqrt(T_g/m)/lambda of the rate at which one rod collides (compare with rod_collision_rate).";
+            "Closed form: the paper's Eq. (tauc) estimate 1/tau_c = sqrt(T_g/m)/lambda of the rate at which one rod collides (sqrt(pi)/2 times the exact elastic rod_collision_rate as N -> infinity).";
         MeanFreeTime = "mean_free_time", "time",
             "Closed form: the paper's tau_c = lambda sqrt(m/T_g).";
         MeanFreePath = "mean_free_path", "length",
