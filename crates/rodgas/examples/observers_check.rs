@@ -15,6 +15,7 @@
 
 use rodgas::observe::{Observer, ObserverConfig, Thermo};
 use rodgas::results::{table_csv, Observable, TableKind};
+use rodgas::theory::percus_structure_factor;
 use rodgas::{run, Controls, Params};
 use std::f64::consts::PI;
 
@@ -29,16 +30,6 @@ fn cpu_seconds() -> f64 {
                 .unwrap()
                 .as_secs_f64()
         })
-}
-
-/// Percus's exact S(k) of hard rods (paper Eq. sk_elastic).
-fn percus(k: f64, rho: f64, sigma: f64) -> f64 {
-    let b = 1.0 / (1.0 - rho * sigma);
-    let ks = k * sigma;
-    let h = ks / 2.0;
-    1.0 / (1.0
-        + 2.0 * b * rho * sigma * ks.sin() / ks
-        + (b * rho * sigma).powi(2) * (h.sin() / h).powi(2))
 }
 
 fn main() {
@@ -118,7 +109,7 @@ fn main() {
             "  k = {k:.5}: S = {:.4} ± {:.4}   Percus {:.4}",
             sk.column("s").unwrap()[i],
             sk.column("stderr").unwrap()[i],
-            percus(k, rho, p.sigma)
+            percus_structure_factor(k, rho, p.sigma)
         );
     }
     let sv = table(TableKind::VelocityStructure);

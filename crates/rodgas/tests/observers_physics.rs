@@ -16,6 +16,7 @@ use rodgas::observe::ObserverConfig;
 use rodgas::results::{Observable, Table, TableKind};
 use rodgas::run::RunOutcome;
 use rodgas::stats::max_z_bonferroni;
+use rodgas::theory::percus_structure_factor;
 use rodgas::{run, Controls, Estimate, Params};
 use std::f64::consts::PI;
 
@@ -81,19 +82,6 @@ fn z_summary(what: &str, z: &[f64]) -> (f64, f64) {
         z.len()
     );
     (max, chi2)
-}
-
-/// Percus's S(k) of hard rods in the thermodynamic limit (paper Eq.
-/// sk_elastic; J. K. Percus, J. Stat. Phys. 15, 505 (1976)); it is the
-/// renewal-process form (1 - |phi|^2)/|1 - phi|^2 with the spacing
-/// characteristic function phi(k) = e^{i k sigma}/(1 - i k lambda).
-fn percus(k: f64, rho: f64, sigma: f64) -> f64 {
-    let b = 1.0 / (1.0 - rho * sigma);
-    let ks = k * sigma;
-    let h = ks / 2.0;
-    1.0 / (1.0
-        + 2.0 * b * rho * sigma * ks.sin() / ks
-        + (b * rho * sigma).powi(2) * (h.sin() / h).powi(2))
 }
 
 /// Exact S(k_n), k_n = 2 pi n/L, of N hard rods on a ring (canonical
@@ -310,7 +298,7 @@ fn elastic_small_system_matches_exact_hard_rod_forms() {
             s[i],
             err[i],
             p.n,
-            percus(k[i], p.density(), p.sigma)
+            percus_structure_factor(k[i], p.density(), p.sigma)
         );
         assert_close(&format!("S(k_{n})"), s[i], err[i], exact, 6.0, Some(0.15));
     }
@@ -508,7 +496,7 @@ fn elastic_large_system_structure_factor_matches_percus() {
     let fast: Vec<usize> = (0..k.len()).filter(|&i| k[i] >= 0.3).collect();
     let z: Vec<f64> = fast
         .iter()
-        .map(|&i| (s[i] - percus(k[i], rho, p.sigma)) / err[i])
+        .map(|&i| (s[i] - percus_structure_factor(k[i], rho, p.sigma)) / err[i])
         .collect();
     let (max, chi2) = z_summary("S(k) vs Percus, k >= 0.3", &z);
     assert!(max < 6.0 && chi2 < 1.5);
@@ -519,7 +507,7 @@ fn elastic_large_system_structure_factor_matches_percus() {
         let mean = band.iter().map(|&i| s[i]).sum::<f64>() / n;
         let want = band
             .iter()
-            .map(|&i| percus(k[i], rho, p.sigma))
+            .map(|&i| percus_structure_factor(k[i], rho, p.sigma))
             .sum::<f64>()
             / n;
         let e = band.iter().map(|&i| err[i] * err[i]).sum::<f64>().sqrt() / n;
@@ -533,7 +521,7 @@ fn elastic_large_system_structure_factor_matches_percus() {
         }
         assert_close(&what, mean, e, want, 6.0, Some(0.01));
     }
-    let s0 = percus(k[0], rho, p.sigma);
+    let s0 = percus_structure_factor(k[0], rho, p.sigma);
     let mean5 = s[..5].iter().sum::<f64>() / 5.0;
     let err5 = (err[..5].iter().map(|e| e * e).sum::<f64>()).sqrt() / 5.0;
     eprintln!(

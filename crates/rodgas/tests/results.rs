@@ -205,3 +205,46 @@ fn write_refuses_a_file_as_folder_and_leaves_nothing() {
     let left: Vec<_> = std::fs::read_dir(tmp.path()).unwrap().collect();
     assert_eq!(left.len(), 1);
 }
+
+/// Every closed form of `theory::summary` goes by an [`Observable`] name
+/// with that observable's unit, at inelastic, elastic, free, Andersen and
+/// kicks state points (so `rodgas theory --json` and summary.json agree).
+#[test]
+fn theory_names_and_units_are_observables() {
+    use rodgas::BathKind;
+    let base = Params::default();
+    let points = [
+        Params {
+            restitution: 0.6,
+            ..base.clone()
+        },
+        Params {
+            restitution: 1.0,
+            ..base.clone()
+        },
+        Params {
+            collisions: false,
+            ..base.clone()
+        },
+        Params {
+            bath: BathKind::Andersen,
+            restitution: 0.8,
+            ..base.clone()
+        },
+        Params {
+            bath: BathKind::Kicks,
+            restitution: 0.8,
+            ..base.clone()
+        },
+    ];
+    let mut seen = 0;
+    for p in &points {
+        for v in rodgas::theory::summary(p) {
+            let o = Observable::from_name(&v.name)
+                .unwrap_or_else(|| panic!("theory value {} is not an Observable", v.name));
+            assert_eq!(v.unit, o.unit(), "{}", v.name);
+            seen += 1;
+        }
+    }
+    assert!(seen > 40, "{seen} theory values");
+}
