@@ -5,7 +5,7 @@
 use super::{approx, exact, exceeds, Check, Checked, FigureChecks};
 use crate::reproduce::data::{Data, Sweep};
 use crate::reproduce::{paper, plan};
-use anyhow::Result;
+use anyhow::{anyhow, Result};
 use rodgas::results::Observable;
 use rodgas::{theory, Estimate};
 
@@ -69,15 +69,18 @@ impl FigureChecks for Compressibility {
     const FIGURE: &'static str = "fig3";
 
     fn measure(d: &Data) -> Result<Self> {
-        let mut s = d.sweep(
-            &[paper::STRONG, 1.0],
-            &d.preset.density_n,
-            plan::density_name,
-            Observable::Pressure,
-        )?;
-        let elastic = s.pop().expect("two sweeps");
-        let strong = s.pop().expect("two sweeps");
-        Ok(Self { strong, elastic })
+        let mut s = d
+            .sweep(
+                &[1.0, paper::STRONG],
+                &d.preset.density_n,
+                plan::density_name,
+                Observable::Pressure,
+            )?
+            .into_iter();
+        match (s.next(), s.next()) {
+            (Some(elastic), Some(strong)) => Ok(Self { strong, elastic }),
+            _ => Err(anyhow!("the density sweep has no pressures")),
+        }
     }
 
     fn check(&self) -> CompressibilityOutcome {
