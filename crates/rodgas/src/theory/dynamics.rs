@@ -2,7 +2,8 @@
 //! ballistic and normal limits, single-file diffusion (Harris, Alexander &
 //! Pincus, Kollmann) and the Lebowitz-Percus tagged rod.
 
-use crate::params::{BathKind, Params};
+use crate::bath::Bath;
+use crate::params::Params;
 use std::f64::consts::PI;
 
 /// phi(x) = (x - 1 + e^{-x})/x^2 for x = gamma t >= 0 (phi(0) = 1/2),
@@ -46,11 +47,7 @@ pub fn msd_ornstein_uhlenbeck(t: f64, temperature: f64, mass: f64, rate: f64) ->
 /// The rate at which a free rod's velocity decorrelates [1/time]: gamma
 /// (Kramers), nu (Andersen); None for the kicks bath (no stationary state).
 pub fn velocity_relaxation_rate(p: &Params) -> Option<f64> {
-    match p.bath {
-        BathKind::Kramers => Some(p.gamma),
-        BathKind::Andersen => Some(p.andersen_rate),
-        BathKind::Kicks => None,
-    }
+    Bath::of(p).relaxation_rate()
 }
 
 /// MSD of free (non-colliding) rods at T_b [length^2], DESIGN §4:

@@ -67,7 +67,8 @@ pub use pressure::{
 pub use summary::{summary, TheoryValue};
 pub use temperature::{granular_temperature, solve_temperature_cubic};
 
-use crate::params::{BathKind, Params};
+use crate::bath::Bath;
+use crate::params::Params;
 
 /// Whether rods actually collide: collisions switched on and at least two
 /// rods (a single rod on a ring has no neighbour; the engine treats it as
@@ -87,20 +88,11 @@ fn packing_complement(p: &Params) -> f64 {
     p.free_length() / p.length
 }
 
-/// Whether the bath brings the velocities to the Maxwellian at T_b (Kramers
-/// with gamma > 0, Andersen with nu > 0); the kicks bath never does.
-fn bath_thermalizes(p: &Params) -> bool {
-    match p.bath {
-        BathKind::Kramers => p.gamma > 0.0,
-        BathKind::Andersen => p.andersen_rate > 0.0,
-        BathKind::Kicks => false,
-    }
-}
-
 /// Whether the stationary state is the equilibrium hard-rod (or ideal) gas
-/// at T_b > 0: no dissipation (r = 1, or no collisions) and a thermalizing bath.
+/// at T_b > 0: no dissipation (r = 1, or no collisions) and a bath that
+/// brings the velocities to the Maxwellian at T_b ([`Bath::thermalizes`]).
 fn is_equilibrium(p: &Params) -> bool {
     (p.restitution == 1.0 || !collisions_active(p))
-        && bath_thermalizes(p)
+        && Bath::of(p).thermalizes()
         && p.bath_temperature > 0.0
 }

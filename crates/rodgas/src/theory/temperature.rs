@@ -2,7 +2,8 @@
 //! Andersen and kicks counterparts.
 
 use super::{collisions_active, dissipation_factor};
-use crate::params::{BathKind, Params};
+use crate::bath::Bath;
+use crate::params::Params;
 
 /// Positive root of s y^3 + y^2 = 1, given c = s^{1/3} in [0, +inf].
 ///
@@ -77,9 +78,9 @@ pub(super) fn temperature_balance(p: &Params) -> (f64, f64) {
     } else {
         0.0
     };
-    match p.bath {
-        BathKind::Kicks => {
-            // gamma T_b = (1 - r^2)/(2 lambda) T_g^{3/2}/sqrt(m)
+    match Bath::of(p).energy_exchange_rate() {
+        None => {
+            // Constant power (kicks): gamma T_b = (1 - r^2)/(2 lambda) T_g^{3/2}/sqrt(m)
             let omega_zero = p.gamma == 0.0 || t_b == 0.0;
             if dissipation == 0.0 {
                 // No losses: heating without bound, or nothing happens and
@@ -100,13 +101,9 @@ pub(super) fn temperature_balance(p: &Params) -> (f64, f64) {
                 / dissipation.cbrt();
             (x * x, f64::INFINITY)
         }
-        BathKind::Kramers | BathKind::Andersen => {
-            // Energy exchange rate with the bath: d<m v^2/2>/dt = g_eff (T_b - T_g)
+        Some(g_eff) => {
+            // Energy exchange with the bath: d<m v^2/2>/dt = g_eff (T_b - T_g)
             // with g_eff = gamma (Kramers) or nu/2 (Andersen).
-            let g_eff = match p.bath {
-                BathKind::Kramers => p.gamma,
-                _ => 0.5 * p.andersen_rate,
-            };
             if dissipation == 0.0 || t_b == 0.0 {
                 return (t_b, 0.0);
             }
