@@ -1,0 +1,101 @@
+//! # rodgas-py
+//!
+//! The Python extension module `rodgas._rodgas`, wrapped by the pure-Python
+//! package `rodgas` (python/rodgas/). It only calls the `rodgas` library:
+//! keyword arguments become validated `Params`/`Controls` ([`args`]), long
+//! work runs with the GIL released and watches for Ctrl-C ([`detach`]),
+//! library values reach Python through their summary.json form ([`convert`]).
+
+pub mod args;
+pub mod convert;
+pub mod detach;
+pub mod simulation;
+
+use args::{Scope, KEYS};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use rodgas::observe::ObserverConfig;
+use rodgas::{Controls, Params};
+
+/// The default of a keyword, as a JSON value (None where the default is
+/// automatic).
+fn default_of(name: &str) -> serde_json::Value {
+    let p = serde_json::to_value(Params::default()).expect("Params serialises");
+    let c = serde_json::to_value(Controls::default()).expect("Controls serialises");
+    match name {
+        "density" => serde_json::Value::Null,
+        "bath" => p["bath"].clone(),
+        "no_collisions" => serde_json::Value::Bool(!Params::default().collisions),
+        "guard_tc" => c["guard"]["tc"].clone(),
+        "max_events_per_step" => c["guard"]["max_events_per_step"].clone(),
+        "observers" => serde_json::Value::String("all".into()),
+        "no_observers" => serde_json::Value::Bool(false),
+        k if p.get(k).is_some() => p[k].clone(),
+        k => c.get(k).cloned().unwrap_or(serde_json::Value::Null),
+    }
+}
+
+/// The keyword arguments: a list of dicts {name, kind, scope, unit, help,
+/// default} in the order of `rodgas run --help` (docstrings, signatures and
+/// stubs are built from it).
+#[pyfunction]
+fn parameters(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
+    let list = PyList::empty(py);
+    for k in KEYS {
+        let d = PyDict::new(py);
+        d.set_item("name", k.name)?;
+        d.set_item(
+            "kind",
+            match k.kind {
+                args::Kind::Count => "int",
+                args::Kind::Real => "float",
+                args::Kind::Bath => "str",
+                args::Kind::Flag => "bool",
+                args::Kind::Observers => "observers",
+            },
+        )?;
+        d.set_item(
+            "scope",
+            match k.scope {
+                Scope::Physics => "physics",
+                Scope::Engine => "engine",
+                Scope::Run => "run",
+            },
+        )?;
+        d.set_item("unit", k.unit)?;
+        d.set_item("help", k.help)?;
+        d.set_item("default", convert::to_py(py, &default_of(k.name))?)?;
+        list.append(d)?;
+    }
+    Ok(list)
+}
+
+/// The closed forms at a state point: {name: {"value", "unit", "source",
+/// "exact"}}, names as in summary.json's observables, as `rodgas theory --json`.
+#[pyfunction]
+#[pyo3(signature = (**kwargs))]
+fn theory<'py>(
+    py: Python<'py>,
+    kwargs: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let spec = args::spec(kwargs, Scope::Physics, &ObserverConfig::scalars_only())?;
+    let out = PyDict::new(py);
+    for v in rodgas::theory::summary(&spec.params) {
+        let d = PyDict::new(py);
+        d.set_item("value", v.value)?;
+        d.set_item("unit", v.unit)?;
+        d.set_item("source", v.source)?;
+        d.set_item("exact", v.exact)?;
+        out.set_item(v.name, d)?;
+    }
+    Ok(out)
+}
+
+#[pymodule]
+fn _rodgas(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<simulation::Simulation>()?;
+    m.add_function(wrap_pyfunction!(parameters, m)?)?;
+    m.add_function(wrap_pyfunction!(theory, m)?)?;
+    Ok(())
+}
