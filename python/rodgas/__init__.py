@@ -19,12 +19,29 @@ and raise ``KeyboardInterrupt`` promptly on Ctrl-C.
 from __future__ import annotations
 
 import inspect
-from typing import Any, Dict, List
+import os
+from typing import Any, Dict, List, Optional
+
+import numpy as np
 
 from . import _progress, _rodgas
-from ._rodgas import __version__
+from ._result import Observable, Result, _as_list, _swept, sweep_table
+from ._rodgas import __version__, point_seed
 
-__all__ = ["Simulation", "theory", "parameters", "__version__"]
+__all__ = [
+    "run",
+    "sweep",
+    "sweep_table",
+    "load",
+    "theory",
+    "curve",
+    "Simulation",
+    "Result",
+    "Observable",
+    "parameters",
+    "point_seed",
+    "__version__",
+]
 
 _PARAMETERS: List[Dict[str, Any]] = _rodgas.parameters()
 _SCOPES = {"physics": 0, "engine": 1, "run": 2}
@@ -42,31 +59,51 @@ def _keys(scope: str) -> List[Dict[str, Any]]:
     return [p for p in _PARAMETERS if _SCOPES[p["scope"]] <= _SCOPES[scope]]
 
 
-def _describe(scope: str) -> str:
+_PROGRESS_HELP = (
+    "progress : bool or callable, default False\n"
+    "    True: a progress bar (tqdm if installed, else a text line on stderr); a\n"
+    "    callable f(done, total) is called with the steps done every 50 ms or so."
+)
+
+
+def _describe(scope: str, defaults: Dict[str, Any], extra: str) -> str:
     """The "Parameters" section of a docstring, from the parameter table."""
     lines = ["Parameters", "----------"]
     for p in _keys(scope):
         unit = f" [{p['unit']}]" if p["unit"] else ""
-        default = "automatic" if p["default"] is None else repr(p["default"])
+        d = defaults.get(p["name"], p["default"])
+        default = "automatic" if d is None else repr(d)
         lines.append(f"{p['name']} : {p['kind']}, default {default}")
         lines.append(f"    {p['help']}{unit}.")
+    if extra:
+        lines.append(extra)
     return "\n".join(lines)
 
 
-def _signature(scope: str, *extra: inspect.Parameter, positional: tuple = ()) -> inspect.Signature:
+def _signature(scope: str, positional: tuple, extra: tuple, defaults: Dict[str, Any]) -> inspect.Signature:
     params = list(positional)
     params += [
-        inspect.Parameter(p["name"], inspect.Parameter.KEYWORD_ONLY, default=p["default"])
+        inspect.Parameter(
+            p["name"], inspect.Parameter.KEYWORD_ONLY, default=defaults.get(p["name"], p["default"])
+        )
         for p in _keys(scope)
     ]
     params += list(extra)
     return inspect.Signature(params)
 
 
-def _document(f: Any, scope: str, *extra: inspect.Parameter, positional: tuple = ()) -> Any:
+def _document(
+    f: Any,
+    scope: str,
+    positional: tuple = (),
+    extra: tuple = (),
+    extra_help: str = "",
+    defaults: Optional[Dict[str, Any]] = None,
+) -> Any:
     """Give ``f`` the table's signature and append the parameters to its docstring."""
-    f.__signature__ = _signature(scope, *extra, positional=positional)
-    f.__doc__ = (inspect.cleandoc(f.__doc__ or "") + "\n\n" + _describe(scope)).strip()
+    defaults = defaults or {}
+    f.__signature__ = _signature(scope, positional, extra, defaults)
+    f.__doc__ = (inspect.cleandoc(f.__doc__ or "") + "\n\n" + _describe(scope, defaults, extra_help)).strip()
     return f
 
 
@@ -110,8 +147,7 @@ class Simulation(_rodgas.Simulation):
             close()
 
 
-Simulation.__doc__ = (inspect.cleandoc(Simulation.__doc__ or "") + "\n\n" + _describe("engine"))
-Simulation.__signature__ = _signature("engine")  # type: ignore[attr-defined]
+_document(Simulation, "engine")
 
 
 def theory(**state_point: Any) -> Dict[str, Dict[str, Any]]:
@@ -124,3 +160,108 @@ def theory(**state_point: Any) -> Dict[str, Dict[str, Any]]:
 
 
 _document(theory, "physics")
+
+
+def run(**kwargs: Any) -> Result:
+    """Run one state point: warm-up, production, every observer asked for,
+    block-averaged errors -> ``Result``. The library's run loop, exactly as
+    ``rodgas run`` (same parameters and seed, the same numbers bit for bit).
+
+    The GIL is released while the run goes on (runs in several Python
+    threads use several cores); Ctrl-C raises ``KeyboardInterrupt`` within
+    a fraction of a second. ``progress``: False (default), True (a tqdm bar
+    if tqdm is installed, else a text line on stderr) or a callable
+    ``f(steps_done, steps_total)`` called every 50 ms or so from the run.
+    Bad input raises ``ValueError`` with the CLI's one-line message.
+
+    Example::
+
+        res = rodgas.run(n=1000, length=1000, restitution=0.6, time=5000, seed=1)
+        res.observables["temperature"]      # <0.4137 ± 0.0007 energy (k_B = 1)>
+        pandas.DataFrame(res.tables["structure_factor"])
+    """
+    progress = kwargs.pop("progress", False)
+    cb, close = _progress.make(progress, "rodgas: run")
+    try:
+        return Result(_rodgas.run(progress=cb, **kwargs))
+    finally:
+        close()
+
+
+_document(run, "run", extra=(_PROGRESS,), extra_help=_PROGRESS_HELP)
+
+
+def sweep(threads: Optional[int] = None, progress: Any = False, **kwargs: Any) -> List[Result]:
+    """Run one parameter over a list of values, the points in parallel on
+    ``threads`` threads (None: all cores) -> a list of ``Result``, one per
+    value, in order. Exactly one keyword takes a list (or tuple or 1-D numpy
+    array), e.g. ``restitution=[0.6, 0.8, 1.0]``; the others are as in
+    ``run``. Point k runs with the seed derived from ``seed`` and k as in
+    ``rodgas sweep`` (SplitMix64), so its numbers are the CLI's and do not
+    depend on ``threads``. ``observers`` defaults to "none" (scalars only),
+    as in ``rodgas sweep``. ``sweep_table(results)`` makes one table of them.
+    """
+    listed = _swept(kwargs)
+    sweepable = [p["name"] for p in _PARAMETERS if p["sweepable"]]
+    if not listed:
+        raise ValueError(
+            "sweep needs one parameter with a list, e.g. restitution=[0.6, 0.8, 1.0] "
+            f"(sweepable: {', '.join(sweepable)})"
+        )
+    if len(listed) > 1:
+        raise ValueError(f"sweep varies one parameter at a time, got lists for {' and '.join(listed)}")
+    key = listed[0]
+    values = _as_list(kwargs.pop(key))
+    if not values:
+        raise ValueError(f"{key} must not be an empty list")
+    cb, close = _progress.make(progress, f"rodgas: sweep {key}")
+    try:
+        folders = _rodgas.sweep(key, values, threads=threads, progress=cb, **kwargs)
+    finally:
+        close()
+    return [Result(f) for f in folders]
+
+
+_document(
+    sweep,
+    "run",
+    positional=(inspect.Parameter("threads", inspect.Parameter.KEYWORD_ONLY, default=None),),
+    extra=(_PROGRESS,),
+    extra_help="threads : int or None, default None\n    Worker threads (None: all cores).\n" + _PROGRESS_HELP,
+    defaults={"observers": "none"},
+)
+
+
+def load(dir: "os.PathLike[str] | str") -> Result:
+    """Read a run folder written by ``rodgas run --out DIR``, a sweep's
+    point folder or ``Result.save(DIR)`` -> ``Result`` (tables from NAME.npy,
+    or NAME.csv where there is no .npy). ``OSError`` when it cannot be read,
+    ``ValueError`` when it is no rodgas run folder."""
+    return Result(_rodgas.load(os.fspath(dir)))
+
+
+def curve(name: str, x: Any, **state_point: Any) -> np.ndarray:
+    """A closed-form curve at a state point, at every x (float64 array of
+    the shape of x). The functions of the Rust library's theory module:
+
+    - ``"structure_factor"``: Percus' S(k) of elastic hard rods, paper Eq.
+      (sk_elastic) (Percus, J. Stat. Phys. 15, 505 (1976)); x = k [1/length];
+    - ``"msd_free"``: R(t) of free rods in the Kramers bath
+      (Ornstein-Uhlenbeck), 2 D0 (t - (1 - e^{-gamma t})/gamma); x = t [time];
+    - ``"msd_single_file"``: R(t) = 2 lambda sqrt(D0 t / pi) of elastic
+      single-file rods at long times; x = t [time];
+    - ``"spacing_pdf"``: P(dx) of elastic hard rods in the thermodynamic
+      limit, exp(-(dx - sigma)/lambda)/lambda; x = dx [length].
+    """
+    a = np.ascontiguousarray(x, dtype=np.float64)
+    return _rodgas.curve(name, a.ravel(), **state_point).reshape(a.shape)
+
+
+_document(
+    curve,
+    "physics",
+    positional=(
+        inspect.Parameter("name", inspect.Parameter.POSITIONAL_OR_KEYWORD),
+        inspect.Parameter("x", inspect.Parameter.POSITIONAL_OR_KEYWORD),
+    ),
+)

@@ -35,6 +35,7 @@ pub enum Kind {
 /// and its help (the CLI's).
 pub struct Key {
     pub name: &'static str,
+    pub sweepable: bool,
     pub kind: Kind,
     pub scope: Scope,
     pub unit: &'static str,
@@ -43,6 +44,7 @@ pub struct Key {
 
 const fn key(
     name: &'static str,
+    sweepable: bool,
     kind: Kind,
     scope: Scope,
     unit: &'static str,
@@ -50,6 +52,7 @@ const fn key(
 ) -> Key {
     Key {
         name,
+        sweepable,
         kind,
         scope,
         unit,
@@ -62,27 +65,44 @@ use Scope::{Engine as E, Physics as P, Run as R};
 
 /// Every keyword, in the order of `rodgas run --help`.
 pub const KEYS: &[Key] = &[
-    key("n", Count, P, "", "Number of rods N"),
-    key("length", Real, P, "length", "Ring circumference L"),
-    key("density", Real, P, "1/length", "Number density rho = N/L: sets L = N/rho (instead of length)"),
-    key("sigma", Real, P, "length", "Rod length sigma"),
-    key("mass", Real, P, "mass", "Rod mass m"),
-    key("restitution", Real, P, "", "Coefficient of restitution r in [0, 1]"),
-    key("gamma", Real, P, "1/time", "Bath friction gamma"),
-    key("bath_temperature", Real, P, "energy", "Bath temperature T_b"),
-    key("bath", Bath, P, "", "Bath: kramers (the paper's), andersen or kicks"),
-    key("andersen_rate", Real, P, "1/time", "Andersen redraw rate nu per rod (with bath='andersen')"),
-    key("no_collisions", Flag, P, "", "Free rods: collisions off (rods pass through each other)"),
-    key("dt", Real, E, "time", "Bath step tau (default: automatic from the state point)"),
-    key("warmup", Real, R, "time", "Warm-up time before measuring"),
-    key("time", Real, R, "time", "Production (measured) time"),
-    key("seed", Count, E, "", "Master seed"),
-    key("blocks", Count, R, "", "Number of blocks for the block-averaged errors (>= 4)"),
-    key("guard_tc", Real, E, "time", "TC collapse-guard contact time t_c (default: 1e-6 lambda sqrt(m/T_b))"),
-    key("max_events_per_step", Count, E, "", "Hard cap on events in one bath step (an error beyond it)"),
-    key("observers", Observers, R, "", "Observers: 'all', 'none', or a list / comma list of velocity_pdf, spacing_pdf, collision_time_pdf, structure_factor, velocity_structure, msd (the thermodynamic scalars are always measured)"),
-    key("no_observers", Flag, R, "", "Same as observers='none'"),
+    key("n", true, Count, P, "", "Number of rods N"),
+    key("length", true, Real, P, "length", "Ring circumference L"),
+    key("density", true, Real, P, "1/length", "Number density rho = N/L: sets L = N/rho (instead of length)"),
+    key("sigma", true, Real, P, "length", "Rod length sigma"),
+    key("mass", true, Real, P, "mass", "Rod mass m"),
+    key("restitution", true, Real, P, "", "Coefficient of restitution r in [0, 1]"),
+    key("gamma", true, Real, P, "1/time", "Bath friction gamma"),
+    key("bath_temperature", true, Real, P, "energy", "Bath temperature T_b"),
+    key("bath", false, Bath, P, "", "Bath: kramers (the paper's), andersen or kicks"),
+    key("andersen_rate", true, Real, P, "1/time", "Andersen redraw rate nu per rod (with bath='andersen')"),
+    key("no_collisions", false, Flag, P, "", "Free rods: collisions off (rods pass through each other)"),
+    key("dt", true, Real, E, "time", "Bath step tau (default: automatic from the state point)"),
+    key("warmup", false, Real, R, "time", "Warm-up time before measuring"),
+    key("time", false, Real, R, "time", "Production (measured) time"),
+    key("seed", false, Count, E, "", "Master seed"),
+    key("blocks", false, Count, R, "", "Number of blocks for the block-averaged errors (>= 4)"),
+    key("guard_tc", false, Real, E, "time", "TC collapse-guard contact time t_c (default: 1e-6 lambda sqrt(m/T_b))"),
+    key("max_events_per_step", false, Count, E, "", "Hard cap on events in one bath step (an error beyond it)"),
+    key("observers", false, Observers, R, "", "Observers: 'all', 'none', or a list / comma list of velocity_pdf, spacing_pdf, collision_time_pdf, structure_factor, velocity_structure, msd (the thermodynamic scalars are always measured)"),
+    key("no_observers", false, Flag, R, "", "Same as observers='none'"),
 ];
+
+/// The keywords `sweep` can vary (as `rodgas sweep`).
+pub fn sweepable_keys() -> Vec<&'static str> {
+    KEYS.iter().filter(|k| k.sweepable).map(|k| k.name).collect()
+}
+
+/// A keyword's value as the CLI shows it in messages (`restitution=1`,
+/// `n=40`); the Python repr where it is no number.
+pub fn display_value(key: &str, v: &Bound<'_, PyAny>) -> String {
+    let kind = KEYS.iter().find(|k| k.name == key).map(|k| k.kind);
+    match kind {
+        Some(Kind::Count) => count(key, v).map(|c| c.to_string()),
+        Some(Kind::Real) => real(key, v).map(|x| x.to_string()),
+        _ => Err(bad("")),
+    }
+    .unwrap_or_else(|_| shown(v))
+}
 
 fn in_scope(k: &Key, scope: Scope) -> bool {
     match scope {

@@ -9,6 +9,7 @@
 pub mod args;
 pub mod convert;
 pub mod detach;
+pub mod results;
 pub mod simulation;
 
 use args::{Scope, KEYS};
@@ -62,6 +63,7 @@ fn parameters(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
                 Scope::Run => "run",
             },
         )?;
+        d.set_item("sweepable", k.sweepable)?;
         d.set_item("unit", k.unit)?;
         d.set_item("help", k.help)?;
         d.set_item("default", convert::to_py(py, &default_of(k.name))?)?;
@@ -91,11 +93,57 @@ fn theory<'py>(
     Ok(out)
 }
 
+/// A closed-form curve at a state point, evaluated at every x of a float64
+/// array (the Rust functions of `rodgas::theory`, with their sources):
+/// - `structure_factor`: Percus' S(k) of elastic hard rods, paper Eq.
+///   (sk_elastic) (Percus, J. Stat. Phys. 15, 505 (1976)); x = k [1/length];
+/// - `msd_free`: R(t) of free rods in the Kramers bath (Ornstein-Uhlenbeck),
+///   2 D0 (t - (1 - e^{-gamma t})/gamma); x = t [time];
+/// - `msd_single_file`: R(t) = 2 lambda sqrt(D0 t/pi) of elastic single-file
+///   rods at long times (Harris; Kollmann), x = t [time];
+/// - `spacing_pdf`: P(dx) of elastic hard rods in the thermodynamic limit,
+///   exp(-(dx - sigma)/lambda)/lambda; x = dx [length].
+#[pyfunction]
+#[pyo3(signature = (name, x, **kwargs))]
+fn curve<'py>(
+    py: Python<'py>,
+    name: &str,
+    x: numpy::PyReadonlyArray1<'py, f64>,
+    kwargs: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+    let p = args::spec(kwargs, Scope::Physics, &ObserverConfig::scalars_only())?.params;
+    let x = x.as_slice()?;
+    let f: Box<dyn Fn(f64) -> f64> = match name {
+        "structure_factor" => {
+            let (rho, sigma) = (p.density(), p.sigma);
+            Box::new(move |k| rodgas::theory::percus_structure_factor(k, rho, sigma))
+        }
+        "msd_free" => Box::new(|t| rodgas::theory::msd_free(t, &p)),
+        "msd_single_file" => Box::new(|t| rodgas::theory::msd_single_file(t, &p)),
+        "spacing_pdf" => {
+            let (sigma, lambda) = (p.sigma, p.mean_free_path());
+            Box::new(move |dx| rodgas::theory::spacing_pdf_limit(dx, sigma, lambda))
+        }
+        other => {
+            return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "curve has no closed form `{other}` (expected one of structure_factor, msd_free, msd_single_file, spacing_pdf)"
+            )))
+        }
+    };
+    Ok(numpy::PyArray1::from_vec(py, x.iter().map(|&v| f(v)).collect()))
+}
+
 #[pymodule]
 fn _rodgas(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<simulation::Simulation>()?;
     m.add_function(wrap_pyfunction!(parameters, m)?)?;
     m.add_function(wrap_pyfunction!(theory, m)?)?;
+    m.add_function(wrap_pyfunction!(curve, m)?)?;
+    m.add_class::<results::Folder>()?;
+    m.add_function(wrap_pyfunction!(results::run, m)?)?;
+    m.add_function(wrap_pyfunction!(results::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(results::load, m)?)?;
+    m.add_function(wrap_pyfunction!(results::point_seed, m)?)?;
     Ok(())
 }

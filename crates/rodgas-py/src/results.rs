@@ -1,0 +1,242 @@
+//! `rodgas.run`, `rodgas.sweep`, `rodgas.load` and the run folder behind a
+//! `Result` ([`Folder`]): the library's run loop and `rodgas::results`,
+//! nothing else, so the numbers are the CLI's.
+
+use crate::args::{self, Scope, Spec};
+use crate::detach::{self, Watch, CHECK_EVERY};
+use crate::simulation::engine_error;
+use numpy::{PyArray1, PyReadonlyArray1};
+use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+use rodgas::observe::ObserverConfig;
+use rodgas::results::{self, Column, ResultsError, RunFolder, Summary, Table, TableKind};
+use rodgas::run::Progress;
+use rodgas::EngineError;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::time::Instant;
+
+/// A run folder in memory (summary.json and its tables): what a Python
+/// `rodgas.Result` holds.
+#[pyclass(module = "rodgas._rodgas", frozen)]
+pub struct Folder {
+    inner: RunFolder,
+}
+
+fn results_error(e: ResultsError) -> PyErr {
+    match e {
+        ResultsError::Read { .. } | ResultsError::Write { .. } => PyOSError::new_err(e.to_string()),
+        other => PyValueError::new_err(other.to_string()),
+    }
+}
+
+#[pymethods]
+impl Folder {
+    /// summary.json, as `rodgas run --out` writes it.
+    fn summary_json(&self) -> PyResult<String> {
+        let bytes = self.inner.summary.to_json().map_err(results_error)?;
+        String::from_utf8(bytes).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+    }
+
+    /// Every table: {name: {column: float64 array}} (copies).
+    fn tables<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let out = PyDict::new(py);
+        for t in &self.inner.tables {
+            let cols = PyDict::new(py);
+            for c in &t.columns {
+                cols.set_item(&c.name, PyArray1::from_slice(py, &c.values))?;
+            }
+            out.set_item(t.name(), cols)?;
+        }
+        Ok(out)
+    }
+
+    /// A folder from summary.json's text and its tables {name: {column:
+    /// array}} (how a `Result` is unpickled).
+    #[staticmethod]
+    fn from_parts(summary_json: &str, tables: &Bound<'_, PyDict>) -> PyResult<Self> {
+        let summary = Summary::from_json(summary_json.as_bytes(), Path::new("<pickled Result>"))
+            .map_err(results_error)?;
+        let mut out = Vec::new();
+        for (name, info) in summary.tables.iter() {
+            let kind = TableKind::from_name(name)
+                .ok_or_else(|| PyValueError::new_err(format!("unknown table {name}")))?;
+            let cols = tables
+                .get_item(name)?
+                .ok_or_else(|| PyValueError::new_err(format!("table {name} is missing")))?;
+            let mut columns = Vec::new();
+            for (col, unit) in info.columns.iter().zip(&info.units) {
+                let array: PyReadonlyArray1<'_, f64> = cols.get_item(col)?.extract()?;
+                let values: Vec<f64> = array.as_array().iter().copied().collect();
+                columns.push(Column {
+                    name: col.clone(),
+                    unit: unit.clone(),
+                    values,
+                });
+            }
+            out.push(Table { kind, columns });
+        }
+        Ok(Self {
+            inner: RunFolder {
+                summary,
+                tables: out,
+            },
+        })
+    }
+
+    /// Write the run folder `dir` (atomically, as `rodgas run --out`).
+    fn save(&self, py: Python<'_>, dir: PathBuf) -> PyResult<()> {
+        let folder = &self.inner;
+        py.detach(|| results::write(&dir, folder))
+            .map_err(results_error)
+    }
+}
+
+/// Read a run folder (CLI- or Python-written).
+#[pyfunction]
+pub fn load(py: Python<'_>, dir: PathBuf) -> PyResult<Folder> {
+    let inner = py.detach(|| results::load(&dir)).map_err(results_error)?;
+    Ok(Folder { inner })
+}
+
+/// Run one state point as the CLI does: the library's run loop with the
+/// observers of `spec`, then its run folder. `progress` gets the run loop's
+/// progress and says whether to go on.
+fn simulate(spec: &Spec, progress: impl FnMut(Progress) -> bool) -> Result<RunFolder, EngineError> {
+    let t0 = Instant::now();
+    let outcome =
+        rodgas::run::run_configured(&spec.params, &spec.controls, &spec.observers, progress)?;
+    Ok(RunFolder::from_outcome(
+        &spec.params,
+        &spec.controls,
+        &spec.observers,
+        outcome,
+        t0.elapsed().as_secs_f64(),
+    ))
+}
+
+/// One state point; see the Python wrapper `rodgas.run`.
+#[pyfunction]
+#[pyo3(signature = (progress = None, **kwargs))]
+pub fn run(
+    py: Python<'_>,
+    progress: Option<Bound<'_, PyAny>>,
+    kwargs: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Folder> {
+    let spec = args::spec(kwargs, Scope::Run, &ObserverConfig::all())?;
+    let cb = detach::callback(progress)?;
+    let (res, watch) = py.detach(|| {
+        let mut watch = Watch::new(cb);
+        let res = simulate(&spec, |p| watch.tick(p.steps_done, p.steps_total));
+        (res, watch)
+    });
+    watch.into_result()?;
+    Ok(Folder {
+        inner: res.map_err(engine_error)?,
+    })
+}
+
+/// One parameter over a list of values, the points in parallel; see the
+/// Python wrapper `rodgas.sweep`. Point k runs with the seed
+/// `point_seed(seed, k)`, as `rodgas sweep`.
+#[pyfunction]
+#[pyo3(signature = (key, values, threads = None, progress = None, **kwargs))]
+pub fn sweep(
+    py: Python<'_>,
+    key: &str,
+    values: Vec<Bound<'_, PyAny>>,
+    threads: Option<usize>,
+    progress: Option<Bound<'_, PyAny>>,
+    kwargs: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Vec<Folder>> {
+    let sweepable = args::sweepable_keys();
+    if !sweepable.contains(&key) {
+        return Err(PyValueError::new_err(format!(
+            "{key} cannot be swept (sweepable: {})",
+            sweepable.join(", ")
+        )));
+    }
+    let base = match kwargs {
+        Some(k) => k.copy()?,
+        None => PyDict::new(py),
+    };
+    let mut specs = Vec::with_capacity(values.len());
+    for (k, v) in values.iter().enumerate() {
+        base.set_item(key, v)?;
+        let mut spec = args::spec(Some(&base), Scope::Run, &ObserverConfig::scalars_only())
+            .map_err(|e| {
+                let shown = args::display_value(key, v);
+                PyValueError::new_err(format!("point {k} ({key}={shown}): {}", e.value(py)))
+            })?;
+        spec.controls.seed = rodgas::run::point_seed(spec.controls.seed, k as u64);
+        specs.push(spec);
+    }
+    let total: u64 = specs
+        .iter()
+        .map(|s| {
+            rodgas::run::layout(&s.params, &s.controls)
+                .map_or(0, |l| l.warmup_steps + l.production_steps())
+        })
+        .sum();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(|e| PyRuntimeError::new_err(format!("cannot start the thread pool: {e}")))?;
+    let cb = detach::callback(progress)?;
+    let (results, watch) = py.detach(|| {
+        let done = AtomicU64::new(0);
+        let stop = AtomicBool::new(false);
+        let mut watch = Watch::new(cb);
+        let results = std::thread::scope(|s| {
+            let worker = s.spawn(|| {
+                pool.install(|| {
+                    specs
+                        .par_iter()
+                        .map(|spec| {
+                            let mut last = 0;
+                            simulate(spec, |p| {
+                                done.fetch_add(p.steps_done - last, Ordering::Relaxed);
+                                last = p.steps_done;
+                                !stop.load(Ordering::Relaxed)
+                            })
+                        })
+                        .collect::<Vec<_>>()
+                })
+            });
+            // This thread watches Ctrl-C and draws the progress while the pool works.
+            while !worker.is_finished() {
+                std::thread::sleep(CHECK_EVERY / 5);
+                if !watch.tick(done.load(Ordering::Relaxed), total) {
+                    stop.store(true, Ordering::Relaxed);
+                }
+            }
+            worker.join()
+        });
+        (results, watch)
+    });
+    watch.into_result()?;
+    let results = results.map_err(|_| PyRuntimeError::new_err("a sweep worker panicked"))?;
+    let mut out = Vec::with_capacity(results.len());
+    for (k, r) in results.into_iter().enumerate() {
+        let inner = r.map_err(|e| {
+            let err = engine_error(e);
+            let msg = err.value(py).to_string();
+            if err.is_instance_of::<PyValueError>(py) {
+                PyValueError::new_err(format!("point {k}: {msg}"))
+            } else {
+                PyRuntimeError::new_err(format!("point {k}: {msg}"))
+            }
+        })?;
+        out.push(Folder { inner });
+    }
+    Ok(out)
+}
+
+/// The seed of point `k` of a sweep with master seed `seed`, as `rodgas
+/// sweep` and `rodgas.sweep` derive it.
+#[pyfunction]
+pub fn point_seed(seed: u64, k: u64) -> u64 {
+    rodgas::run::point_seed(seed, k)
+}

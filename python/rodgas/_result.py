@@ -1,0 +1,239 @@
+"""``Result``: one run in memory (summary.json and its tables), and the
+table of a sweep."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass
+from typing import Any, Dict, Iterable, List, Optional, Sequence
+
+import numpy as np
+
+from . import _rodgas
+
+
+def _fmt_estimate(mean: Optional[float], stderr: Optional[float]) -> str:
+    """The error to 2 significant digits and the mean to the same decimal
+    place (as the CLI prints them)."""
+    if mean is None or not np.isfinite(mean):
+        return f"{mean} ± {stderr}"
+    if stderr is None or not np.isfinite(stderr) or stderr <= 1e-12 or abs(mean) >= 1e6:
+        return f"{mean:.6g} ± {stderr:.3g}" if stderr is not None else f"{mean:.6g} ± nan"
+    d = min(max(1 - int(np.floor(np.log10(stderr))), 0), 12)
+    return f"{mean:.{d}f} ± {stderr:.{d}f}"
+
+
+@dataclass(frozen=True, eq=False)
+class Observable:
+    """A scalar observable: block-averaged ``mean``, its standard error
+    ``stderr`` and its ``unit`` (NaN where summary.json holds null), and
+    what it is (``meaning``). Two are equal when their numbers are (NaN
+    equal to NaN) and their unit and meaning too."""
+
+    mean: float
+    stderr: float
+    unit: str
+    meaning: str = ""
+
+    @classmethod
+    def _of(cls, entry: Dict[str, Any]) -> "Observable":
+        nan = float("nan")
+        mean, stderr = entry.get("mean"), entry.get("stderr")
+        return cls(
+            nan if mean is None else float(mean),
+            nan if stderr is None else float(stderr),
+            entry.get("unit", ""),
+            entry.get("meaning", ""),
+        )
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Observable):
+            return NotImplemented
+        same = lambda a, b: a == b or (math.isnan(a) and math.isnan(b))
+        return (
+            same(self.mean, other.mean)
+            and same(self.stderr, other.stderr)
+            and (self.unit, self.meaning) == (other.unit, other.meaning)
+        )
+
+    def __hash__(self) -> int:
+        return hash((self.unit, self.meaning))
+
+    def __repr__(self) -> str:
+        return f"<{_fmt_estimate(self.mean, self.stderr)} {self.unit}>"
+
+
+class Result:
+    """One run: what ``rodgas run --out DIR`` writes, in memory.
+
+    Attributes (the sections of summary.json, as dicts):
+    ``params`` (the state point), ``derived`` (density, packing fraction,
+    free length, mean free path), ``controls`` (as requested: dt None means
+    automatic), ``observers`` (observer settings), ``run`` (seed, the dt
+    actually used, steps, ``complete``, wall time, ...), ``counters``
+    (collisions, guard triggers, ...); ``observables``: name ->
+    ``Observable`` (``.mean``, ``.stderr``, ``.unit``); ``tables``: name ->
+    {column name -> 1-D float64 array} (``pandas.DataFrame(res.tables["msd"])``
+    just works); ``units``: name -> {column name -> unit}; ``summary``: the
+    whole summary.json as a dict.
+
+    ``save(dir)`` writes the run folder (summary.json, NAME.csv, NAME.npy),
+    the same files as ``rodgas run --out``; ``rodgas.load(dir)`` reads one
+    back, and ``load(save(x)) == x``.
+    """
+
+    def __init__(self, folder: "_rodgas.Folder") -> None:
+        self._folder = folder
+        self.summary: Dict[str, Any] = json.loads(folder.summary_json())
+        self.params: Dict[str, Any] = self.summary["params"]
+        self.derived: Dict[str, Any] = self.summary["derived"]
+        self.controls: Dict[str, Any] = self.summary["controls"]
+        self.observers: Dict[str, Any] = self.summary["observers"]
+        self.run: Dict[str, Any] = self.summary["run"]
+        self.counters: Dict[str, Any] = self.summary["counters"]
+        self.observables: Dict[str, Observable] = {
+            k: Observable._of(v) for k, v in self.summary["observables"].items()
+        }
+        self.tables: Dict[str, Dict[str, np.ndarray]] = folder.tables()
+        self.units: Dict[str, Dict[str, str]] = {
+            name: dict(zip(info["columns"], info["units"]))
+            for name, info in self.summary["tables"].items()
+        }
+
+    @property
+    def complete(self) -> bool:
+        """False when the run was interrupted (the results cover the steps done)."""
+        return bool(self.run["complete"])
+
+    def save(self, dir: "os.PathLike[str] | str") -> "os.PathLike[str] | str":
+        """Write the run folder ``dir`` (created if needed; the files of an
+        earlier run there are replaced, other files kept) atomically: the
+        same summary.json, NAME.csv and NAME.npy as ``rodgas run --out``.
+        Returns ``dir``."""
+        self._folder.save(os.fspath(dir))
+        return dir
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Result):
+            return NotImplemented
+        return self.summary == other.summary and self.tables.keys() == other.tables.keys() and all(
+            self.tables[t].keys() == other.tables[t].keys()
+            and all(
+                a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes()
+                for a, b in ((self.tables[t][c], other.tables[t][c]) for c in self.tables[t])
+            )
+            for t in self.tables
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __reduce__(self):
+        # Pickles as summary.json and the tables (for multiprocessing, Dask, Ray).
+        return (_from_parts, (self._folder.summary_json(), self._folder.tables()))
+
+    def __repr__(self) -> str:
+        p, r, c = self.params, self.run, self.counters
+        head = (
+            f"rodgas.Result(n={p['n']}, length={p['length']}, restitution={p['restitution']}, "
+            f"gamma={p['gamma']}, bath_temperature={p['bath_temperature']}, bath={p['bath']!r}"
+            f"{'' if p['collisions'] else ', no_collisions=True'})"
+        )
+        lines = [
+            head,
+            f"  dt = {r['dt']:.6g}{' (automatic)' if r['dt_automatic'] else ''}, warm-up {r['warmup_time']:.6g}"
+            f" + production {r['production_time']:.6g} ({r['blocks']} blocks), seed {r['seed']}"
+            + ("" if r["complete"] else f", INTERRUPTED after {r['production_steps_done']} of {r['production_steps']} steps"),
+            f"  collisions {c['collisions']} (fast {c['fast_collisions']}), guard triggers {c['guard_triggers']}",
+        ]
+        w = max([8] + [len(k) for k in self.observables])
+        for name, o in self.observables.items():
+            lines.append(f"  {name:<{w}}  {_fmt_estimate(o.mean, o.stderr):>28}  {o.unit}")
+        if self.tables:
+            shapes = ", ".join(
+                f"{t} ({len(next(iter(cols.values()))) if cols else 0} x {len(cols)})"
+                for t, cols in self.tables.items()
+            )
+            lines.append(f"  tables: {shapes}")
+        return "\n".join(lines)
+
+
+def _from_parts(summary_json: str, tables: Dict[str, Dict[str, np.ndarray]]) -> Result:
+    return Result(_rodgas.Folder.from_parts(summary_json, tables))
+
+
+_PARAM_COLUMNS = [
+    ("n", lambda r: r.params["n"]),
+    ("length", lambda r: r.params["length"]),
+    ("density", lambda r: r.derived["density"]),
+    ("packing_fraction", lambda r: r.derived["packing_fraction"]),
+    ("sigma", lambda r: r.params["sigma"]),
+    ("mass", lambda r: r.params["mass"]),
+    ("restitution", lambda r: r.params["restitution"]),
+    ("gamma", lambda r: r.params["gamma"]),
+    ("bath_temperature", lambda r: r.params["bath_temperature"]),
+    ("bath", lambda r: r.params["bath"]),
+    ("andersen_rate", lambda r: r.params["andersen_rate"]),
+    ("collisions", lambda r: r.params["collisions"]),
+    ("dt", lambda r: r.run["dt"]),
+    ("warmup", lambda r: r.run["warmup_time"]),
+    ("time", lambda r: r.run["production_time"]),
+    ("blocks", lambda r: r.run["blocks"]),
+    ("seed", lambda r: r.run["seed"]),
+    ("n_collisions", lambda r: r.counters["collisions"]),
+    ("guard_triggers", lambda r: r.counters["guard_triggers"]),
+]
+
+
+def sweep_table(results: Sequence[Result], swept: Optional[str] = None) -> Dict[str, np.ndarray]:
+    """The results of a sweep as one table, the columns of ``rodgas sweep``'s
+    sweep.csv: ``point``, the swept parameter first (when given), the other
+    parameters and run facts, then ``NAME`` and ``NAME_stderr`` for every
+    scalar. A dict of 1-D numpy arrays, so ``pandas.DataFrame(table)`` is
+    one row per point. Numbers are float64 (counts int64, seeds uint64); ``bath`` is an
+    array of str, ``collisions`` of bool."""
+    cols = list(_PARAM_COLUMNS)
+    if swept is not None:
+        i = next((i for i, c in enumerate(cols) if c[0] == swept), None)
+        if i is None:
+            raise ValueError(f"swept must be one of {', '.join(c[0] for c in cols)}, got {swept!r}")
+        cols.insert(0, cols.pop(i))
+    scalars: List[str] = []
+    for r in results:
+        for name in r.observables:
+            if name not in scalars:
+                scalars.append(name)
+    out: Dict[str, np.ndarray] = {"point": np.arange(len(results), dtype=np.int64)}
+    for name, get in cols:
+        values = [get(r) for r in results]
+        if name == "bath":
+            out[name] = np.array(values, dtype=str)
+        elif name == "collisions":
+            out[name] = np.array(values, dtype=bool)
+        elif name == "seed":
+            out[name] = np.array(values, dtype=np.uint64)
+        elif name in ("n", "blocks", "n_collisions", "guard_triggers"):
+            out[name] = np.array(values, dtype=np.int64)
+        else:
+            out[name] = np.array(values, dtype=np.float64)
+    nan = Observable(float("nan"), float("nan"), "")
+    for name in scalars:
+        out[name] = np.array([r.observables.get(name, nan).mean for r in results], dtype=np.float64)
+        out[f"{name}_stderr"] = np.array(
+            [r.observables.get(name, nan).stderr for r in results], dtype=np.float64
+        )
+    return out
+
+
+def _as_list(v: Any) -> Optional[List[Any]]:
+    """A sweep's list of values, or None for a single value."""
+    if isinstance(v, (list, tuple, range)):
+        return list(v)
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    return None
+
+
+def _swept(kwargs: Dict[str, Any]) -> Iterable[str]:
+    return [k for k, v in kwargs.items() if _as_list(v) is not None and k != "observers"]

@@ -1,0 +1,250 @@
+"""rodgas.run, Result, save and load: the CLI's numbers bit for bit, numpy
+tables, the round trip, exact elastic checks, the Simulation loop against
+run, bad input, Ctrl-C and the GIL."""
+
+from __future__ import annotations
+
+import _thread
+import json
+import math
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import rodgas
+from conftest import flags
+
+# A small inelastic point with every observer on (a few seconds).
+POINT = dict(n=100, length=100, restitution=0.6, warmup=50, time=400, seed=7, observers="all")
+
+
+@pytest.fixture(scope="module")
+def result():
+    return rodgas.run(**POINT)
+
+
+@pytest.fixture(scope="module")
+def cli_dir(cli, tmp_path_factory):
+    out = tmp_path_factory.mktemp("cli") / "run"
+    code, _, err = cli("run", *flags(**POINT), "--out", str(out))
+    assert code == 0, err
+    return out
+
+
+def _same(a, b):
+    """Equal numbers, NaN (null in JSON) equal to itself."""
+    if a is None or b is None:
+        return a is None and b is None
+    if isinstance(a, float) and math.isnan(a):
+        return isinstance(b, float) and math.isnan(b)
+    return a == b
+
+
+def test_python_gives_the_cli_summary_bit_for_bit(result, cli_dir):
+    s = json.loads((cli_dir / "summary.json").read_text())
+    assert list(result.observables) == list(s["observables"])
+    for name, e in s["observables"].items():
+        o = result.observables[name]
+        nan = float("nan")
+        assert _same(o.mean, nan if e["mean"] is None else e["mean"]), name
+        assert _same(o.stderr, nan if e["stderr"] is None else e["stderr"]), name
+        assert o.unit == e["unit"]
+    for section in ("params", "derived", "controls", "observers", "counters", "tables"):
+        assert result.summary[section] == s[section], section
+    run = {k: v for k, v in result.run.items() if k != "wall_time_s"}
+    assert run == {k: v for k, v in s["run"].items() if k != "wall_time_s"}
+
+
+def test_tables_are_the_cli_npy_files_bit_for_bit(result, cli_dir):
+    s = json.loads((cli_dir / "summary.json").read_text())
+    assert set(result.tables) == set(s["tables"]) and len(result.tables) >= 6
+    for name, info in s["tables"].items():
+        npy = np.load(cli_dir / f"{name}.npy")
+        assert list(result.tables[name]) == info["columns"]
+        for j, col in enumerate(info["columns"]):
+            assert result.tables[name][col].tobytes() == np.ascontiguousarray(npy[:, j]).tobytes()
+
+
+def test_save_writes_the_cli_files(result, cli_dir, tmp_path):
+    out = tmp_path / "py"
+    assert result.save(out) == out
+    cli_files = sorted(p.name for p in cli_dir.iterdir())
+    assert sorted(p.name for p in out.iterdir()) == cli_files
+    for name in cli_files:
+        if name != "summary.json":
+            assert (out / name).read_bytes() == (cli_dir / name).read_bytes(), name
+    a, b = (json.loads((d / "summary.json").read_text()) for d in (out, cli_dir))
+    a["run"].pop("wall_time_s"), b["run"].pop("wall_time_s")
+    assert a == b
+
+
+def test_numpy_dtypes_and_shapes(result):
+    for name, cols in result.tables.items():
+        rows = result.summary["tables"][name]["rows"]
+        assert rows > 0, name
+        for col, a in cols.items():
+            assert isinstance(a, np.ndarray) and a.dtype == np.float64 and a.shape == (rows,), (name, col)
+        assert list(result.units[name]) == list(cols)
+    assert result.units["velocity_pdf"]["v"] == "length/time"
+    t = result.observables["temperature"]
+    assert isinstance(t.mean, float) and isinstance(t.stderr, float) and t.unit == "energy (k_B = 1)"
+    assert 0 < t.stderr < 0.1 * t.mean
+    assert result.complete and result.run["seed"] == 7 and result.counters["collisions"] > 0
+
+
+def test_load_of_save_is_the_same_result(result, cli_dir, tmp_path):
+    again = rodgas.load(result.save(tmp_path / "x"))
+    assert again == result
+    assert again is not result and again.tables["msd"]["msd"] is not result.tables["msd"]["msd"]
+    # A CLI folder loads into the same numbers (only the wall time differs).
+    cli = rodgas.load(cli_dir)
+    assert cli.observables == result.observables and cli.counters == result.counters
+    assert cli != result  # the wall times differ, and == compares everything
+    assert rodgas.load(str(cli_dir)) == cli
+
+
+def test_equality_sees_a_changed_table_value(result, tmp_path):
+    other = rodgas.load(result.save(tmp_path / "y"))
+    other.tables["structure_factor"]["s"][3] += 1e-15
+    assert other != result
+
+
+def test_load_errors_name_the_folder(tmp_path):
+    with pytest.raises(OSError, match="summary.json"):
+        rodgas.load(tmp_path / "missing")
+    (tmp_path / "bad").mkdir()
+    (tmp_path / "bad" / "summary.json").write_text("{}")
+    with pytest.raises(ValueError, match="summary"):
+        rodgas.load(tmp_path / "bad")
+
+
+def test_repr_shows_the_state_point_and_every_scalar(result):
+    text = repr(result)
+    assert text.startswith("rodgas.Result(n=100, length=100.0, restitution=0.6")
+    for name in result.observables:
+        assert f"\n  {name} " in text
+    assert "±" in text and "tables: velocity_pdf (" in text
+    assert repr(result.observables["temperature"]).endswith("energy (k_B = 1)>")
+
+
+def test_elastic_exact_checks():
+    """Elastic rods in a Kramers bath are an equilibrium hard-rod gas: every
+    quantity rodgas.theory marks exact (T_g = T_b, the finite-N pressure
+    T_b (1/L + (N-1)/(L - N sigma)), kurtosis 3, energy fluctuation 2/N, the
+    collision rates, ...; sources in theory()[name]["source"], DESIGN.md
+    section 4) must agree with the run: |z| < 5 against the block standard
+    error, and a relative error below 5% where the value is not 0. Fixed seed."""
+    point = dict(n=40, length=40, restitution=1.0, warmup=100, time=4000, seed=3, observers="none")
+    res = rodgas.run(**point)
+    theory = rodgas.theory(**{k: point[k] for k in ("n", "length", "restitution")})
+    checked = []
+    for name, t in theory.items():
+        if not t["exact"] or name not in res.observables:
+            continue
+        o = res.observables[name]
+        assert o.unit == t["unit"], name
+        z = (o.mean - t["value"]) / o.stderr if o.stderr > 0 else 0.0
+        assert abs(z) < 5, (name, o, t)
+        if t["value"] != 0:
+            assert abs(o.mean / t["value"] - 1) < 0.05, (name, o, t)
+        checked.append(name)
+    for name in ("temperature", "pressure", "kurtosis", "energy_fluctuation", "collision_rate"):
+        assert name in checked
+    assert res.observables["temperature"].stderr < 0.01  # the checks have teeth
+
+
+def test_simulation_loop_reproduces_run():
+    """Stepping a Simulation through run's warm-up and production visits the
+    same states: the same counters, and the temperature m <v^2> from the
+    velocities after every production step, block-averaged as run does it,
+    equals run's to rounding."""
+    kw = dict(n=200, length=200, restitution=0.6, seed=5)
+    res = rodgas.run(**kw, warmup=20, time=100, blocks=8, observers="none")
+    sim = rodgas.Simulation(**kw)
+    sim.step(res.run["warmup_steps"])
+    v2 = np.empty(res.run["production_steps"])
+    for i in range(len(v2)):
+        sim.step()
+        v2[i] = np.mean(sim.velocities ** 2)
+    assert sim.counters == res.counters
+    blocks = v2.reshape(res.run["blocks"], -1).mean(axis=1)
+    t = res.observables["temperature"]
+    assert blocks.mean() == pytest.approx(t.mean, rel=1e-12)
+    assert blocks.std(ddof=1) / np.sqrt(len(blocks)) == pytest.approx(t.stderr, rel=1e-8)
+
+
+RUN_ERRORS = [
+    (dict(blocks=2), "blocks must be >= 4"),
+    (dict(time=0), "time must be > 0"),
+    (dict(warmup=-1), "warmup must be >= 0"),
+    (dict(time=0.01), "time must cover at least one bath step per block"),
+    (dict(observers="foo"), "observers has no observer `foo`"),
+    (dict(restitution=2), "restitution must lie in [0, 1]"),
+]
+
+
+@pytest.mark.parametrize("kwargs,start", RUN_ERRORS)
+def test_run_raises_the_cli_message(cli, kwargs, start):
+    code, out, err = cli("run", *flags(**kwargs))
+    assert code == 2 and out == ""
+    expected = err.strip().removeprefix("error: ")
+    assert expected.startswith(start)
+    with pytest.raises(ValueError) as e:
+        rodgas.run(**kwargs)
+    assert str(e.value) == expected
+
+
+def test_ctrl_c_interrupts_a_long_run_within_a_second():
+    sent = {}
+
+    def interrupt():
+        time.sleep(1.0)
+        sent["t"] = time.monotonic()
+        _thread.interrupt_main()  # as Ctrl-C does: SIGINT's handler in the main thread
+
+    t0 = time.monotonic()
+
+    def guard(done, total):
+        if time.monotonic() - t0 > 30:
+            raise RuntimeError("not interrupted after 30 s")
+
+    th = threading.Thread(target=interrupt)
+    th.start()
+    with pytest.raises(KeyboardInterrupt):
+        rodgas.run(n=1000, length=1000, time=1e6, observers="all", progress=guard)
+    caught = time.monotonic()
+    th.join()
+    assert caught - sent["t"] < 1.0
+
+
+def test_two_runs_in_two_threads_at_the_same_time():
+    """Runs release the GIL: each thread's progress callbacks (called from
+    inside the Rust run loop) fall while the other thread is inside its run."""
+    calls, spans = [[], []], [None, None]
+
+    def work(i):
+        t = time.monotonic()
+        rodgas.run(
+            n=1000, length=1000, warmup=0, time=300, seed=i + 1, observers="none",
+            progress=lambda done, total: calls[i].append(time.monotonic()),
+        )
+        spans[i] = (t, time.monotonic())
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in (0, 1)]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    a, b = calls
+    assert len(a) >= 5 and len(b) >= 5, (len(a), len(b))
+    within = lambda xs, span: sum(span[0] < x < span[1] for x in xs)
+    assert within(a, spans[1]) >= 3 and within(b, spans[0]) >= 3
+
+
+def test_progress_true_draws_a_bar_and_changes_nothing(capsys):
+    kw = dict(n=50, length=50, warmup=10, time=300, seed=2, observers="none")
+    quiet = rodgas.run(**kw)
+    loud = rodgas.run(**kw, progress=True)
+    assert loud.observables == quiet.observables and loud.counters == quiet.counters
