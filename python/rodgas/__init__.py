@@ -48,10 +48,12 @@ _SCOPES = {"physics": 0, "engine": 1, "run": 2}
 
 
 def parameters() -> List[Dict[str, Any]]:
-    """Every keyword argument: dicts with ``name``, ``kind`` (int, float,
-    str, bool, observers), ``scope`` (physics: every function; engine: also
-    ``Simulation``; run: ``run`` and ``sweep``), ``unit``, ``help`` and
-    ``default`` (None: chosen automatically)."""
+    """Every keyword argument, from the library's parameter table (the one
+    behind the CLI's flags): dicts with ``name`` (the flag in snake_case),
+    ``kind`` (int, float, str, bool, observers), ``scope`` (physics: every
+    function; engine: also ``Simulation``; run: ``run`` and ``sweep``),
+    ``sweepable``, ``unit``, ``help``, ``default`` (None: chosen
+    automatically, as ``automatic`` says)."""
     return [dict(p) for p in _PARAMETERS]
 
 
@@ -72,7 +74,7 @@ def _describe(scope: str, defaults: Dict[str, Any], extra: str) -> str:
     for p in _keys(scope):
         unit = f" [{p['unit']}]" if p["unit"] else ""
         d = defaults.get(p["name"], p["default"])
-        default = "automatic" if d is None else repr(d)
+        default = (p["automatic"] or "automatic") if d is None else repr(d)
         lines.append(f"{p['name']} : {p['kind']}, default {default}")
         lines.append(f"    {p['help']}{unit}.")
     if extra:

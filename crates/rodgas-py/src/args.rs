@@ -1,115 +1,87 @@
 //! Keyword arguments -> validated `Params`, `Controls` and `ObserverConfig`.
 //!
-//! The keywords are the CLI flags in snake_case (`bath_temperature`,
-//! `guard_tc`, `no_collisions`, ...), with the CLI's defaults, and every
-//! error is a `ValueError` carrying the CLI's one-line message.
+//! The keywords are the command-line flags in snake_case, taken from the
+//! library's parameter table ([`rodgas::params::PARAMETERS`]: `--bath-temperature`
+//! is `bath_temperature`, `--guard-tc` is `guard_tc`, the switch
+//! `--no-collisions` is `no_collisions=True`), plus `observers` and
+//! `no_observers`. Values go to `Params::from_values` and
+//! `Controls::from_values`, which validate them once: every error is a
+//! `ValueError` carrying the CLI's one-line message.
 
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
 use rodgas::observe::ObserverConfig;
-use rodgas::{BathKind, Controls, Params};
+use rodgas::params::{ParamError, ParamKind, ParamSpec, ParamValue, Section, PARAMETERS};
+use rodgas::{Controls, Params};
 
 /// Which keywords a function takes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Scope {
-    /// The state point only (`theory`).
+    /// The state point only (`theory`, `curve`).
     Physics,
-    /// The state point and what an engine needs (`Simulation`): dt, seed, the guard.
+    /// The state point and what an engine needs (`Simulation`): the run
+    /// controls except [`RUN_ONLY`].
     Engine,
     /// Everything `rodgas run` takes (`run`, `sweep`).
     Run,
 }
 
-/// How a keyword's value is read.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
-    Count,
-    Real,
-    Bath,
-    Flag,
-    Observers,
+/// Run controls that only the run loop uses (not a `Simulation`).
+pub const RUN_ONLY: [&str; 3] = ["warmup", "time", "blocks"];
+
+/// The keyword of a table entry: its flag in snake_case.
+pub fn keyword(spec: &ParamSpec) -> String {
+    spec.flag.replace('-', "_")
 }
 
-/// One keyword: its name, kind, the smallest scope that takes it, its unit
-/// and its help (the CLI's).
-pub struct Key {
-    pub name: &'static str,
-    pub sweepable: bool,
-    pub kind: Kind,
-    pub scope: Scope,
-    pub unit: &'static str,
-    pub help: &'static str,
-}
+/// The keywords beside the table's: the observer switches of `run`.
+pub const OBSERVERS: &str = "observers";
+pub const NO_OBSERVERS: &str = "no_observers";
 
-const fn key(
-    name: &'static str,
-    sweepable: bool,
-    kind: Kind,
-    scope: Scope,
-    unit: &'static str,
-    help: &'static str,
-) -> Key {
-    Key {
-        name,
-        sweepable,
-        kind,
-        scope,
-        unit,
-        help,
+/// Help of the observer keywords (as `rodgas run --help`).
+pub const OBSERVERS_HELP: &str = "Observers: 'all', 'none', a comma list or a list of \
+velocity_pdf, spacing_pdf, collision_time_pdf, structure_factor, velocity_structure, msd \
+(the thermodynamic scalars are always measured)";
+pub const NO_OBSERVERS_HELP: &str = "Same as observers='none'";
+
+/// The scope of a table entry.
+pub fn scope_of(spec: &ParamSpec) -> Scope {
+    match spec.section() {
+        Section::Physics => Scope::Physics,
+        Section::Controls if RUN_ONLY.contains(&spec.key) => Scope::Run,
+        Section::Controls => Scope::Engine,
     }
 }
 
-use Kind::*;
-use Scope::{Engine as E, Physics as P, Run as R};
-
-/// Every keyword, in the order of `rodgas run --help`.
-pub const KEYS: &[Key] = &[
-    key("n", true, Count, P, "", "Number of rods N"),
-    key("length", true, Real, P, "length", "Ring circumference L"),
-    key("density", true, Real, P, "1/length", "Number density rho = N/L: sets L = N/rho (instead of length)"),
-    key("sigma", true, Real, P, "length", "Rod length sigma"),
-    key("mass", true, Real, P, "mass", "Rod mass m"),
-    key("restitution", true, Real, P, "", "Coefficient of restitution r in [0, 1]"),
-    key("gamma", true, Real, P, "1/time", "Bath friction gamma"),
-    key("bath_temperature", true, Real, P, "energy", "Bath temperature T_b"),
-    key("bath", false, Bath, P, "", "Bath: kramers (the paper's), andersen or kicks"),
-    key("andersen_rate", true, Real, P, "1/time", "Andersen redraw rate nu per rod (with bath='andersen')"),
-    key("no_collisions", false, Flag, P, "", "Free rods: collisions off (rods pass through each other)"),
-    key("dt", true, Real, E, "time", "Bath step tau (default: automatic from the state point)"),
-    key("warmup", false, Real, R, "time", "Warm-up time before measuring"),
-    key("time", false, Real, R, "time", "Production (measured) time"),
-    key("seed", false, Count, E, "", "Master seed"),
-    key("blocks", false, Count, R, "", "Number of blocks for the block-averaged errors (>= 4)"),
-    key("guard_tc", false, Real, E, "time", "TC collapse-guard contact time t_c (default: 1e-6 lambda sqrt(m/T_b))"),
-    key("max_events_per_step", false, Count, E, "", "Hard cap on events in one bath step (an error beyond it)"),
-    key("observers", false, Observers, R, "", "Observers: 'all', 'none', or a list / comma list of velocity_pdf, spacing_pdf, collision_time_pdf, structure_factor, velocity_structure, msd (the thermodynamic scalars are always measured)"),
-    key("no_observers", false, Flag, R, "", "Same as observers='none'"),
-];
-
-/// The keywords `sweep` can vary (as `rodgas sweep`).
-pub fn sweepable_keys() -> Vec<&'static str> {
-    KEYS.iter().filter(|k| k.sweepable).map(|k| k.name).collect()
-}
-
-/// A keyword's value as the CLI shows it in messages (`restitution=1`,
-/// `n=40`); the Python repr where it is no number.
-pub fn display_value(key: &str, v: &Bound<'_, PyAny>) -> String {
-    let kind = KEYS.iter().find(|k| k.name == key).map(|k| k.kind);
-    match kind {
-        Some(Kind::Count) => count(key, v).map(|c| c.to_string()),
-        Some(Kind::Real) => real(key, v).map(|x| x.to_string()),
-        _ => Err(bad("")),
-    }
-    .unwrap_or_else(|_| shown(v))
-}
-
-fn in_scope(k: &Key, scope: Scope) -> bool {
+fn in_scope(of: Scope, scope: Scope) -> bool {
     match scope {
-        Scope::Physics => k.scope == Scope::Physics,
-        Scope::Engine => k.scope != Scope::Run,
+        Scope::Physics => of == Scope::Physics,
+        Scope::Engine => of != Scope::Run,
         Scope::Run => true,
     }
+}
+
+/// The keywords of `scope`, in the order of `rodgas run --help`.
+pub fn keywords(scope: Scope) -> Vec<String> {
+    let mut out: Vec<String> = PARAMETERS
+        .iter()
+        .filter(|s| in_scope(scope_of(s), scope))
+        .map(keyword)
+        .collect();
+    if scope == Scope::Run {
+        out.extend([OBSERVERS.to_string(), NO_OBSERVERS.to_string()]);
+    }
+    out
+}
+
+/// The keywords `sweep` can vary (as `rodgas sweep`).
+pub fn sweepable_keys() -> Vec<String> {
+    PARAMETERS
+        .iter()
+        .filter(|s| s.sweepable)
+        .map(keyword)
+        .collect()
 }
 
 /// A validated state point, run controls and observers.
@@ -124,6 +96,10 @@ fn bad(msg: impl Into<String>) -> PyErr {
     PyValueError::new_err(msg.into())
 }
 
+fn param_error(e: ParamError) -> PyErr {
+    bad(e.to_string())
+}
+
 fn shown(v: &Bound<'_, PyAny>) -> String {
     match v.cast::<PyString>() {
         Ok(s) => format!("\"{}\"", s.to_string_lossy()),
@@ -134,73 +110,56 @@ fn shown(v: &Bound<'_, PyAny>) -> String {
     }
 }
 
-/// A real number: a Python int or float (numpy scalars too) or, as on the
-/// command line, a string holding one.
-fn real(key: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
-    if v.is_instance_of::<PyBool>() {
-        return Err(bad(format!("{key} must be a number, got {}", shown(v))));
-    }
+/// A Python value as a value of `spec`'s kind: numbers (numpy scalars too)
+/// directly, a string as the command line reads it.
+pub fn value(spec: &ParamSpec, v: &Bound<'_, PyAny>) -> PyResult<ParamValue> {
+    let wrong = || {
+        param_error(ParamError::new(
+            spec.key,
+            format!("must be {}, got {}", spec.kind.expected(), shown(v)),
+        ))
+    };
     if let Ok(s) = v.cast::<PyString>() {
-        let s = s.to_string_lossy();
-        return s
-            .trim()
-            .parse::<f64>()
-            .map_err(|_| bad(format!("{key} must be a number, got \"{s}\"")));
-    }
-    v.extract::<f64>()
-        .map_err(|_| bad(format!("{key} must be a number, got {}", shown(v))))
-}
-
-/// A whole number >= 0 (an integral float such as 40.0 is accepted, as the
-/// CLI accepts `--n 40.0`).
-fn count(key: &str, v: &Bound<'_, PyAny>) -> PyResult<u64> {
-    let rule = || {
-        bad(format!(
-            "{key} must be a whole number >= 0, got {}",
-            shown(v)
-        ))
-    };
-    if v.is_instance_of::<PyBool>() {
-        return Err(rule());
-    }
-    if v.is_instance_of::<PyInt>() {
-        return v.extract::<u64>().map_err(|_| rule());
-    }
-    let x = if v.is_instance_of::<PyFloat>() || v.cast::<PyString>().is_ok() {
-        real(key, v).map_err(|_| rule())?
-    } else {
-        match v.extract::<u64>() {
-            Ok(c) => return Ok(c),
-            Err(_) => v.extract::<f64>().map_err(|_| rule())?,
+        if spec.kind == ParamKind::Bool {
+            return Err(wrong());
         }
-    };
-    if x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x < 1.8e19 {
-        Ok(x as u64)
-    } else {
-        Err(bad(format!("{key} must be a whole number >= 0, got {x}")))
+        return spec.parse(s.to_string_lossy().trim()).map_err(param_error);
+    }
+    match spec.kind {
+        ParamKind::Bool => {
+            // The keyword is the switch: True sets the opposite of the default.
+            let on = v.cast::<PyBool>().map_err(|_| wrong())?.is_true();
+            let default = matches!(spec.default_value(), Some(ParamValue::Bool(true)));
+            Ok(ParamValue::Bool(if on { !default } else { default }))
+        }
+        _ if v.is_instance_of::<PyBool>() => Err(wrong()),
+        ParamKind::Count if v.is_instance_of::<PyInt>() => match v.extract::<u64>() {
+            Ok(c) => Ok(ParamValue::Count(c)),
+            Err(_) => {
+                let x: f64 = v.extract().map_err(|_| wrong())?;
+                spec.count_from_f64(x).map_err(param_error)
+            }
+        },
+        ParamKind::Count => match v.extract::<u64>() {
+            Ok(c) if !v.is_instance_of::<PyFloat>() => Ok(ParamValue::Count(c)),
+            _ => {
+                let x: f64 = v.extract().map_err(|_| wrong())?;
+                spec.count_from_f64(x).map_err(param_error)
+            }
+        },
+        ParamKind::Real => v.extract::<f64>().map(ParamValue::Real).map_err(|_| wrong()),
+        ParamKind::Bath => Err(wrong()),
     }
 }
 
-fn flag(key: &str, v: &Bound<'_, PyAny>) -> PyResult<bool> {
-    v.cast::<PyBool>()
-        .map(|b| b.is_true())
-        .map_err(|_| bad(format!("{key} must be True or False, got {}", shown(v))))
-}
-
-fn bath(v: &Bound<'_, PyAny>) -> PyResult<BathKind> {
-    let rule = || {
-        bad(format!(
-            "bath must be one of kramers, andersen, kicks, got {}",
-            shown(v)
-        ))
-    };
-    let s = v.cast::<PyString>().map_err(|_| rule())?.to_string_lossy();
-    match s.to_ascii_lowercase().as_str() {
-        "kramers" => Ok(BathKind::Kramers),
-        "andersen" => Ok(BathKind::Andersen),
-        "kicks" => Ok(BathKind::Kicks),
-        _ => Err(rule()),
-    }
+/// A keyword's value as the CLI shows it in messages (`restitution=1`);
+/// the Python repr where it is no value of the keyword's kind.
+pub fn display_value(key: &str, v: &Bound<'_, PyAny>) -> String {
+    PARAMETERS
+        .iter()
+        .find(|s| keyword(s) == key)
+        .and_then(|s| value(s, v).ok())
+        .map_or_else(|| shown(v), |x| x.to_string())
 }
 
 /// The observer switches: the boolean fields of `ObserverConfig`.
@@ -264,99 +223,49 @@ pub fn spec(
     scope: Scope,
     default_observers: &ObserverConfig,
 ) -> PyResult<Spec> {
-    let mut p = Params::default();
-    let mut c = Controls::default();
+    let mut values: Vec<(&'static str, ParamValue)> = Vec::new();
     let mut obs = default_observers.clone();
-    let (mut length, mut density) = (None, None);
     if let Some(kw) = kwargs {
         for (k, v) in kw.iter() {
             let name: String = k.extract()?;
-            let Some(key) = KEYS.iter().find(|x| x.name == name && in_scope(x, scope)) else {
-                let known: Vec<&str> = KEYS
-                    .iter()
-                    .filter(|x| in_scope(x, scope))
-                    .map(|x| x.name)
-                    .collect();
+            if scope == Scope::Run && name == OBSERVERS {
+                obs = observers(&obs, &v)?;
+                continue;
+            }
+            if scope == Scope::Run && name == NO_OBSERVERS {
+                let on = v
+                    .cast::<PyBool>()
+                    .map_err(|_| bad(format!("no_observers must be True or False, got {}", shown(&v))))?
+                    .is_true();
+                if on {
+                    obs = observers(&obs, &PyString::new(v.py(), "none"))?;
+                }
+                continue;
+            }
+            let Some(spec) = PARAMETERS
+                .iter()
+                .find(|s| keyword(s) == name && in_scope(scope_of(s), scope))
+            else {
                 return Err(PyTypeError::new_err(format!(
                     "unexpected keyword argument `{name}` (known: {})",
-                    known.join(", ")
+                    keywords(scope).join(", ")
                 )));
             };
-            let k = key.name;
-            match k {
-                "n" => {
-                    let n = count(k, &v)?;
-                    p.n = usize::try_from(n)
-                        .map_err(|_| bad(format!("n must be <= {}, got {n}", usize::MAX)))?;
-                }
-                "length" => length = Some(real(k, &v)?),
-                "density" => density = Some(real(k, &v)?),
-                "sigma" => p.sigma = real(k, &v)?,
-                "mass" => p.mass = real(k, &v)?,
-                "restitution" => p.restitution = real(k, &v)?,
-                "gamma" => p.gamma = real(k, &v)?,
-                "bath_temperature" => p.bath_temperature = real(k, &v)?,
-                "bath" => p.bath = bath(&v)?,
-                "andersen_rate" => p.andersen_rate = real(k, &v)?,
-                "no_collisions" => p.collisions = !flag(k, &v)?,
-                "dt" => {
-                    c.dt = if v.is_none() {
-                        None
-                    } else {
-                        Some(real(k, &v)?)
-                    }
-                }
-                "warmup" => c.warmup = real(k, &v)?,
-                "time" => c.time = real(k, &v)?,
-                "seed" => c.seed = count(k, &v)?,
-                "blocks" => c.blocks = usize::try_from(count(k, &v)?).unwrap_or(usize::MAX),
-                "guard_tc" => {
-                    c.guard.tc = if v.is_none() {
-                        None
-                    } else {
-                        Some(real("guard.tc", &v)?)
-                    }
-                }
-                "max_events_per_step" => {
-                    c.guard.max_events_per_step = count("guard.max_events_per_step", &v)?
-                }
-                "observers" => obs = observers(&obs, &v)?,
-                "no_observers" => {
-                    if flag(k, &v)? {
-                        obs = observers(&obs, &PyString::new(v.py(), "none"))?
-                    }
-                }
-                _ => unreachable!("every key is handled"),
+            // None keeps the default (dt=None and guard_tc=None: automatic).
+            if !v.is_none() {
+                values.push((spec.key, value(spec, &v)?));
             }
         }
     }
-    match (length, density) {
-        (Some(_), Some(_)) => {
-            return Err(bad(
-                "density conflicts with length: give one of them (L = N/density)",
-            ))
-        }
-        (Some(l), None) => p.length = l,
-        (None, Some(rho)) => {
-            if !(rho.is_finite() && rho > 0.0) {
-                return Err(bad(format!(
-                    "density must be a finite number > 0, got {rho}"
-                )));
-            }
-            p.length = p.n as f64 / rho;
-        }
-        (None, None) => {}
-    }
-    p.validate().map_err(|e| bad(e.to_string()))?;
-    if scope != Scope::Physics {
-        rodgas::run::layout(&p, &c).map_err(|e| bad(e.to_string()))?;
-    }
+    let params = Params::from_values(&values).map_err(param_error)?;
+    let controls = Controls::from_values(&values, &params).map_err(param_error)?;
     if scope == Scope::Run {
-        obs.validate().map_err(|e| bad(format!("observers.{e}")))?;
+        obs.validate()
+            .map_err(|e| bad(format!("observers.{e}")))?;
     }
     Ok(Spec {
-        params: p,
-        controls: c,
+        params,
+        controls,
         observers: obs,
     })
 }

@@ -12,61 +12,75 @@ pub mod detach;
 pub mod results;
 pub mod simulation;
 
-use args::{Scope, KEYS};
+use args::Scope;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rodgas::observe::ObserverConfig;
-use rodgas::{Controls, Params};
+use rodgas::params::{ParamKind, ParamSpec, ParamValue, PARAMETERS};
 
-/// The default of a keyword, as a JSON value (None where the default is
-/// automatic).
-fn default_of(name: &str) -> serde_json::Value {
-    let p = serde_json::to_value(Params::default()).expect("Params serialises");
-    let c = serde_json::to_value(Controls::default()).expect("Controls serialises");
-    match name {
-        "density" => serde_json::Value::Null,
-        "bath" => p["bath"].clone(),
-        "no_collisions" => serde_json::Value::Bool(!Params::default().collisions),
-        "guard_tc" => c["guard"]["tc"].clone(),
-        "max_events_per_step" => c["guard"]["max_events_per_step"].clone(),
-        "observers" => serde_json::Value::String("all".into()),
-        "no_observers" => serde_json::Value::Bool(false),
-        k if p.get(k).is_some() => p[k].clone(),
-        k => c.get(k).cloned().unwrap_or(serde_json::Value::Null),
-    }
+/// A table default as a Python value (None where it is chosen
+/// automatically; a switch such as `no_collisions` defaults to False).
+fn default_of<'py>(py: Python<'py>, spec: &ParamSpec) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match (spec.kind, spec.default_value()) {
+        (ParamKind::Bool, _) => false.into_pyobject(py)?.to_owned().into_any(),
+        (_, None) => py.None().into_bound(py),
+        (_, Some(ParamValue::Count(c))) => c.into_pyobject(py)?.into_any(),
+        (_, Some(ParamValue::Real(x))) => x.into_pyobject(py)?.into_any(),
+        (_, Some(ParamValue::Bath(b))) => b.name().into_pyobject(py)?.into_any(),
+        (_, Some(ParamValue::Bool(b))) => b.into_pyobject(py)?.to_owned().into_any(),
+    })
 }
 
-/// The keyword arguments: a list of dicts {name, kind, scope, unit, help,
-/// default} in the order of `rodgas run --help` (docstrings, signatures and
-/// stubs are built from it).
+/// The keyword arguments: a list of dicts {name, kind, scope, sweepable,
+/// unit, help, default, automatic} in the order of `rodgas run --help`,
+/// from the library's parameter table (docstrings, signatures and stubs
+/// are built from it).
 #[pyfunction]
 fn parameters(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
     let list = PyList::empty(py);
-    for k in KEYS {
+    let entry = |name: &str, kind: &str, scope: Scope| -> PyResult<Bound<'_, PyDict>> {
         let d = PyDict::new(py);
-        d.set_item("name", k.name)?;
-        d.set_item(
-            "kind",
-            match k.kind {
-                args::Kind::Count => "int",
-                args::Kind::Real => "float",
-                args::Kind::Bath => "str",
-                args::Kind::Flag => "bool",
-                args::Kind::Observers => "observers",
-            },
-        )?;
+        d.set_item("name", name)?;
+        d.set_item("kind", kind)?;
         d.set_item(
             "scope",
-            match k.scope {
+            match scope {
                 Scope::Physics => "physics",
                 Scope::Engine => "engine",
                 Scope::Run => "run",
             },
         )?;
-        d.set_item("sweepable", k.sweepable)?;
-        d.set_item("unit", k.unit)?;
-        d.set_item("help", k.help)?;
-        d.set_item("default", convert::to_py(py, &default_of(k.name))?)?;
+        Ok(d)
+    };
+    for spec in PARAMETERS {
+        let kind = match spec.kind {
+            ParamKind::Count => "int",
+            ParamKind::Real => "float",
+            ParamKind::Bath => "str",
+            ParamKind::Bool => "bool",
+        };
+        let d = entry(&args::keyword(spec), kind, args::scope_of(spec))?;
+        d.set_item("sweepable", spec.sweepable)?;
+        d.set_item("unit", spec.unit)?;
+        d.set_item("help", spec.help)?;
+        d.set_item("default", default_of(py, spec)?)?;
+        d.set_item("automatic", spec.automatic)?;
+        list.append(d)?;
+    }
+    for (name, kind, help, default) in [
+        (args::OBSERVERS, "observers", args::OBSERVERS_HELP, "all"),
+        (args::NO_OBSERVERS, "bool", args::NO_OBSERVERS_HELP, ""),
+    ] {
+        let d = entry(name, kind, Scope::Run)?;
+        d.set_item("sweepable", false)?;
+        d.set_item("unit", "")?;
+        d.set_item("help", help)?;
+        if default.is_empty() {
+            d.set_item("default", false)?;
+        } else {
+            d.set_item("default", default)?;
+        }
+        d.set_item("automatic", "")?;
         list.append(d)?;
     }
     Ok(list)

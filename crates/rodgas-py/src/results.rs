@@ -152,7 +152,7 @@ pub fn sweep(
     kwargs: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Vec<Folder>> {
     let sweepable = args::sweepable_keys();
-    if !sweepable.contains(&key) {
+    if !sweepable.iter().any(|s| s == key) {
         return Err(PyValueError::new_err(format!(
             "{key} cannot be swept (sweepable: {})",
             sweepable.join(", ")
