@@ -248,3 +248,31 @@ def test_progress_true_draws_a_bar_and_changes_nothing(capsys):
     quiet = rodgas.run(**kw)
     loud = rodgas.run(**kw, progress=True)
     assert loud.observables == quiet.observables and loud.counters == quiet.counters
+
+
+def test_a_result_pickles(result):
+    import pickle
+
+    again = pickle.loads(pickle.dumps(result))
+    assert again == result and again.units == result.units
+
+
+def test_curves_are_the_library_closed_forms(result):
+    """rodgas.curve evaluates the Rust closed forms: checked here at limits
+    that follow from the formulas themselves (Percus S(0) = (1 - rho sigma)^2,
+    paper Eq. (sk_elastic); the free-rod R(t) -> T_b t^2/m at short times and
+    2 D0 t at long times; the spacing pdf integrates to 1)."""
+    rho_sigma = 0.2
+    s0 = rodgas.curve("structure_factor", [1e-6], n=1000, length=1000)
+    assert s0[0] == pytest.approx((1 - rho_sigma) ** 2, rel=1e-9)
+    k = result.tables["structure_factor"]["k"]
+    assert rodgas.curve("structure_factor", k, n=100, length=100).shape == k.shape
+    t = np.array([1e-4, 1e4])
+    r = rodgas.curve("msd_free", t, gamma=0.2, no_collisions=True)
+    assert r[0] == pytest.approx(t[0] ** 2, rel=1e-3)
+    assert r[1] == pytest.approx(2 / 0.2 * (t[1] - 1 / 0.2), rel=1e-9)
+    dx = np.linspace(0.2, 20, 200001)
+    p = rodgas.curve("spacing_pdf", dx, n=1000, length=1000)
+    assert np.sum((p[1:] + p[:-1]) / 2 * np.diff(dx)) == pytest.approx(1, abs=1e-6)
+    with pytest.raises(ValueError, match="curve has no closed form `nope`"):
+        rodgas.curve("nope", [1.0])
