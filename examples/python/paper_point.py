@@ -82,9 +82,10 @@ def main() -> None:
 
     # S(k) against Percus' elastic form, paper Eq. (sk_elastic).
     sk = res.tables["structure_factor"]
-    ax_k.errorbar(sk["k"], sk["s"], yerr=sk["stderr"], fmt=".", ms=3, label="simulation, r = 0.6")
-    kk = np.linspace(sk["k"].min(), sk["k"].max(), 400)
-    ax_k.plot(kk, rodgas.curve("structure_factor", kk, **POINT), "k-", lw=1, label="Percus (elastic), Eq. (sk_elastic)")
+    ax_k.fill_between(sk["k"], sk["s"] - sk["stderr"], sk["s"] + sk["stderr"], color="C0", alpha=0.3, lw=0)
+    ax_k.plot(sk["k"], sk["s"], "C0-", lw=0.6, label="simulation, r = 0.6 (± stderr)")
+    kk = np.geomspace(sk["k"].min(), sk["k"].max(), 600)
+    ax_k.plot(kk, rodgas.curve("structure_factor", kk, **POINT), "k-", lw=1.2, label="Percus (elastic), Eq. (sk_elastic)")
     ax_k.set_xscale("log")
     ax_k.set_xlabel(f"k [{res.units['structure_factor']['k']}]")
     ax_k.set_ylabel("S(k)")

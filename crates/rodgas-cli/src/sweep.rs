@@ -25,17 +25,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 
-/// The seed of point `k` (0-based) of a sweep with master seed `master`:
-/// the (k+1)-th output of the SplitMix64 generator seeded with `master`
-/// (Steele, Lea & Flood, OOPSLA 2014):
-/// `z = master + (k+1) * 0x9E3779B97F4A7C15 (mod 2^64)`, then
-/// `z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9; z = (z ^ (z >> 27)) * 0x94D049BB133111EB; z ^ (z >> 31)`.
-pub fn point_seed(master: u64, k: u64) -> u64 {
-    let mut z = master.wrapping_add(k.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
+pub use rodgas::run::point_seed;
 
 /// What happened to a point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -147,7 +147,10 @@ pub fn value(spec: &ParamSpec, v: &Bound<'_, PyAny>) -> PyResult<ParamValue> {
                 spec.count_from_f64(x).map_err(param_error)
             }
         },
-        ParamKind::Real => v.extract::<f64>().map(ParamValue::Real).map_err(|_| wrong()),
+        ParamKind::Real => v
+            .extract::<f64>()
+            .map(ParamValue::Real)
+            .map_err(|_| wrong()),
         ParamKind::Bath => Err(wrong()),
     }
 }
@@ -235,7 +238,12 @@ pub fn spec(
             if scope == Scope::Run && name == NO_OBSERVERS {
                 let on = v
                     .cast::<PyBool>()
-                    .map_err(|_| bad(format!("no_observers must be True or False, got {}", shown(&v))))?
+                    .map_err(|_| {
+                        bad(format!(
+                            "no_observers must be True or False, got {}",
+                            shown(&v)
+                        ))
+                    })?
                     .is_true();
                 if on {
                     obs = observers(&obs, &PyString::new(v.py(), "none"))?;
@@ -260,8 +268,7 @@ pub fn spec(
     let params = Params::from_values(&values).map_err(param_error)?;
     let controls = Controls::from_values(&values, &params).map_err(param_error)?;
     if scope == Scope::Run {
-        obs.validate()
-            .map_err(|e| bad(format!("observers.{e}")))?;
+        obs.validate().map_err(|e| bad(format!("observers.{e}")))?;
     }
     Ok(Spec {
         params,

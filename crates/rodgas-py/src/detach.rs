@@ -59,6 +59,14 @@ impl Watch {
         true
     }
 
+    /// The end of the work: the callback sees the final count once (a bar
+    /// reaches 100%) unless the work stopped on an exception.
+    pub fn finish(&mut self, done: u64, total: u64) {
+        if self.error.is_none() && self.callback.is_some() {
+            self.check(done, total);
+        }
+    }
+
     /// The exception to raise, if any.
     pub fn into_result(self) -> PyResult<()> {
         match self.error {

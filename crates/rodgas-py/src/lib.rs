@@ -19,8 +19,12 @@ use rodgas::observe::ObserverConfig;
 use rodgas::params::{ParamKind, ParamSpec, ParamValue, PARAMETERS};
 
 /// A table default as a Python value (None where it is chosen
-/// automatically; a switch such as `no_collisions` defaults to False).
+/// automatically, or for a parameter given instead of another, such as
+/// `density` for `length`; a switch such as `no_collisions` defaults to False).
 fn default_of<'py>(py: Python<'py>, spec: &ParamSpec) -> PyResult<Bound<'py, PyAny>> {
+    if spec.replaces.is_some() {
+        return Ok(py.None().into_bound(py));
+    }
     Ok(match (spec.kind, spec.default_value()) {
         (ParamKind::Bool, _) => false.into_pyobject(py)?.to_owned().into_any(),
         (_, None) => py.None().into_bound(py),
@@ -64,7 +68,10 @@ fn parameters(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
         d.set_item("unit", spec.unit)?;
         d.set_item("help", spec.help)?;
         d.set_item("default", default_of(py, spec)?)?;
-        d.set_item("automatic", spec.automatic)?;
+        match spec.replaces {
+            Some(other) => d.set_item("automatic", format!("None ({other} is used)"))?,
+            None => d.set_item("automatic", spec.automatic)?,
+        }
         list.append(d)?;
     }
     for (name, kind, help, default) in [
@@ -144,7 +151,10 @@ fn curve<'py>(
             )))
         }
     };
-    Ok(numpy::PyArray1::from_vec(py, x.iter().map(|&v| f(v)).collect()))
+    Ok(numpy::PyArray1::from_vec(
+        py,
+        x.iter().map(|&v| f(v)).collect(),
+    ))
 }
 
 #[pymodule]

@@ -129,7 +129,17 @@ pub fn run(
     let cb = detach::callback(progress)?;
     let (res, watch) = py.detach(|| {
         let mut watch = Watch::new(cb);
-        let res = simulate(&spec, |p| watch.tick(p.steps_done, p.steps_total));
+        let mut last = (0, 0);
+        let res = simulate(&spec, |p| {
+            last = (p.steps_done, p.steps_total);
+            watch.tick(p.steps_done, p.steps_total)
+        });
+        if let Ok(f) = &res {
+            let r = &f.summary.run.info;
+            let total = r.warmup_steps + r.production_steps;
+            let done = if r.complete { total } else { last.0 };
+            watch.finish(done, total);
+        }
         (res, watch)
     });
     watch.into_result()?;
@@ -212,7 +222,11 @@ pub fn sweep(
                     stop.store(true, Ordering::Relaxed);
                 }
             }
-            worker.join()
+            let results = worker.join();
+            if !stop.load(Ordering::Relaxed) {
+                watch.finish(total, total);
+            }
+            results
         });
         (results, watch)
     });

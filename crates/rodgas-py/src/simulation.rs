@@ -51,6 +51,7 @@ impl Simulation {
                     break;
                 }
             }
+            watch.finish(taken, k);
             (taken, watch, None)
         });
         if let Some(e) = err {
