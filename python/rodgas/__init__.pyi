@@ -1,11 +1,13 @@
 # Type stubs of the rodgas package. The keyword arguments are those of
-# rodgas.parameters() (the library's parameter table); python/tests/
-# test_package.py checks that these stubs list exactly them.
+# rodgas.parameters() (the library's parameter table, the CLI's flags in
+# snake_case; defaults in the docstrings); python/tests/test_package.py
+# checks that these TypedDicts list exactly them.
 import os
-from typing import Any, Callable, Dict, List, Optional, Sequence, Union
+from typing import Any, Callable, Dict, List, Optional, Sequence, TypedDict, Union
 
 import numpy as np
 import numpy.typing as npt
+from typing_extensions import Unpack
 
 __version__: str
 
@@ -13,6 +15,38 @@ Progress = Union[bool, None, Callable[[int, int], Any]]
 FloatArray = npt.NDArray[np.float64]
 Observers = Union[str, Sequence[str], None]
 PathLike = Union[str, "os.PathLike[str]"]
+
+class PhysicsArgs(TypedDict, total=False):
+    """The state point (every function)."""
+
+    n: int
+    length: float
+    density: Optional[float]
+    sigma: float
+    mass: float
+    restitution: float
+    gamma: float
+    bath_temperature: float
+    bath: str
+    andersen_rate: float
+    no_collisions: bool
+
+class EngineArgs(PhysicsArgs, total=False):
+    """The state point and the engine's controls (Simulation)."""
+
+    dt: Optional[float]
+    seed: int
+    guard_tc: Optional[float]
+    max_events_per_step: int
+
+class RunArgs(EngineArgs, total=False):
+    """Everything `rodgas run` takes (run, sweep)."""
+
+    warmup: float
+    time: float
+    blocks: int
+    observers: Observers
+    no_observers: bool
 
 def parameters() -> List[Dict[str, Any]]: ...
 def point_seed(seed: int, k: int) -> int: ...
@@ -40,112 +74,21 @@ class Result:
     def save(self, dir: PathLike) -> PathLike: ...
     def __eq__(self, other: object) -> bool: ...
 
-def run(
-    *,
-    n: int = 40,
-    length: float = 40.0,
-    density: Optional[float] = None,
-    sigma: float = 0.2,
-    mass: float = 1.0,
-    restitution: float = 0.6,
-    gamma: float = 0.2,
-    bath_temperature: float = 1.0,
-    bath: str = "kramers",
-    andersen_rate: float = 1.0,
-    no_collisions: bool = False,
-    dt: Optional[float] = None,
-    warmup: float = 500.0,
-    time: float = 5000.0,
-    seed: int = 1,
-    blocks: int = 32,
-    guard_tc: Optional[float] = None,
-    max_events_per_step: int = 50000000,
-    observers: Observers = "all",
-    no_observers: bool = False,
-    progress: Progress = False,
-) -> Result: ...
+def run(*, progress: Progress = False, **kwargs: Unpack[RunArgs]) -> Result: ...
 
 def sweep(
-    *,
-    threads: Optional[int] = None,
-    n: Union[int, Sequence[int]] = 40,
-    length: Union[float, Sequence[float]] = 40.0,
-    density: Union[None, float, Sequence[float]] = None,
-    sigma: Union[float, Sequence[float]] = 0.2,
-    mass: Union[float, Sequence[float]] = 1.0,
-    restitution: Union[float, Sequence[float]] = 0.6,
-    gamma: Union[float, Sequence[float]] = 0.2,
-    bath_temperature: Union[float, Sequence[float]] = 1.0,
-    bath: str = "kramers",
-    andersen_rate: Union[float, Sequence[float]] = 1.0,
-    no_collisions: bool = False,
-    dt: Union[None, float, Sequence[float]] = None,
-    warmup: float = 500.0,
-    time: float = 5000.0,
-    seed: int = 1,
-    blocks: int = 32,
-    guard_tc: Optional[float] = None,
-    max_events_per_step: int = 50000000,
-    observers: Observers = "none",
-    no_observers: bool = False,
-    progress: Progress = False,
+    *, threads: Optional[int] = None, progress: Progress = False, **kwargs: Any
 ) -> List[Result]: ...
 
 def sweep_table(results: Sequence[Result], swept: Optional[str] = None) -> Dict[str, np.ndarray]: ...
 def load(dir: PathLike) -> Result: ...
 
-def theory(
-    *,
-    n: int = 40,
-    length: float = 40.0,
-    density: Optional[float] = None,
-    sigma: float = 0.2,
-    mass: float = 1.0,
-    restitution: float = 0.6,
-    gamma: float = 0.2,
-    bath_temperature: float = 1.0,
-    bath: str = "kramers",
-    andersen_rate: float = 1.0,
-    no_collisions: bool = False,
-) -> Dict[str, Dict[str, Any]]: ...
+def theory(**state_point: Unpack[PhysicsArgs]) -> Dict[str, Dict[str, Any]]: ...
 
-def curve(
-    name: str,
-    x: npt.ArrayLike,
-    *,
-    n: int = 40,
-    length: float = 40.0,
-    density: Optional[float] = None,
-    sigma: float = 0.2,
-    mass: float = 1.0,
-    restitution: float = 0.6,
-    gamma: float = 0.2,
-    bath_temperature: float = 1.0,
-    bath: str = "kramers",
-    andersen_rate: float = 1.0,
-    no_collisions: bool = False,
-) -> FloatArray: ...
+def curve(name: str, x: npt.ArrayLike, **state_point: Unpack[PhysicsArgs]) -> FloatArray: ...
 
 class Simulation:
-    def __init__(
-        self,
-        *,
-        n: int = 40,
-        length: float = 40.0,
-        density: Optional[float] = None,
-        sigma: float = 0.2,
-        mass: float = 1.0,
-        restitution: float = 0.6,
-        gamma: float = 0.2,
-        bath_temperature: float = 1.0,
-        bath: str = "kramers",
-        andersen_rate: float = 1.0,
-        no_collisions: bool = False,
-        dt: Optional[float] = None,
-        seed: int = 1,
-        guard_tc: Optional[float] = None,
-        max_events_per_step: int = 50000000,
-    ) -> None: ...
+    def __init__(self, **kwargs: Unpack[EngineArgs]) -> None: ...
     def step(self, k: int = 1, progress: Progress = False) -> None: ...
     def advance(self, time: float, progress: Progress = False) -> int: ...
     @property

@@ -6,8 +6,10 @@ from __future__ import annotations
 
 import os
 import subprocess
+import threading
+import time
 from pathlib import Path
-from typing import List, Tuple
+from typing import Callable, List, Tuple
 
 import pytest
 
@@ -44,3 +46,27 @@ def flags(**kwargs) -> List[str]:
         else:
             out += [flag, str(v)]
     return out
+
+
+def assert_two_threads_overlap(work: Callable[[int, Callable[[int, int], None]], object]) -> None:
+    """Run work(i, progress) for i = 0, 1 in two threads and check that the
+    GIL was released: each thread's progress callbacks (called from inside
+    its Rust call) fall while the other thread is inside its own call. With
+    the GIL held, the second call could only start once the first returned."""
+    calls: List[List[float]] = [[], []]
+    spans: List[Tuple[float, float]] = [(0.0, 0.0), (0.0, 0.0)]
+
+    def one(i: int) -> None:
+        t = time.monotonic()
+        work(i, lambda done, total: calls[i].append(time.monotonic()))
+        spans[i] = (t, time.monotonic())
+
+    threads = [threading.Thread(target=one, args=(i,)) for i in (0, 1)]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    a, b = calls
+    assert len(a) >= 5 and len(b) >= 5, (len(a), len(b))
+    within = lambda xs, span: sum(span[0] < x < span[1] for x in xs)
+    assert within(a, spans[1]) >= 3 and within(b, spans[0]) >= 3

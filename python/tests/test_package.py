@@ -55,53 +55,41 @@ def test_keywords_are_the_cli_flags_with_the_cli_defaults(cli):
     assert set(helped) - names == {"config", "out"}
 
 
-def _stub_function(tree: ast.Module, func: str, cls: str | None = None) -> ast.FunctionDef:
-    body = tree.body
-    if cls is not None:
-        body = next(n for n in body if isinstance(n, ast.ClassDef) and n.name == cls).body
-    return next(n for n in body if isinstance(n, ast.FunctionDef) and n.name == func)
+def _stub_classes(tree: ast.Module) -> dict:
+    """TypedDict name -> its own keys, in order."""
+    return {
+        n.name: [a.target.id for a in n.body if isinstance(a, ast.AnnAssign)]
+        for n in tree.body
+        if isinstance(n, ast.ClassDef) and n.name.endswith("Args")
+    }
 
 
-def _stub_defaults(f: ast.FunctionDef) -> dict:
-    return {a.arg: ast.literal_eval(d) for a, d in zip(f.args.kwonlyargs, f.args.kw_defaults)}
-
-
-def test_stubs_list_every_keyword_of_the_table_with_its_default():
-    tree = ast.parse(STUB.read_text())
+def test_stubs_list_every_keyword_of_the_table():
+    classes = _stub_classes(ast.parse(STUB.read_text()))
     table = rodgas.parameters()
-
-    def expected(scopes, **overrides):
-        d = {p["name"]: p["default"] for p in table if p["scope"] in scopes}
-        d.update(overrides)
-        return d
-
-    physics = expected({"physics"})
-    engine = expected({"physics", "engine"})
-    everything = expected({"physics", "engine", "run"})
-    cases = [
-        (_stub_function(tree, "theory"), physics),
-        (_stub_function(tree, "curve"), physics),
-        (_stub_function(tree, "__init__", "Simulation"), engine),
-        (_stub_function(tree, "run"), {**everything, "progress": False}),
-        (_stub_function(tree, "sweep"), {"threads": None, **everything, "observers": "none", "progress": False}),
-    ]
-    for f, want in cases:
-        got = _stub_defaults(f)
-        assert list(got) == list(want), f.name
-        assert got == want, f.name
+    own = lambda scope: [p["name"] for p in table if p["scope"] == scope]
+    assert classes == {"PhysicsArgs": own("physics"), "EngineArgs": own("engine"), "RunArgs": own("run")}
 
 
-def test_signatures_are_the_stubs():
-    tree = ast.parse(STUB.read_text())
-    for f, stub in [
-        (rodgas.run, _stub_function(tree, "run")),
-        (rodgas.sweep, _stub_function(tree, "sweep")),
-        (rodgas.theory, _stub_function(tree, "theory")),
-        (rodgas.Simulation, _stub_function(tree, "__init__", "Simulation")),
+def test_signatures_have_the_table_keywords_and_defaults():
+    table = rodgas.parameters()
+    names = lambda *scopes: [p["name"] for p in table if p["scope"] in scopes]
+    defaults = {p["name"]: p["default"] for p in table}
+    for f, want in [
+        (rodgas.theory, names("physics")),
+        (rodgas.curve, names("physics")),
+        (rodgas.Simulation, names("physics", "engine")),
+        (rodgas.run, names("physics", "engine", "run") + ["progress"]),
+        (rodgas.sweep, ["threads"] + names("physics", "engine", "run") + ["progress"]),
     ]:
-        sig = inspect.signature(f)
-        kw = {n: p.default for n, p in sig.parameters.items() if p.kind == p.KEYWORD_ONLY}
-        assert kw == _stub_defaults(stub), f
+        kw = {n: p.default for n, p in inspect.signature(f).parameters.items() if p.kind == p.KEYWORD_ONLY}
+        assert list(kw) == want, f
+        for name, d in kw.items():
+            if name in defaults:
+                expected = "none" if (f is rodgas.sweep and name == "observers") else defaults[name]
+                assert d == expected, (f, name)
+    # The defaults are the library's (Params::default, Controls::default).
+    assert defaults["restitution"] == 0.6 and defaults["time"] == 5000.0 and defaults["dt"] is None
 
 
 def test_help_explains_each_argument_with_its_unit():

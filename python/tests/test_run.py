@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import rodgas
-from conftest import flags
+from conftest import assert_two_threads_overlap, flags
 
 # A small inelastic point with every observer on (a few seconds).
 POINT = dict(n=100, length=100, restitution=0.6, warmup=50, time=400, seed=7, observers="all")
@@ -220,27 +220,12 @@ def test_ctrl_c_interrupts_a_long_run_within_a_second():
 
 
 def test_two_runs_in_two_threads_at_the_same_time():
-    """Runs release the GIL: each thread's progress callbacks (called from
-    inside the Rust run loop) fall while the other thread is inside its run."""
-    calls, spans = [[], []], [None, None]
-
-    def work(i):
-        t = time.monotonic()
-        rodgas.run(
-            n=1000, length=1000, warmup=0, time=300, seed=i + 1, observers="none",
-            progress=lambda done, total: calls[i].append(time.monotonic()),
+    """Runs release the GIL (see assert_two_threads_overlap)."""
+    assert_two_threads_overlap(
+        lambda i, progress: rodgas.run(
+            n=1000, length=1000, warmup=0, time=300, seed=i + 1, observers="none", progress=progress
         )
-        spans[i] = (t, time.monotonic())
-
-    threads = [threading.Thread(target=work, args=(i,)) for i in (0, 1)]
-    for th in threads:
-        th.start()
-    for th in threads:
-        th.join()
-    a, b = calls
-    assert len(a) >= 5 and len(b) >= 5, (len(a), len(b))
-    within = lambda xs, span: sum(span[0] < x < span[1] for x in xs)
-    assert within(a, spans[1]) >= 3 and within(b, spans[0]) >= 3
+    )
 
 
 def test_progress_true_draws_a_bar_and_changes_nothing(capsys):

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import rodgas
+from conftest import assert_two_threads_overlap
 
 
 def test_arrays_are_float64_copies_of_shape_n():
@@ -110,25 +111,6 @@ def test_an_exception_in_the_progress_callback_stops_the_steps():
 
 
 def test_two_threads_step_at_the_same_time():
-    """The GIL is released while stepping: each thread's progress callbacks
-    (called from inside its Rust call) fall while the other thread is
-    inside its own call. With the GIL held, the second call could only
-    start once the first had returned."""
+    """The GIL is released while stepping (see assert_two_threads_overlap)."""
     sims = [rodgas.Simulation(n=1000, length=1000, seed=s) for s in (1, 2)]
-    calls = [[], []]
-    spans = [None, None]
-
-    def work(i):
-        t = time.monotonic()
-        sims[i].advance(400.0, progress=lambda done, total: calls[i].append(time.monotonic()))
-        spans[i] = (t, time.monotonic())
-
-    threads = [threading.Thread(target=work, args=(i,)) for i in (0, 1)]
-    for th in threads:
-        th.start()
-    for th in threads:
-        th.join()
-    a, b = calls
-    assert len(a) >= 5 and len(b) >= 5, (len(a), len(b))
-    within = lambda xs, span: sum(span[0] < x < span[1] for x in xs)
-    assert within(a, spans[1]) >= 3 and within(b, spans[0]) >= 3
+    assert_two_threads_overlap(lambda i, progress: sims[i].advance(400.0, progress=progress))

@@ -413,19 +413,6 @@ fn top_level_keys() -> Vec<&'static str> {
     k
 }
 
-/// The names of the observer switches: the boolean fields of `ObserverConfig`.
-pub fn observer_names(cfg: &ObserverConfig) -> Vec<String> {
-    let v = serde_json::to_value(cfg).expect("ObserverConfig serialises");
-    v.as_object()
-        .map(|o| {
-            o.iter()
-                .filter(|(_, v)| v.is_boolean())
-                .map(|(k, _)| k.clone())
-                .collect()
-        })
-        .unwrap_or_default()
-}
-
 /// Apply an `[observers]` table on top of `base` (keys it does not name keep
 /// their value in `base`).
 fn overlay_observers(
@@ -454,34 +441,7 @@ fn overlay_observers(
 
 /// `--observers all|none|a,b,c`.
 fn switch_observers(base: &ObserverConfig, list: &str) -> Result<ObserverConfig> {
-    let names = observer_names(base);
-    let mut v = serde_json::to_value(base)?;
-    let obj = v.as_object_mut().expect("ObserverConfig is a struct");
-    let list = list.trim();
-    let on: Vec<&str> = match list {
-        "all" => names.iter().map(String::as_str).collect(),
-        "none" | "" => vec![],
-        _ => list
-            .split(',')
-            .map(str::trim)
-            .filter(|s| !s.is_empty())
-            .collect(),
-    };
-    for name in &on {
-        if !names.iter().any(|n| n == name) {
-            bail!(
-                "observers has no observer `{name}` (expected all, none or a comma list of: {})",
-                names.join(", ")
-            );
-        }
-    }
-    for name in &names {
-        obj.insert(
-            name.clone(),
-            serde_json::Value::Bool(on.contains(&name.as_str())),
-        );
-    }
-    serde_json::from_value(v).map_err(|e| anyhow!("observers {e}"))
+    Ok(base.with_observers(list)?)
 }
 
 /// A library error with the place the value came from appended.

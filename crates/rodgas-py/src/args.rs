@@ -165,57 +165,24 @@ pub fn display_value(key: &str, v: &Bound<'_, PyAny>) -> String {
         .map_or_else(|| shown(v), |x| x.to_string())
 }
 
-/// The observer switches: the boolean fields of `ObserverConfig`.
-pub fn observer_names() -> Vec<String> {
-    let v = serde_json::to_value(ObserverConfig::all()).expect("ObserverConfig serialises");
-    v.as_object()
-        .map(|o| {
-            o.iter()
-                .filter(|(_, v)| v.is_boolean())
-                .map(|(k, _)| k.clone())
-                .collect()
-        })
-        .unwrap_or_default()
-}
-
-/// `observers`: "all", "none", a comma list, or a list of names.
+/// `observers`: "all", "none", a comma list, or a list of names
+/// ([`ObserverConfig::with_observers`]).
 fn observers(base: &ObserverConfig, v: &Bound<'_, PyAny>) -> PyResult<ObserverConfig> {
-    let names = observer_names();
-    let on: Vec<String> = if let Ok(s) = v.cast::<PyString>() {
-        let s = s.to_string_lossy();
-        match s.trim() {
-            "all" => names.clone(),
-            "none" | "" => vec![],
-            list => list
-                .split(',')
-                .map(|x| x.trim().to_string())
-                .filter(|x| !x.is_empty())
-                .collect(),
-        }
+    let list = if let Ok(s) = v.cast::<PyString>() {
+        s.to_string_lossy().into_owned()
     } else if v.is_none() {
-        vec![]
+        "none".to_string()
     } else {
-        v.extract::<Vec<String>>().map_err(|_| {
-            bad(format!(
-                "observers must be 'all', 'none', a comma list or a list of names, got {}",
-                shown(v)
-            ))
-        })?
+        v.extract::<Vec<String>>()
+            .map_err(|_| {
+                bad(format!(
+                    "observers must be 'all', 'none', a comma list or a list of names, got {}",
+                    shown(v)
+                ))
+            })?
+            .join(",")
     };
-    for name in &on {
-        if !names.contains(name) {
-            return Err(bad(format!(
-                "observers has no observer `{name}` (expected all, none or a comma list of: {})",
-                names.join(", ")
-            )));
-        }
-    }
-    let mut json = serde_json::to_value(base).expect("ObserverConfig serialises");
-    let obj = json.as_object_mut().expect("ObserverConfig is a struct");
-    for name in &names {
-        obj.insert(name.clone(), serde_json::Value::Bool(on.contains(name)));
-    }
-    serde_json::from_value(json).map_err(|e| bad(format!("observers {e}")))
+    base.with_observers(&list).map_err(param_error)
 }
 
 /// Read the keywords of `scope` from `kwargs` (missing ones keep the CLI's
@@ -246,7 +213,7 @@ pub fn spec(
                     })?
                     .is_true();
                 if on {
-                    obs = observers(&obs, &PyString::new(v.py(), "none"))?;
+                    obs = obs.with_observers("none").map_err(param_error)?;
                 }
                 continue;
             }

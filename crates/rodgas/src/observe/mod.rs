@@ -199,6 +199,57 @@ impl ObserverConfig {
 }
 
 impl ObserverConfig {
+    /// The names of the observer switches (the boolean fields), as
+    /// `--observers` and the Python `observers=` take them.
+    pub fn switch_names() -> Vec<String> {
+        let v = serde_json::to_value(Self::all()).expect("ObserverConfig serialises");
+        v.as_object()
+            .map(|o| {
+                o.iter()
+                    .filter(|(_, v)| v.is_boolean())
+                    .map(|(k, _)| k.clone())
+                    .collect()
+            })
+            .unwrap_or_default()
+    }
+
+    /// This configuration with exactly the observers of `list` switched on:
+    /// `all`, `none` (or empty) or a comma list of [`Self::switch_names`];
+    /// the settings (bins, ranges, sampling) are kept.
+    pub fn with_observers(&self, list: &str) -> Result<Self, ParamError> {
+        let names = Self::switch_names();
+        let list = list.trim();
+        let on: Vec<&str> = match list {
+            "all" => names.iter().map(String::as_str).collect(),
+            "none" | "" => vec![],
+            _ => list
+                .split(',')
+                .map(str::trim)
+                .filter(|s| !s.is_empty())
+                .collect(),
+        };
+        if let Some(name) = on.iter().find(|n| !names.iter().any(|m| m == *n)) {
+            return Err(ParamError::new(
+                "observers",
+                format!(
+                    "has no observer `{name}` (expected all, none or a comma list of: {})",
+                    names.join(", ")
+                ),
+            ));
+        }
+        let mut v = serde_json::to_value(self).expect("ObserverConfig serialises");
+        let obj = v.as_object_mut().expect("ObserverConfig is a struct");
+        for name in &names {
+            obj.insert(
+                name.clone(),
+                serde_json::Value::Bool(on.contains(&name.as_str())),
+            );
+        }
+        serde_json::from_value(v).map_err(|e| ParamError::new("observers", e.to_string()))
+    }
+}
+
+impl ObserverConfig {
     /// Bath steps between the snapshots of the pdfs and of S_v(k):
     /// `snapshot_every`, or by default the step count closest to tau_c/4
     /// ([`Scales::mean_free_time`]), at least 1.
