@@ -118,7 +118,10 @@ class Simulation(_rodgas.Simulation):
     It starts as ``run`` does (an equilibrium hard-rod configuration with
     Maxwellian velocities drawn from ``seed``): stepping it through the
     warm-up and the production of ``run`` with the same arguments visits the
-    same states. Read ``positions`` (unwrapped, label order), ``velocities``,
+    same states, bit for bit (at r = 1 with an observer that records
+    collisions, such as collision_time_pdf, ``run`` resolves collisions by
+    the event loop instead of the ghost ordering: the same states to
+    rounding). Read ``positions`` (unwrapped, label order), ``velocities``,
     ``time`` and ``counters`` between steps to measure what you like::
 
         sim = rodgas.Simulation(n=1000, length=1000, restitution=0.6, seed=1)

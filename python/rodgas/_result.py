@@ -81,7 +81,9 @@ class Result:
 
     ``save(dir)`` writes the run folder (summary.json, NAME.csv, NAME.npy),
     the same files as ``rodgas run --out``; ``rodgas.load(dir)`` reads one
-    back, and ``load(save(x)) == x``.
+    back, and ``load(save(x)) == x`` (``==`` compares every number, the
+    wall time included, bit for bit). A Result pickles (multiprocessing,
+    Dask, Ray).
     """
 
     def __init__(self, folder: "_rodgas.Folder") -> None:

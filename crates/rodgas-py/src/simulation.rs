@@ -27,7 +27,9 @@ pub fn engine_error(e: rodgas::EngineError) -> PyErr {
 /// starts, like `rodgas.run`, in an equilibrium hard-rod configuration with
 /// Maxwellian velocities drawn from the seed, so that stepping a Simulation
 /// through the warm-up and production of `run` with the same arguments
-/// visits the same states.
+/// visits the same states (bit for bit; at r = 1 an observer that records
+/// collisions switches `run`'s engine from the ghost ordering to the event
+/// loop, the same states to rounding).
 #[pyclass(module = "rodgas._rodgas", subclass)]
 pub struct Simulation {
     engine: Engine,
