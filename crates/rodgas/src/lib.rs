@@ -46,6 +46,7 @@ pub mod bath;
 pub mod engine;
 pub mod kinematics;
 pub mod noise;
+pub mod observables;
 pub mod observe;
 pub mod params;
 pub mod queue;

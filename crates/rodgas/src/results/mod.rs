@@ -48,7 +48,7 @@ pub mod csv;
 pub mod error;
 pub mod folder;
 pub mod npy;
-pub mod observables;
+pub use crate::observables;
 pub mod summary;
 pub mod table;
 

@@ -3,6 +3,7 @@
 
 use super::*;
 use crate::kinematics::FAST_COLLISION_SPEED;
+use crate::observables::Observable;
 use crate::params::{BathKind, Params};
 use serde::{Deserialize, Serialize};
 
@@ -10,10 +11,10 @@ use serde::{Deserialize, Serialize};
 /// quantity in `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TheoryValue {
-    /// Observable name (`temperature`, `pressure`, ...).
+    /// Observable name (`temperature`, `pressure`, ...): [`Observable::name`].
     pub name: String,
     pub value: f64,
-    /// Units, e.g. "energy (k_B = 1)".
+    /// Units, e.g. "energy (k_B = 1)": [`Observable::unit`].
     pub unit: String,
     /// Where the formula comes from.
     pub source: String,
@@ -44,17 +45,13 @@ pub struct TheoryValue {
 /// that are not finite (no stationary state, e.g. elastic rods under kicks)
 /// are left out.
 pub fn summary(p: &Params) -> Vec<TheoryValue> {
-    const T_UNIT: &str = "energy (k_B = 1)";
-    const P_UNIT: &str = "energy/length";
-    const CHI_UNIT: &str = "length/energy";
-    const RATE_UNIT: &str = "1/time (per rod)";
     let mut out = Vec::new();
-    let mut push = |name: &str, value: f64, unit: &str, source: &str, exact: bool| {
+    let mut push = |name: Observable, value: f64, source: &str, exact: bool| {
         if value.is_finite() {
             out.push(TheoryValue {
-                name: name.to_string(),
+                name: name.name().to_string(),
                 value,
-                unit: unit.to_string(),
+                unit: name.unit().to_string(),
                 source: source.to_string(),
                 exact,
             });
@@ -76,7 +73,7 @@ pub fn summary(p: &Params) -> Vec<TheoryValue> {
             "Williams & MacKintosh, PRE 54, R9 (1996): gamma T_b = (1-r^2)/(2 lambda) T_g^(3/2)/sqrt(m)"
         }
     };
-    push("temperature", t_g, T_UNIT, t_source, eq);
+    push(Observable::Temperature, t_g, t_source, eq);
     // No stationary state (heating without bound): nothing that depends on T_g.
     let steady = t_g.is_finite();
 
@@ -84,94 +81,83 @@ pub fn summary(p: &Params) -> Vec<TheoryValue> {
     } else if !collisions_active(p) {
         // Free rods: the ideal gas at T_g.
         let ideal = "ideal gas (free rods)";
-        push("pressure", rho * t_g, P_UNIT, ideal, eq);
-        push("pressure_kinetic", rho * t_g, P_UNIT, ideal, eq);
-        push("pressure_collisional", 0.0, P_UNIT, ideal, true);
-        push("compressibility", 1.0 / (rho * t_g), CHI_UNIT, ideal, eq);
-        push("collision_rate", 0.0, RATE_UNIT, ideal, true);
-        push("collision_rate_fast", 0.0, RATE_UNIT, ideal, true);
+        push(Observable::Pressure, rho * t_g, ideal, eq);
+        push(Observable::PressureKinetic, rho * t_g, ideal, eq);
+        push(Observable::PressureCollisional, 0.0, ideal, true);
+        push(Observable::Compressibility, 1.0 / (rho * t_g), ideal, eq);
+        push(Observable::CollisionRate, 0.0, ideal, true);
+        push(Observable::CollisionRateFast, 0.0, ideal, true);
     } else if eq {
         let p_exact = elastic_pressure_finite_n(p);
         let finite_n = "N elastic rods on a ring: T_b (1/L + (N-1)/(L - N sigma)) (Tonks 1936)";
-        push("pressure", p_exact, P_UNIT, finite_n, true);
-        push("pressure_kinetic", rho * t_b, P_UNIT, "rho T_b", true);
+        push(Observable::Pressure, p_exact, finite_n, true);
+        push(Observable::PressureKinetic, rho * t_b, "rho T_b", true);
         push(
-            "pressure_collisional",
+            Observable::PressureCollisional,
             p_exact - rho * t_b,
-            P_UNIT,
             finite_n,
             true,
         );
         push(
-            "compressibility",
+            Observable::Compressibility,
             elastic_compressibility(rho, p.sigma, t_b),
-            CHI_UNIT,
             "Tonks: (1 - rho sigma)^2/(rho T_b), thermodynamic limit",
             false,
         );
         push(
-            "collision_rate",
+            Observable::CollisionRate,
             elastic_collision_rate(p),
-            RATE_UNIT,
             "elastic rods: (N-1)/F sqrt(T_b/(pi m))",
             true,
         );
         push(
-            "collision_rate_fast",
+            Observable::CollisionRateFast,
             elastic_collision_rate_above(p, fast_speed),
-            RATE_UNIT,
             "elastic rods: (N-1)/F sqrt(T_b/(pi m)) exp(-m u0^2/(4 T_b))",
             true,
         );
     } else {
         push(
-            "pressure",
+            Observable::Pressure,
             pressure(p),
-            P_UNIT,
             "paper Eq. (pressure)",
             false,
         );
         push(
-            "pressure_kinetic",
+            Observable::PressureKinetic,
             pressure_kinetic(p),
-            P_UNIT,
             "paper Eq. (Ptot): rho T_g",
             false,
         );
         push(
-            "pressure_collisional",
+            Observable::PressureCollisional,
             pressure_collisional(p),
-            P_UNIT,
             "paper Eq. (excpressure)",
             false,
         );
         push(
-            "compressibility",
+            Observable::Compressibility,
             compressibility(p),
-            CHI_UNIT,
             "paper Eq. (compressibilita) from Eqs. (pressure), (Tg)",
             false,
         );
         let flux =
             (p.n as f64 - 1.0) / p.free_length() * collisions::mean_approach_flux(t_g, p.mass);
         push(
-            "collision_rate",
+            Observable::CollisionRate,
             flux,
-            RATE_UNIT,
             "molecular chaos at T_g: (N-1)/F sqrt(T_g/(pi m))",
             false,
         );
         push(
-            "collision_rate_fast",
+            Observable::CollisionRateFast,
             flux * (-p.mass * fast_speed * fast_speed / (4.0 * t_g)).exp(),
-            RATE_UNIT,
             "molecular chaos at T_g: (N-1)/F sqrt(T_g/(pi m)) exp(-m u0^2/(4 T_g))",
             false,
         );
         push(
-            "energy_fluctuation",
+            Observable::EnergyFluctuation,
             energy_fluctuation_independent(p.n, GAUSSIAN_KURTOSIS),
-            "1",
             "paper Eq. (enerflut): 2/N (Gaussian reference)",
             false,
         );
@@ -181,87 +167,76 @@ pub fn summary(p: &Params) -> Vec<TheoryValue> {
     if steady && (eq || !collisions_active(p)) {
         if eq {
             push(
-                "kurtosis",
+                Observable::Kurtosis,
                 GAUSSIAN_KURTOSIS,
-                "1",
                 "Maxwellian velocities",
                 true,
             );
         }
         push(
-            "energy_fluctuation",
+            Observable::EnergyFluctuation,
             energy_fluctuation_independent(p.n, GAUSSIAN_KURTOSIS),
-            "1",
             "paper Eq. (enerflut): 2/N",
             eq,
         );
     }
     if steady && !collisions_active(p) {
         push(
-            "structure_factor_k0",
+            Observable::StructureFactorK0,
             1.0,
-            "1",
             "ideal gas: independent uniform positions",
             eq,
         );
     }
     if collisions_active(p) && steady {
         push(
-            "collision_rate_paper",
+            Observable::CollisionRatePaper,
             collision_rate_estimate(p),
-            RATE_UNIT,
             "paper Eq. (tauc): sqrt(T_g/m)/lambda",
             false,
         );
         push(
-            "mean_free_time",
+            Observable::MeanFreeTime,
             p.mean_free_path() * (p.mass / t_g).sqrt(),
-            "time",
             "paper Eq. (tauc): tau_c = lambda sqrt(m/T_g)",
             false,
         );
     }
     if collisions_active(p) {
         push(
-            "mean_free_path",
+            Observable::MeanFreePath,
             p.mean_free_path(),
-            "length",
             "lambda = (L - N sigma)/N, paper Eq. (tauc)",
             true,
         );
         push(
-            "pressure_tonks",
+            Observable::PressureTonks,
             tonks_pressure(p.n, p.length, p.sigma, t_b),
-            P_UNIT,
             "Tonks, Phys. Rev. 50, 955 (1936), at T_b",
             false,
         );
         push(
-            "pressure_elastic_exact",
+            Observable::PressureElasticExact,
             elastic_pressure_finite_n(p),
-            P_UNIT,
             "N elastic rods on a ring at T_b",
             eq,
         );
         push(
-            "compressibility_elastic",
+            Observable::CompressibilityElastic,
             elastic_compressibility(rho, p.sigma, t_b),
-            CHI_UNIT,
             "Tonks: (1 - rho sigma)^2/(rho T_b)",
             false,
         );
         push(
-            "structure_factor_k0",
+            Observable::StructureFactorK0,
             percus_structure_factor_k0(rho, p.sigma),
-            "1",
             "paper Eq. (sk_elastic) at k = 0: (1 - rho sigma)^2, elastic",
             false,
         );
     }
     push(
-        "diffusion_coefficient_free",
+        Observable::DiffusionCoefficientFree,
         diffusion_coefficient_free(p),
-        "length^2/time",
         "D0 = T_b/(m gamma) (Andersen: T_b/(m nu))",
         true,
     );
