@@ -39,7 +39,7 @@ pub struct Bath {
 /// Velocity redraws at Poisson times (the Andersen thermostat): each rod,
 /// independently, at rate `rate`, gets a fresh velocity drawn from the
 /// Gaussian of standard deviation `speed_sd`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Redraws {
     /// Redraws per rod and unit time nu [1/time].
     pub rate: f64,
@@ -169,7 +169,7 @@ impl Bath {
 /// The redraw clock of every rod: its next redraw time and how many it has
 /// had. A rod's k-th redraw uses the noise stream (k, rod, Andersen), so the
 /// sequence does not depend on how the rods are processed.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub(crate) struct RedrawClock {
     /// Absolute time of each rod's next redraw \[time\].
     next: Vec<f64>,
@@ -179,6 +179,11 @@ pub(crate) struct RedrawClock {
 }
 
 impl RedrawClock {
+    /// Whether this clock is one of `n` rods.
+    pub(crate) fn fits(&self, n: usize) -> bool {
+        self.next.len() == n && self.count.len() == n
+    }
+
     /// The first redraw times of `n` rods (exponential waits from time 0).
     pub(crate) fn new(redraws: Redraws, n: usize, noise: &Noise) -> Self {
         let key = noise.step_key(u64::MAX, Purpose::Andersen);

@@ -43,6 +43,7 @@
 //! ```
 
 pub mod bath;
+pub mod checkpoint;
 pub mod engine;
 pub mod kinematics;
 pub mod noise;
@@ -57,7 +58,7 @@ pub mod stats;
 pub mod theory;
 
 pub use bath::Bath;
-pub use engine::{Collision, Counters, Engine, EngineError};
+pub use engine::{Collision, Counters, Engine, EngineError, EngineSnapshot};
 pub use params::{BathKind, Controls, Guard, ParamError, Params};
 pub use state::State;
 pub use stats::Estimate;

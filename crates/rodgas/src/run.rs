@@ -1,11 +1,24 @@
-//! The run loop: warm-up, production, observers, progress and interruption.
+//! The run loop: warm-up, production, observers, progress, interruption
+//! and checkpoints.
+//!
+//! [`run`] runs a state point with the caller's observers in one go.
+//! [`Runner`] holds a run in progress with the observers of an
+//! [`ObserverConfig`]: [`Runner::advance`] goes on until the run is over or
+//! the caller pauses it (to write a checkpoint, or to stop), and
+//! [`Runner::checkpoint`] / [`Runner::resume`] save it and take it up again,
+//! so that a run checkpointed and resumed any number of times ends with
+//! the same numbers, bit for bit, as the same run uninterrupted. An engine
+//! error in production (collapse, event cap) ends the run with the results
+//! of the steps before it, marked incomplete, the error in [`RunInfo::error`].
 
+use crate::checkpoint::{Checkpoint, CheckpointError};
 use crate::engine::{Counters, Engine, EngineError};
 use crate::observe::{Observer, ObserverConfig, StepInfo};
 use crate::params::{Controls, ParamError, Params};
 use crate::results::{Observable, Report, Table, TableKind};
 use crate::stats::Estimate;
 use serde::{Deserialize, Serialize};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// How the production run is laid out in time; fixed before it starts so
 /// observers can size their accumulators.
@@ -82,6 +95,10 @@ pub struct RunInfo {
     pub complete: bool,
     pub production_steps_done: u64,
     pub version: String,
+    /// The engine error that ended production early (the results cover the
+    /// steps before it), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
 }
 
 /// The outcome of a run: run info, engine counters and each observer's report.
@@ -105,41 +122,46 @@ impl RunOutcome {
     }
 }
 
-/// Run a state point: warm-up, then `layout.production_steps()` observed
-/// steps. `progress` is called every few thousand steps and returns whether
-/// to go on; stopping early yields an outcome marked incomplete.
-pub fn run(
-    p: &Params,
-    c: &Controls,
+/// Steps between two calls of the progress callback.
+fn report_every(lay: &Layout) -> u64 {
+    ((lay.warmup_steps + lay.production_steps()) / 1000).clamp(1, 10_000)
+}
+
+/// Why [`Runner::advance`] returned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Advance {
+    /// Every step is done (or an engine error ended production: see
+    /// [`Runner::error`]).
+    Finished,
+    /// The progress callback returned false, or the interrupt flag was set.
+    Paused,
+}
+
+/// Advance `engine` from `*done` steps (warm-up included) towards the end
+/// of the run, feeding the production steps to `observers`. Returns
+/// whether the run is over; stops early when `interrupt` is set (checked
+/// every step) or `progress` (called every few thousand steps) returns false.
+fn advance_steps(
+    engine: &mut Engine,
+    lay: &Layout,
+    done: &mut u64,
     observers: &mut [&mut dyn Observer],
-    mut progress: impl FnMut(Progress) -> bool,
-) -> Result<RunOutcome, EngineError> {
-    let lay = layout(p, c)?;
-    let mut engine = Engine::new(p, c)?;
-    let record = observers.iter().any(|o| o.wants_collisions());
+    interrupt: Option<&AtomicBool>,
+    progress: &mut dyn FnMut(Progress) -> bool,
+) -> Result<bool, EngineError> {
     let total = lay.warmup_steps + lay.production_steps();
-    let report_every = (total / 1000).clamp(1, 10_000);
-    let mut done = 0u64;
-    let mut stopped = false;
-    for _ in 0..lay.warmup_steps {
-        engine.step()?;
-        done += 1;
-        if done.is_multiple_of(report_every)
-            && !progress(Progress {
-                steps_done: done,
-                steps_total: total,
-                in_warmup: true,
-            })
-        {
-            stopped = true;
-            break;
+    let every = report_every(lay);
+    let record = observers.iter().any(|o| o.wants_collisions());
+    let mut recording = false;
+    while *done < total {
+        let in_warmup = *done < lay.warmup_steps;
+        if !in_warmup && !recording {
+            engine.set_record_collisions(record);
+            recording = true;
         }
-    }
-    engine.set_record_collisions(record);
-    let mut produced = 0u64;
-    if !stopped {
-        for k in 0..lay.production_steps() {
-            let totals = engine.step()?;
+        let totals = engine.step()?;
+        if !in_warmup {
+            let k = *done - lay.warmup_steps;
             let info = StepInfo {
                 step: k,
                 block: lay.block_of(k),
@@ -153,22 +175,33 @@ pub fn run(
             for o in observers.iter_mut() {
                 o.observe(engine.state(), &info);
             }
-            produced += 1;
-            done += 1;
-            if done.is_multiple_of(report_every)
-                && !progress(Progress {
-                    steps_done: done,
-                    steps_total: total,
-                    in_warmup: false,
-                })
-            {
-                break;
-            }
+        }
+        *done += 1;
+        let go_on = !done.is_multiple_of(every)
+            || progress(Progress {
+                steps_done: *done,
+                steps_total: total,
+                in_warmup,
+            });
+        if !go_on || interrupt.is_some_and(|f| f.load(Ordering::Relaxed)) {
+            return Ok(*done == total);
         }
     }
-    let complete = produced == lay.production_steps();
-    let reports = observers.iter().map(|o| o.report(p, &lay)).collect();
-    Ok(RunOutcome {
+    Ok(true)
+}
+
+/// The outcome after `done` steps (warm-up included).
+fn outcome(
+    p: &Params,
+    c: &Controls,
+    lay: &Layout,
+    done: u64,
+    counters: Counters,
+    error: Option<String>,
+    reports: Vec<Report>,
+) -> RunOutcome {
+    let produced = done.saturating_sub(lay.warmup_steps);
+    RunOutcome {
         run: RunInfo {
             seed: c.seed,
             dt: lay.dt,
@@ -180,13 +213,37 @@ pub fn run(
             production_steps: lay.production_steps(),
             blocks: lay.blocks,
             steps_per_block: lay.steps_per_block,
-            complete,
+            complete: produced == lay.production_steps() && error.is_none(),
             production_steps_done: produced,
             version: env!("CARGO_PKG_VERSION").to_string(),
+            error,
         },
-        counters: engine.counters(),
+        counters,
         reports,
-    })
+    }
+}
+
+/// Run a state point: warm-up, then `layout.production_steps()` observed
+/// steps. `progress` is called every few thousand steps and returns whether
+/// to go on; stopping early yields an outcome marked incomplete. An engine
+/// error in warm-up is returned; one in production ends the run with the
+/// results of the steps before it ([`RunInfo::error`], incomplete).
+pub fn run(
+    p: &Params,
+    c: &Controls,
+    observers: &mut [&mut dyn Observer],
+    mut progress: impl FnMut(Progress) -> bool,
+) -> Result<RunOutcome, EngineError> {
+    let lay = layout(p, c)?;
+    let mut engine = Engine::new(p, c)?;
+    let mut done = 0u64;
+    let error = match advance_steps(&mut engine, &lay, &mut done, observers, None, &mut progress) {
+        Ok(_) => None,
+        Err(e) if done >= lay.warmup_steps => Some(e.to_string()),
+        Err(e) => return Err(e),
+    };
+    let reports = observers.iter().map(|o| o.report(p, &lay)).collect();
+    Ok(outcome(p, c, &lay, done, engine.counters(), error, reports))
 }
 
 /// [`run`] with the observers of `cfg` ([`crate::observe::build`]: Thermo
@@ -197,14 +254,165 @@ pub fn run_configured(
     cfg: &ObserverConfig,
     progress: impl FnMut(Progress) -> bool,
 ) -> Result<RunOutcome, EngineError> {
-    cfg.validate()?;
-    let lay = layout(p, c)?;
-    let mut observers = crate::observe::build(p, &lay, cfg);
-    let mut refs: Vec<&mut dyn Observer> = observers
-        .iter_mut()
-        .map(|o| o.as_mut() as &mut dyn Observer)
-        .collect();
-    run(p, c, &mut refs, progress)
+    let mut runner = Runner::new(p, c, cfg)?;
+    runner.advance(None, progress)?;
+    Ok(runner.outcome())
+}
+
+/// A run in progress with the observers of an [`ObserverConfig`], which
+/// can be paused, saved as a [`Checkpoint`] and resumed.
+pub struct Runner {
+    params: Params,
+    controls: Controls,
+    config: ObserverConfig,
+    layout: Layout,
+    engine: Engine,
+    observers: Vec<Box<dyn Observer + Send>>,
+    /// Bath steps done, warm-up included.
+    done: u64,
+    /// The engine error that ended production.
+    error: Option<String>,
+}
+
+impl Runner {
+    /// A run at its start; invalid parameters, controls or observer
+    /// settings are an error.
+    pub fn new(p: &Params, c: &Controls, cfg: &ObserverConfig) -> Result<Self, EngineError> {
+        cfg.validate()?;
+        let layout = layout(p, c)?;
+        Ok(Self {
+            params: p.clone(),
+            controls: c.clone(),
+            config: cfg.clone(),
+            layout,
+            engine: Engine::new(p, c)?,
+            observers: crate::observe::build(p, &layout, cfg),
+            done: 0,
+            error: None,
+        })
+    }
+
+    /// The run saved in `ck`, to go on where it stopped.
+    pub fn resume(ck: Checkpoint) -> Result<Self, CheckpointError> {
+        let misfit = |e: &dyn std::fmt::Display| CheckpointError::Misfit(e.to_string());
+        let mut r = Self::new(&ck.params, &ck.controls, &ck.observers).map_err(|e| misfit(&e))?;
+        let total = r.layout.warmup_steps + r.layout.production_steps();
+        if ck.steps_done > total || ck.engine.step != ck.steps_done {
+            return Err(CheckpointError::Misfit(format!(
+                "{} steps done (engine at step {}) of a run of {total}",
+                ck.steps_done, ck.engine.step
+            )));
+        }
+        if ck.accumulators.len() != r.observers.len() {
+            return Err(CheckpointError::Misfit(format!(
+                "{} observers saved, the run has {}",
+                ck.accumulators.len(),
+                r.observers.len()
+            )));
+        }
+        for (o, (name, bytes)) in r.observers.iter_mut().zip(&ck.accumulators) {
+            if o.name() != name {
+                return Err(CheckpointError::Misfit(format!(
+                    "observer {name} saved where the run has {}",
+                    o.name()
+                )));
+            }
+            o.restore(bytes)
+                .map_err(|e| CheckpointError::Misfit(format!("observer {name}: {e}")))?;
+        }
+        r.engine =
+            Engine::from_snapshot(&ck.params, &ck.controls, ck.engine).map_err(|e| misfit(&e))?;
+        r.done = ck.steps_done;
+        Ok(r)
+    }
+
+    /// Go on until the run is over or paused: `interrupt` (checked after
+    /// every bath step) is set, or `progress` (called every few thousand
+    /// steps) returns false. Call again to go on after a pause. An engine
+    /// error in warm-up is returned; one in production ends the run
+    /// ([`Runner::error`]).
+    pub fn advance(
+        &mut self,
+        interrupt: Option<&AtomicBool>,
+        mut progress: impl FnMut(Progress) -> bool,
+    ) -> Result<Advance, EngineError> {
+        if self.error.is_some() {
+            return Ok(Advance::Finished);
+        }
+        let mut refs: Vec<&mut dyn Observer> = self
+            .observers
+            .iter_mut()
+            .map(|o| o.as_mut() as &mut dyn Observer)
+            .collect();
+        match advance_steps(
+            &mut self.engine,
+            &self.layout,
+            &mut self.done,
+            &mut refs,
+            interrupt,
+            &mut progress,
+        ) {
+            Ok(true) => Ok(Advance::Finished),
+            Ok(false) => Ok(Advance::Paused),
+            Err(e) if self.done >= self.layout.warmup_steps => {
+                self.error = Some(e.to_string());
+                Ok(Advance::Finished)
+            }
+            Err(e) => Err(e),
+        }
+    }
+
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    /// Bath steps done, warm-up included.
+    pub fn steps_done(&self) -> u64 {
+        self.done
+    }
+
+    /// The engine error that ended production, if any.
+    pub fn error(&self) -> Option<&str> {
+        self.error.as_deref()
+    }
+
+    /// The run as it stands, to resume with [`Runner::resume`] (`None`
+    /// after an engine error: the state is then mid-step).
+    pub fn checkpoint(&self) -> Option<Checkpoint> {
+        if self.error.is_some() {
+            return None;
+        }
+        Some(Checkpoint {
+            params: self.params.clone(),
+            controls: self.controls.clone(),
+            observers: self.config.clone(),
+            steps_done: self.done,
+            engine: self.engine.snapshot()?,
+            accumulators: self
+                .observers
+                .iter()
+                .map(|o| (o.name().to_string(), o.save()))
+                .collect(),
+        })
+    }
+
+    /// The results so far (complete once every step is done).
+    pub fn outcome(&self) -> RunOutcome {
+        let reports = self
+            .observers
+            .iter()
+            .map(|o| o.report(&self.params, &self.layout))
+            .collect();
+        outcome(
+            &self.params,
+            &self.controls,
+            &self.layout,
+            self.done,
+            self.engine.counters(),
+            self.error.clone(),
+            reports,
+        )
+    }
 }
 
 /// The seed of point `k` (0-based) of a sweep with master seed `master`

@@ -2,12 +2,13 @@
 
 use crate::noise::{Noise, Purpose};
 use crate::params::{ParamError, Params};
+use serde::{Deserialize, Serialize};
 
 /// Positions are *unwrapped* centre positions \[length\]: rods never pass, so
 /// label order is spatial order and x_0 < x_1 < ... < x_{N-1} < x_0 + L
 /// holds at all times (with hard cores, gaps of at least sigma). The
 /// position on the ring is x mod L. Velocities in [length/time].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct State {
     /// Unwrapped centre positions x_i \[length\].
     pub x: Vec<f64>,

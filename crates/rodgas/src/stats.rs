@@ -42,7 +42,7 @@ impl Estimate {
 }
 
 /// Block means of several time series sampled together.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BlockAverager {
     width: usize,
     sums: Vec<f64>,
@@ -109,7 +109,7 @@ impl BlockAverager {
 /// up to rounding. For observers with many columns (S(k), S_v(k) at
 /// N = 10^6: 5e5 columns) where one row per block would cost
 /// blocks x columns doubles. Blocks must arrive in order.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StreamingBlockMeans {
     current: Vec<f64>,
     current_samples: u64,
@@ -367,7 +367,7 @@ pub fn max_z_bonferroni(z: &[(f64, u32)], alpha: f64) -> Option<MaxZ> {
 }
 
 /// A histogram kept per block, so that each bin's density gets an error.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BlockedHistogram {
     lo: f64,
     hi: f64,

@@ -217,6 +217,26 @@ pub struct Engine<Q: EventQueue = BucketQueue> {
     failed: Option<EngineError>,
 }
 
+/// Everything an engine carries from one bath step to the next beyond its
+/// parameters: the state, the step count (the noise is keyed by it), the
+/// counters and the bookkeeping that steers later steps (schedule counters,
+/// TC guard clocks, redraw times, candidate pairs, the queue size estimate).
+/// [`Engine::from_snapshot`] rebuilds an engine that continues bit for bit
+/// as the one [`Engine::snapshot`] was taken from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EngineSnapshot {
+    pub state: State,
+    pub step: u64,
+    pub counters: Counters,
+    version: Vec<u32>,
+    last_collision: Vec<f64>,
+    redraws: Option<RedrawClock>,
+    v_range: (f64, f64),
+    expected_events: usize,
+    candidates: Vec<u32>,
+    record: bool,
+}
+
 /// What one call of [`Engine::step`] reports.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct StepTotals {
@@ -416,6 +436,69 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             kinetic_integral: self.c.mass * (kin * self.c.phi2_dt + totals.kinetic_correction),
             segments: n_segments,
         })
+    }
+
+    /// The engine between two steps, to continue later with
+    /// [`Engine::from_snapshot`]; `None` after an error (the state is then
+    /// mid-step).
+    pub fn snapshot(&self) -> Option<EngineSnapshot> {
+        if self.failed.is_some() {
+            return None;
+        }
+        Some(EngineSnapshot {
+            state: self.state.clone(),
+            step: self.step,
+            counters: self.counters,
+            version: self.version.clone(),
+            last_collision: self.last_collision.clone(),
+            redraws: self.redraws.clone(),
+            v_range: self.v_range,
+            expected_events: self.expected_events,
+            candidates: self.candidates.clone(),
+            record: self.c.record,
+        })
+    }
+
+    /// An engine that continues from `snap` exactly as the engine it was
+    /// taken from would have, for the same parameters and controls. A
+    /// snapshot that does not fit them (rod count, state, lists) is an error
+    /// naming `checkpoint`.
+    pub fn from_snapshot(
+        params: &Params,
+        controls: &Controls,
+        snap: EngineSnapshot,
+    ) -> Result<Self, EngineError> {
+        let misfit = |what: &str| {
+            EngineError::Param(ParamError::new(
+                "checkpoint",
+                format!("does not fit the parameters: {what}"),
+            ))
+        };
+        let mut e = Self::from_state(params, controls, snap.state, Q::default())?;
+        let n = params.n;
+        if snap.version.len() != n || snap.last_collision.len() != n {
+            return Err(misfit("per-rod lists of the wrong length"));
+        }
+        if snap.candidates.iter().any(|&p| p as usize >= n)
+            || !snap.candidates.windows(2).all(|w| w[0] < w[1])
+        {
+            return Err(misfit("candidate pairs out of range or order"));
+        }
+        if snap.redraws.is_some() != e.redraws.is_some()
+            || snap.redraws.as_ref().is_some_and(|r| !r.fits(n))
+        {
+            return Err(misfit("redraw clock of another bath or size"));
+        }
+        e.step = snap.step;
+        e.counters = snap.counters;
+        e.version = snap.version;
+        e.last_collision = snap.last_collision;
+        e.redraws = snap.redraws;
+        e.v_range = snap.v_range;
+        e.expected_events = snap.expected_events;
+        e.candidates = snap.candidates;
+        e.c.record = snap.record;
+        Ok(e)
     }
 
     /// Phase 1 without a previous finish pass (first step): the candidate

@@ -436,4 +436,51 @@ pub trait Observer {
     fn observe(&mut self, state: &State, step: &StepInfo);
     /// The finished measurement.
     fn report(&self, params: &Params, layout: &Layout) -> Report;
+    /// What the observer has accumulated so far, for a checkpoint: every
+    /// field that [`Observer::observe`] changes (not its settings nor its
+    /// scratch), in a compact binary form ([`save_state`]). Write both this
+    /// and [`Observer::restore`] with one line, [`crate::accumulators!`].
+    fn save(&self) -> Vec<u8>;
+    /// Take back what [`Observer::save`] wrote, into an observer built by
+    /// the same constructor with the same arguments; `observe` then goes on
+    /// exactly as it would have in the observer that was saved.
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), RestoreError>;
+}
+
+/// Bytes that [`Observer::restore`] cannot take back.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct RestoreError(pub String);
+
+/// An observer's accumulators as bytes (postcard: f64 bit for bit).
+pub fn save_state<T: Serialize + ?Sized>(x: &T) -> Vec<u8> {
+    postcard::to_stdvec(x).expect("observer accumulators serialise")
+}
+
+/// The accumulators [`save_state`] wrote; every byte must be used.
+pub fn restore_state<T: serde::de::DeserializeOwned>(bytes: &[u8]) -> Result<T, RestoreError> {
+    match postcard::take_from_bytes(bytes) {
+        Ok((x, [])) => Ok(x),
+        Ok((_, rest)) => Err(RestoreError(format!(
+            "{} bytes left over: saved by another kind of observer",
+            rest.len()
+        ))),
+        Err(e) => Err(RestoreError(e.to_string())),
+    }
+}
+
+/// [`Observer::save`] and [`Observer::restore`] over the named fields of
+/// the observer (each `Serialize + Deserialize`), inside its
+/// `impl Observer`: `rodgas::accumulators!(blocks, hist);`.
+#[macro_export]
+macro_rules! accumulators {
+    ($($field:ident),+ $(,)?) => {
+        fn save(&self) -> Vec<u8> {
+            $crate::observe::save_state(&($(&self.$field,)+))
+        }
+        fn restore(&mut self, bytes: &[u8]) -> Result<(), $crate::observe::RestoreError> {
+            ($(self.$field,)+) = $crate::observe::restore_state(bytes)?;
+            Ok(())
+        }
+    };
 }

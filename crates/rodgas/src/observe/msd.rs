@@ -201,6 +201,8 @@ impl Msd {
 }
 
 impl Observer for Msd {
+    crate::accumulators!(hist, head, filled, samples, sums, counts);
+
     fn name(&self) -> &str {
         "msd"
     }

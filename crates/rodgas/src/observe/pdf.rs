@@ -57,6 +57,8 @@ impl VelocityPdf {
 }
 
 impl Observer for VelocityPdf {
+    crate::accumulators!(hist, moments);
+
     fn name(&self) -> &str {
         "velocity_pdf"
     }
@@ -162,6 +164,8 @@ impl SpacingPdf {
 }
 
 impl Observer for SpacingPdf {
+    crate::accumulators!(hist, outside);
+
     fn name(&self) -> &str {
         "spacing_pdf"
     }
@@ -256,6 +260,8 @@ impl CollisionTimePdf {
 }
 
 impl Observer for CollisionTimePdf {
+    crate::accumulators!(hist, last, sums);
+
     fn name(&self) -> &str {
         "collision_time_pdf"
     }

@@ -336,6 +336,8 @@ impl StructureFactor {
 }
 
 impl Observer for StructureFactor {
+    crate::accumulators!(blocks);
+
     fn name(&self) -> &str {
         "structure_factor"
     }
@@ -405,6 +407,8 @@ impl VelocityStructure {
 }
 
 impl Observer for VelocityStructure {
+    crate::accumulators!(blocks);
+
     fn name(&self) -> &str {
         "velocity_structure"
     }

@@ -39,6 +39,8 @@ impl Thermo {
 }
 
 impl Observer for Thermo {
+    crate::accumulators!(blocks);
+
     fn name(&self) -> &str {
         "thermo"
     }
