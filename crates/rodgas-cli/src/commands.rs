@@ -2,8 +2,8 @@
 //! prints on one line as `error: ...` with exit status 2.
 
 use crate::output::{fmt_estimate, fmt_human, render, state_point_line};
-use crate::point::{simulate, PointSpec};
-use crate::progress::Bar;
+use crate::point::PointSpec;
+use crate::resume::{parse_duration, Drive};
 use crate::settings::{sweepable_keys, ControlArgs, PhysicsArgs, Settings, Value};
 use crate::sweep::{self, point_seed, Manifest, RunOptions, Shard, POINTS, SWEEP_CSV};
 use crate::theory_adapter;
@@ -11,12 +11,15 @@ use anyhow::{anyhow, bail, Context, Result};
 use clap::{Args, Parser, Subcommand};
 use rodgas::observe::ObserverConfig;
 use rodgas::results::{Named, Observable, Staging, Summary};
+use rodgas::run::Runner;
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// Exit status of an interrupted run or sweep (128 + SIGINT).
+/// Exit status of a run or sweep stopped by SIGINT (128 + 2).
 pub const EXIT_INTERRUPTED: u8 = 130;
+/// Exit status of a run or sweep stopped by SIGTERM (128 + 15).
+pub const EXIT_TERMINATED: u8 = 143;
 /// Exit status of every error (bad input, unwritable output, failed run).
 pub const EXIT_ERROR: u8 = 2;
 
@@ -34,7 +37,7 @@ pub enum Outcome {
     version,
     args_override_self = true,
     about = "Inelastic hard rods on a ring heated by a stochastic bath: simulation, sweeps, theory",
-    after_help = "Exit status: 0 success, 2 bad input or failure (one line `error: ...`), 130 interrupted by Ctrl-C (finished work is written, summary.json says \"complete\": false)."
+    after_help = "Exit status: 0 success, 2 bad input or failure (one line `error: ...`), 130 stopped by SIGINT (Ctrl-C), 143 by SIGTERM (the run stops after the current bath step; with --out it writes a checkpoint for `rodgas resume DIR` and the results so far, summary.json says \"complete\": false)."
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -68,6 +71,9 @@ parameters, then NAME and NAME_stderr for every scalar), OUT/points/<k>_<key>=<v
 pub enum Command {
     /// Run one state point.
     Run(RunArgs),
+    /// Continue an interrupted run from the checkpoint in its folder, to the
+    /// same results as the run uninterrupted.
+    Resume(ResumeArgs),
     /// Run one parameter over a list or range, state points in parallel.
     #[command(after_help = sweep_help())]
     Sweep(SweepArgs),
@@ -86,6 +92,22 @@ pub struct RunArgs {
     /// Write summary.json and every table (NAME.csv, NAME.npy) into DIR.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Write a checkpoint into the --out folder every DURATION of wall-clock
+    /// time (30s, 10m, 1h); `rodgas resume DIR` continues from it. A
+    /// checkpoint is also written when SIGINT or SIGTERM stops the run.
+    #[arg(long, value_name = "DURATION")]
+    pub checkpoint_every: Option<String>,
+}
+
+#[derive(Args, Debug)]
+pub struct ResumeArgs {
+    /// The run folder of an interrupted `rodgas run --out DIR` (it holds
+    /// checkpoint.rodgas).
+    #[arg(value_name = "DIR")]
+    pub dir: PathBuf,
+    /// Checkpoint every DURATION (default: as the run was started).
+    #[arg(long, value_name = "DURATION")]
+    pub checkpoint_every: Option<String>,
 }
 
 #[derive(Args, Debug)]
@@ -111,8 +133,13 @@ pub struct SweepArgs {
     /// Run again the points that are already finished (default: skip them).
     #[arg(long)]
     pub rerun: bool,
+    /// Each running point writes a checkpoint into its folder every
+    /// DURATION of wall-clock time (30s, 10m, 1h), and when SIGINT or
+    /// SIGTERM stops the sweep; the same command again resumes them.
+    #[arg(long, value_name = "DURATION")]
+    pub checkpoint_every: Option<String>,
     /// Assemble DIR/sweep.csv from the point folders of a (sharded) sweep.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "shard", "threads", "rerun", "at_fixed_density"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "shard", "threads", "rerun", "at_fixed_density", "checkpoint_every"])]
     pub merge: Option<PathBuf>,
 }
 
@@ -139,24 +166,67 @@ pub fn print_out(s: &str) -> Result<()> {
 pub fn run(args: &RunArgs, stop: &AtomicBool) -> Result<Outcome> {
     let settings = Settings::gather(&args.physics, Some(&args.controls))?;
     let spec = settings.resolve(&[], &ObserverConfig::default())?;
+    let every = args
+        .checkpoint_every
+        .as_deref()
+        .map(|t| parse_duration("checkpoint-every", t))
+        .transpose()?;
+    if every.is_some() && args.out.is_none() {
+        bail!("checkpoint-every needs --out DIR: checkpoints are written into the run folder");
+    }
     // Fail fast: the output folder must be writable before the run starts.
     let staging = args.out.as_deref().map(Staging::new).transpose()?;
-    let lay = rodgas::run::layout(&spec.params, &spec.controls)?;
-    let bar = Bar::new(lay.warmup_steps + lay.production_steps(), true);
+    crate::point::validate_observers(&spec.observers)?;
+    let runner = Runner::new(&spec.params, &spec.controls, &spec.observers)?;
+    finish_run(runner, args.out.as_deref(), every, 0.0, staging, stop)
+}
+
+/// `rodgas resume DIR`.
+pub fn resume(args: &ResumeArgs, stop: &AtomicBool) -> Result<Outcome> {
+    let (runner, wall, saved_every) = crate::resume::load(&args.dir)?;
+    let every = match args.checkpoint_every.as_deref() {
+        Some(t) => Some(parse_duration("checkpoint-every", t)?),
+        None => saved_every,
+    };
+    let staging = Staging::new(&args.dir)?;
+    eprintln!(
+        "resuming {} at bath step {} of {}",
+        args.dir.display(),
+        runner.steps_done(),
+        runner.layout().warmup_steps + runner.layout().production_steps()
+    );
+    finish_run(runner, Some(&args.dir), every, wall, Some(staging), stop)
+}
+
+/// Drive a run (new or resumed) to its end or to a stop, write and print
+/// its results.
+fn finish_run(
+    runner: Runner,
+    out: Option<&Path>,
+    every: Option<std::time::Duration>,
+    wall_before: f64,
+    staging: Option<Staging>,
+    stop: &AtomicBool,
+) -> Result<Outcome> {
+    let bar = crate::resume::bar_for(&runner);
     let mut in_warmup = None;
-    let sim = simulate(&spec.params, &spec.controls, &spec.observers, |p| {
+    let drive = Drive {
+        dir: out,
+        every,
+        stop,
+        wall_before,
+    };
+    let sim = crate::resume::drive(runner, &drive, staging, |p| {
         bar.set_position(p.steps_done);
         if in_warmup != Some(p.in_warmup) {
             in_warmup = Some(p.in_warmup);
             bar.set_message(if p.in_warmup { "warm-up" } else { "production" });
         }
-        !stop.load(Ordering::SeqCst)
     })?;
     bar.finish();
-    let complete = sim.summary.run.info.complete;
+    let info = &sim.summary.run.info;
     let mut text = render(&sim.summary);
-    if let (Some(staging), Some(dir)) = (staging, &args.out) {
-        staging.write(&sim)?;
+    if let Some(dir) = out {
         text.push_str(&format!(
             "\nwrote {} (summary.json{})\n",
             dir.display(),
@@ -176,15 +246,31 @@ pub fn run(args: &RunArgs, stop: &AtomicBool) -> Result<Outcome> {
         ));
     }
     print_out(&text)?;
-    if complete {
+    if let Some(e) = &info.error {
+        bail!(
+            "{e} (production stopped after {} of {} steps; {})",
+            info.production_steps_done,
+            info.production_steps,
+            match out {
+                Some(d) => format!(
+                    "the results up to there are in {}, marked \"complete\": false",
+                    d.display()
+                ),
+                None => "the results up to there are printed above".to_string(),
+            }
+        );
+    }
+    if info.complete {
         Ok(Outcome::Done)
     } else {
         eprintln!(
             "interrupted: results cover the steps done so far (\"complete\": false){}",
-            if args.out.is_some() {
-                " and are written"
-            } else {
-                ""
+            match out {
+                Some(d) => format!(
+                    " and are written; continue with: rodgas resume {}",
+                    d.display()
+                ),
+                None => String::new(),
             }
         );
         Ok(Outcome::Interrupted)
@@ -267,6 +353,11 @@ pub fn sweep(args: &SweepArgs, stop: &AtomicBool) -> Result<Outcome> {
     }
     let out = args.out.clone().expect("clap requires --out");
     let settings = Settings::gather(&args.physics, Some(&args.controls))?;
+    let every = args
+        .checkpoint_every
+        .as_deref()
+        .map(|t| parse_duration("checkpoint-every", t))
+        .transpose()?;
     let (key, points) = sweep_points(
         &settings,
         args.at_fixed_density,
@@ -311,14 +402,14 @@ pub fn sweep(args: &SweepArgs, stop: &AtomicBool) -> Result<Outcome> {
         progress: true,
         verbose: true,
     };
-    let results = sweep::run_points(&selected, &out.join(POINTS), &opts)?;
+    let results = sweep::run_points_checkpointed(&selected, &out.join(POINTS), &opts, every)?;
     if stop.load(Ordering::SeqCst) {
         let done = results
             .iter()
             .filter(|r| r.summary.run.info.complete)
             .count();
         eprintln!(
-            "interrupted: {done} of {} points finished and written; run the same command again to resume",
+            "interrupted: {done} of {} points finished and written, the running ones checkpointed; run the same command again to resume",
             selected.len()
         );
         return Ok(Outcome::Interrupted);

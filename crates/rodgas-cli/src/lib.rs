@@ -18,6 +18,7 @@ pub mod output;
 pub mod point;
 pub mod progress;
 pub mod reproduce;
+pub mod resume;
 pub mod settings;
 pub mod sweep;
 pub mod theory_adapter;

@@ -15,15 +15,18 @@
 //! OUT/points/<k>_<key>=<value>/  summary.json, NAME.csv, NAME.npy per point
 //! ```
 
-use crate::point::{simulate, PointSpec};
+use crate::point::{validate_observers, PointSpec};
 use crate::progress::Bar;
+use crate::resume::{matching_checkpoint, Drive};
 use anyhow::{anyhow, bail, Context, Result};
 use rayon::prelude::*;
 use rodgas::results::{fmt_csv, load_table, Staging, Summary, Table, TableKind, SUMMARY};
+use rodgas::run::Runner;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
+use std::time::Duration;
 
 pub use rodgas::run::point_seed;
 
@@ -91,6 +94,18 @@ pub fn finished_summary(dir: &Path, spec: &PointSpec) -> Option<Summary> {
 /// point that fails does not stop the others; the first failure is returned
 /// as the error once all are done (their folders are written).
 pub fn run_points(points: &[PointSpec], out: &Path, opts: &RunOptions) -> Result<Vec<PointResult>> {
+    run_points_checkpointed(points, out, opts, None)
+}
+
+/// [`run_points`], each running point writing a checkpoint into its folder
+/// every `every` of wall-clock time and when stopped; a point whose folder
+/// holds a checkpoint of exactly its run resumes from it.
+pub fn run_points_checkpointed(
+    points: &[PointSpec],
+    out: &Path,
+    opts: &RunOptions,
+    every: Option<Duration>,
+) -> Result<Vec<PointResult>> {
     std::fs::create_dir_all(out).map_err(|e| {
         anyhow!(
             "out must be a writable directory: cannot create {}: {e}",
@@ -146,14 +161,41 @@ pub fn run_points(points: &[PointSpec], out: &Path, opts: &RunOptions) -> Result
         }
         let res = (|| -> Result<PointResult> {
             let staging = Staging::new(&dir)?;
-            let mut last = 0u64;
-            let sim = simulate(&spec.params, &spec.controls, &spec.observers, |p| {
+            let (runner, wall_before) = match matching_checkpoint(&dir, spec) {
+                Some((r, wall)) => {
+                    if opts.verbose {
+                        bar.println(&format!(
+                            "resuming point {k} ({}) at bath step {}",
+                            dir.display(),
+                            r.steps_done()
+                        ));
+                    }
+                    (r, wall)
+                }
+                None => {
+                    validate_observers(&spec.observers)?;
+                    (
+                        Runner::new(&spec.params, &spec.controls, &spec.observers)?,
+                        0.0,
+                    )
+                }
+            };
+            let mut last = runner.steps_done();
+            bar.inc(last);
+            let drive = Drive {
+                dir: Some(&dir),
+                every,
+                stop: opts.stop,
+                wall_before,
+            };
+            let sim = crate::resume::drive(runner, &drive, Some(staging), |p| {
                 bar.inc(p.steps_done - last);
                 last = p.steps_done;
-                !opts.stop.load(Ordering::SeqCst)
             })?;
+            if let Some(e) = &sim.summary.run.info.error {
+                bail!("{e} (the results before it are written, marked \"complete\": false)");
+            }
             let complete = sim.summary.run.info.complete;
-            staging.write(&sim)?;
             let mut n = finished.lock().unwrap();
             *n += 1;
             bar.set_message(format!("{}/{to_run} points", *n));

@@ -54,6 +54,11 @@ pub struct Checkpoint {
     /// Per observer, in the order of [`crate::observe::build`]: its name and
     /// what [`crate::observe::Observer::save`] wrote.
     pub accumulators: Vec<(String, Vec<u8>)>,
+    /// Wall-clock time the run has taken so far \[s\] (the caller's count).
+    pub wall_time_s: f64,
+    /// Wall-clock interval between checkpoints the run was started with
+    /// \[s\] (the caller's setting, for a resume to keep it).
+    pub checkpoint_every_s: Option<f64>,
 }
 
 /// Why a checkpoint cannot be read or resumed. Each message is one line.

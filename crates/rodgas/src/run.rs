@@ -366,6 +366,19 @@ impl Runner {
         &self.layout
     }
 
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    pub fn controls(&self) -> &Controls {
+        &self.controls
+    }
+
+    /// The observer settings the run was built with.
+    pub fn observer_config(&self) -> &ObserverConfig {
+        &self.config
+    }
+
     /// Bath steps done, warm-up included.
     pub fn steps_done(&self) -> u64 {
         self.done
@@ -393,6 +406,8 @@ impl Runner {
                 .iter()
                 .map(|o| (o.name().to_string(), o.save()))
                 .collect(),
+            wall_time_s: 0.0,
+            checkpoint_every_s: None,
         })
     }
 
