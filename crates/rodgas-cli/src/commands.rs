@@ -95,7 +95,7 @@ pub struct RunArgs {
     /// Write a checkpoint into the --out folder every DURATION of wall-clock
     /// time (30s, 10m, 1h); `rodgas resume DIR` continues from it. A
     /// checkpoint is also written when SIGINT or SIGTERM stops the run.
-    #[arg(long, value_name = "DURATION")]
+    #[arg(long, value_name = "DURATION", allow_hyphen_values = true)]
     pub checkpoint_every: Option<String>,
 }
 
@@ -106,7 +106,7 @@ pub struct ResumeArgs {
     #[arg(value_name = "DIR")]
     pub dir: PathBuf,
     /// Checkpoint every DURATION (default: as the run was started).
-    #[arg(long, value_name = "DURATION")]
+    #[arg(long, value_name = "DURATION", allow_hyphen_values = true)]
     pub checkpoint_every: Option<String>,
 }
 
@@ -136,7 +136,7 @@ pub struct SweepArgs {
     /// Each running point writes a checkpoint into its folder every
     /// DURATION of wall-clock time (30s, 10m, 1h), and when SIGINT or
     /// SIGTERM stops the sweep; the same command again resumes them.
-    #[arg(long, value_name = "DURATION")]
+    #[arg(long, value_name = "DURATION", allow_hyphen_values = true)]
     pub checkpoint_every: Option<String>,
     /// Assemble DIR/sweep.csv from the point folders of a (sharded) sweep.
     #[arg(long, value_name = "DIR", conflicts_with_all = ["out", "shard", "threads", "rerun", "at_fixed_density", "checkpoint_every"])]
