@@ -9,6 +9,8 @@
 
 use serde::{Deserialize, Serialize};
 
+pub mod fit;
+
 /// A mean and its standard error, in the units of the quantity.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Estimate {

@@ -17,14 +17,20 @@ use serde::{Deserialize, Serialize};
 
 pub use crate::run::Layout;
 
+pub mod clusters;
 pub mod msd;
+pub mod pair_correlation;
 pub mod pdf;
 pub mod structure;
 pub mod thermo;
+pub mod trajectory;
+pub use clusters::Clusters;
 pub use msd::Msd;
+pub use pair_correlation::{PairCorrelation, PairCorrelationSettings};
 pub use pdf::{CollisionTimePdf, SpacingPdf, VelocityPdf};
 pub use structure::{DensityModes, StructureFactor, VelocityStructure};
 pub use thermo::Thermo;
+pub use trajectory::Trajectory;
 
 /// Which observers a run carries, and their settings. The thermodynamic
 /// scalars ([`Thermo`]) are always on. TOML/JSON keys are the field names;

@@ -30,7 +30,7 @@ pub fn maxwell_pdf(v: f64, temperature: f64, mass: f64) -> f64 {
 }
 
 /// Five-point Gauss-Legendre rule on [lo, hi] (exact for degree 9).
-fn gauss_legendre5(f: &impl Fn(f64) -> f64, lo: f64, hi: f64) -> f64 {
+pub(super) fn gauss_legendre5(f: &impl Fn(f64) -> f64, lo: f64, hi: f64) -> f64 {
     let r = (10.0f64 / 7.0).sqrt();
     let x1 = (5.0 - 2.0 * r).sqrt() / 3.0;
     let x2 = (5.0 + 2.0 * r).sqrt() / 3.0;

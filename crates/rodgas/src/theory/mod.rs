@@ -37,11 +37,15 @@
 //! compressibility), [`collisions`] (rates, collision-time law),
 //! [`hard_rods`] (velocities, S(k), spacings), [`dynamics`] (MSDs),
 //! `summary` (the list `rodgas theory` prints). Every function is
-//! re-exported here.
+//! re-exported here, except those of [`pair`] (the hard-rod pair
+//! correlation g(x) and its S(k)) and [`clusters`] (elastic cluster
+//! statistics), used through their modules.
 
+pub mod clusters;
 pub mod collisions;
 pub mod dynamics;
 pub mod hard_rods;
+pub mod pair;
 pub mod pressure;
 mod summary;
 pub mod temperature;
