@@ -20,7 +20,10 @@ use rodgas::observe::{
     clusters::cluster_sizes, Clusters, Layout, Observer, PairCorrelation, PairCorrelationSettings,
     Report, StepInfo, StructureFactor, Table, Trajectory,
 };
-use rodgas::stats::fit::{ornstein_zernike_fit, power_law_fit, weighted_line_fit};
+use rodgas::stats::fit::{
+    chi2_z, ornstein_zernike_fit, ornstein_zernike_fit_windowed, power_law_fit, weighted_line_fit,
+    OzWindow,
+};
 use rodgas::stats::max_z_bonferroni;
 use rodgas::theory::clusters::{joined_fraction_ring, mean_cluster_size_ring};
 use rodgas::theory::pair::{structure_factor_from_pair_correlation, HardRodSystem};
@@ -554,7 +557,7 @@ fn ornstein_zernike_fit_recovers_known_parameters() {
     for (s0, c2) in [(2.5, 3.0), (0.64, -0.0354), (1.0, 0.0)] {
         let exact: Vec<f64> = k.iter().map(|k| 1.0 / (1.0 / s0 + c2 * k * k)).collect();
         let err: Vec<f64> = exact.iter().map(|s| 0.02 * s).collect();
-        let fit = ornstein_zernike_fit(&k, &exact, &err, 1.5).unwrap();
+        let fit = ornstein_zernike_fit(&k, &exact, &err, 0.0, 1.5).unwrap();
         assert_eq!(fit.points, 30);
         assert!((fit.structure_factor_zero.mean - s0).abs() < 1e-10 * s0);
         assert!((fit.c2.mean - c2).abs() < 1e-10);
@@ -567,7 +570,7 @@ fn ornstein_zernike_fit_recovers_known_parameters() {
                 .zip(&err)
                 .map(|(s, e)| s + e * rng.sample::<f64, _>(StandardNormal))
                 .collect();
-            let f = ornstein_zernike_fit(&k, &noisy, &err, 1.5).unwrap();
+            let f = ornstein_zernike_fit(&k, &noisy, &err, 0.0, 1.5).unwrap();
             cover_s0 += usize::from(f.structure_factor_zero.z(s0).abs() < 2.0);
             cover_c2 += usize::from(f.c2.z(c2).abs() < 2.0);
         }
@@ -579,6 +582,64 @@ fn ornstein_zernike_fit_recovers_known_parameters() {
             );
         }
     }
+}
+
+/// The Wilson–Hilferty deviate at tabulated 99% points of chi^2
+/// (Abramowitz & Stegun table 26.8: dof 10, 50, 100 -> 23.209, 76.154,
+/// 135.807) is the normal 99% point 2.326.
+#[test]
+fn chi2_deviate_matches_tabulated_quantiles() {
+    for (dof, q) in [(10usize, 23.209), (50, 76.154), (100, 135.807)] {
+        let z = chi2_z(q, dof);
+        assert!((z - 2.326).abs() < 0.01, "dof {dof}: z = {z}");
+    }
+    assert!(chi2_z(10.0, 10) < 0.5 && chi2_z(10.0, 10) > -0.5);
+}
+
+/// The windowed OZ fit widens its window while the OZ form holds: on noisy
+/// OZ data (2% errors, fixed seed) it reaches the k limit and recovers
+/// S(0) and c2 within 4 errors; when 1/S gains a k^4 term that the data
+/// resolve, it stops earlier (the window where k^4 is still hidden in the
+/// noise), and the narrower window's c2 stays within 4 errors plus the
+/// k^4 term's pull (d <k^2> over the window) of the true one.
+#[test]
+fn windowed_oz_fit_stops_where_the_form_fails() {
+    let k: Vec<f64> = (1..=400).map(|n| 2.0 * PI * n as f64 / 1000.0).collect();
+    let rule = OzWindow::for_rods(0.2, 1.0);
+    assert!((rule.k_limit - 2.5).abs() < 1e-12);
+    let (a, c2) = (0.4, 1.5);
+    let mut rng = rand::rngs::StdRng::seed_from_u64(31);
+    let mut noisy = |d: f64| -> (Vec<f64>, Vec<f64>) {
+        let exact: Vec<f64> = k
+            .iter()
+            .map(|k| 1.0 / (a + c2 * k * k + d * k.powi(4)))
+            .collect();
+        let err: Vec<f64> = exact.iter().map(|s| 0.02 * s).collect();
+        let s = exact
+            .iter()
+            .zip(&err)
+            .map(|(s, e)| s + e * rng.sample::<f64, _>(StandardNormal))
+            .collect();
+        (s, err)
+    };
+    let (s, e) = noisy(0.0);
+    let f = ornstein_zernike_fit_windowed(&k, &s, &e, rule).unwrap();
+    assert!(f.acceptable && f.k_max > 0.8 * rule.k_limit, "{f:?}");
+    assert!(f.structure_factor_zero.z(1.0 / a).abs() < 4.0);
+    assert!(f.c2.z(c2).abs() < 4.0);
+    assert!(
+        (f.k_min - k[2]).abs() < 1e-12,
+        "the two slowest modes are skipped"
+    );
+    let d = -0.5;
+    let (s, e) = noisy(d);
+    let g = ornstein_zernike_fit_windowed(&k, &s, &e, rule).unwrap();
+    assert!(g.acceptable && g.k_max < 0.5 * rule.k_limit, "{g:?}");
+    let pull = d * g.k_max * g.k_max / 2.0;
+    assert!(
+        ((g.c2.mean - c2).abs() - pull.abs()) < 4.0 * g.c2.stderr,
+        "{g:?}"
+    );
 }
 
 /// The power-law fit recovers eta of y = A x^{-eta} exactly from noiseless

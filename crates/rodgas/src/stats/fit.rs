@@ -166,21 +166,26 @@ pub struct OrnsteinZernikeFit {
     pub points: usize,
     pub k_min: f64,
     pub k_max: f64,
+    /// Whether chi^2 passes the one-sided 1% test ([`chi2_z`] <=
+    /// [`OzWindow::CHI2_Z_MAX`]): the OZ form describes the window.
+    pub acceptable: bool,
 }
 
-/// Ornstein–Zernike fit of a measured structure factor: weighted least
-/// squares of 1/S against k^2 over the points with 0 < k <= `k_max`, the
-/// error of 1/S being stderr/S^2 (first order). S(0) = 1/a with error
-/// se(a)/a^2. Points with S <= 0 or without a positive error are skipped.
+/// Ornstein–Zernike fit of a measured structure factor over an explicit
+/// window: weighted least squares of 1/S against k^2 over the points with
+/// k_min <= k <= k_max (k > 0), the error of 1/S being stderr/S^2 (first
+/// order). S(0) = 1/a with error se(a)/a^2. Points with S <= 0 or without a
+/// positive error are skipped.
 pub fn ornstein_zernike_fit(
     k: &[f64],
     s: &[f64],
     stderr: &[f64],
+    k_min: f64,
     k_max: f64,
 ) -> Result<OrnsteinZernikeFit, FitError> {
     assert!(k.len() == s.len() && s.len() == stderr.len());
     let idx: Vec<usize> = (0..k.len())
-        .filter(|&i| k[i] > 0.0 && k[i] <= k_max && s[i] > 0.0 && stderr[i] > 0.0)
+        .filter(|&i| k[i] > 0.0 && k[i] >= k_min && k[i] <= k_max && s[i] > 0.0 && stderr[i] > 0.0)
         .collect();
     let x: Vec<f64> = idx.iter().map(|&i| k[i] * k[i]).collect();
     let y: Vec<f64> = idx.iter().map(|&i| 1.0 / s[i]).collect();
@@ -200,7 +205,92 @@ pub fn ornstein_zernike_fit(
         points: idx.len(),
         k_min: ks.clone().fold(f64::INFINITY, f64::min),
         k_max: ks.fold(0.0, f64::max),
+        acceptable: chi2_z(line.chi2, line.dof) <= OzWindow::CHI2_Z_MAX,
     })
+}
+
+/// How [`ornstein_zernike_fit_windowed`] chooses its k window. The OZ form
+/// is the small-k expansion of 1/S, so the window is the widest one on
+/// which it still describes the data: windows start after the `skip`
+/// smallest k (the slowest density modes, which relax in
+/// ~ S(0) L^2/(4 pi^2 n^2 D0): at N = L = 1000 modes n = 1, 2 need
+/// 10^3–10^4 time units, more than the blocks of a run, so their values
+/// and error bars are unreliable), hold `min_points` points at first and
+/// grow by the factor `growth` while k <= `k_limit`; the widest window
+/// whose chi^2 passes ([`chi2_z`] <= [`OzWindow::CHI2_Z_MAX`], a one-sided
+/// 1% level) before the first that fails is kept.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OzWindow {
+    pub skip: usize,
+    pub min_points: usize,
+    pub growth: f64,
+    /// Widest k considered [1/length].
+    pub k_limit: f64,
+}
+
+impl OzWindow {
+    /// One-sided 1% point of the standard normal: the chi^2 test level.
+    pub const CHI2_Z_MAX: f64 = 2.326;
+
+    /// The default rule for rods of length sigma (> 0) or, for point
+    /// particles, mean spacing 1/rho: skip the two slowest modes, start
+    /// with 8 points, grow by 1.25, up to k sigma = 1/2 (where Percus'
+    /// 1/S(k) of elastic rods departs from its k^2 expansion by about 1%
+    /// at rho sigma = 0.2: the k^4 term over the k^2 term is
+    /// (k sigma)^2 (a/60 + a^2/360)/(a/3 + a^2/12), a = rho sigma/(1 - rho sigma)).
+    pub fn for_rods(sigma: f64, density: f64) -> Self {
+        let scale = if sigma > 0.0 { sigma } else { 1.0 / density };
+        Self {
+            skip: 2,
+            min_points: 8,
+            growth: 1.25,
+            k_limit: 0.5 / scale,
+        }
+    }
+}
+
+/// The Wilson–Hilferty normal deviate of a chi^2 with `dof` degrees of
+/// freedom (Wilson & Hilferty, PNAS 17, 684 (1931)):
+/// z = ((chi^2/dof)^{1/3} - (1 - 2/(9 dof)))/sqrt(2/(9 dof)); its upper
+/// tail is the chi^2 p-value within ~1e-3 for dof >= 5.
+pub fn chi2_z(chi2: f64, dof: usize) -> f64 {
+    let d = dof as f64;
+    let v = 2.0 / (9.0 * d);
+    ((chi2 / d).cbrt() - (1.0 - v)) / v.sqrt()
+}
+
+/// Ornstein–Zernike fit over the window chosen by `rule` (see
+/// [`OzWindow`]); `k` ascending, as in the `structure_factor` table. When
+/// even the narrowest window fails the chi^2 test it is returned with
+/// `acceptable == false`.
+pub fn ornstein_zernike_fit_windowed(
+    k: &[f64],
+    s: &[f64],
+    stderr: &[f64],
+    rule: OzWindow,
+) -> Result<OrnsteinZernikeFit, FitError> {
+    let usable = k.iter().take_while(|&&kk| kk <= rule.k_limit).count();
+    let mut points = rule.min_points.max(3);
+    if usable < rule.skip + points {
+        return Err(FitError::TooFewPoints {
+            needed: rule.skip + points,
+            got: usable,
+        });
+    }
+    let window = |m: usize| ornstein_zernike_fit(k, s, stderr, k[rule.skip], k[rule.skip + m - 1]);
+    let mut best = window(points)?;
+    loop {
+        let next = ((points as f64 * rule.growth).ceil() as usize).max(points + 1);
+        if rule.skip + next > usable || !best.acceptable {
+            return Ok(best);
+        }
+        let fit = window(next)?;
+        if !fit.acceptable {
+            return Ok(best);
+        }
+        best = fit;
+        points = next;
+    }
 }
 
 /// A power law y ≈ A x^{-eta} fitted on log–log axes.
