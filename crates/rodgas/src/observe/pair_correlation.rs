@@ -10,7 +10,7 @@
 use super::{Layout, Observer, Report, StepInfo, Table};
 use crate::params::Params;
 use crate::state::State;
-use crate::stats::fit::line_fit;
+use crate::stats::fit::{line_fit, power_law_fit, FitError, PowerLawFit};
 use crate::stats::{jackknife, Estimate};
 
 /// Pair correlation g(x) \[1\] over bins of width w on [lo, hi), hi <= L/2,
@@ -212,6 +212,24 @@ impl PairCorrelation {
             let y: Vec<f64> = g[..x.len()].iter().map(|v| v.ln()).collect();
             line_fit(&x, &y).map_or(f64::NAN, |l| l.value_at(lo).mean.exp())
         })
+    }
+
+    /// Power-law fit g(x) ≈ A x^{-eta} over the bins with centres in
+    /// [x_min, x_max] ([`power_law_fit`], weights from the bins' standard
+    /// errors). The bins are strongly correlated (a long density
+    /// fluctuation moves many together), so the exponent's error is the
+    /// delete-one-block jackknife of the fitted eta, not the fit's own; the
+    /// returned `line` is the fit to all blocks.
+    pub fn power_law(&self, x_min: f64, x_max: f64) -> Result<PowerLawFit, FitError> {
+        let x = self.centres();
+        let (g, e) = self.estimates();
+        let mut fit = power_law_fit(&x, &g, &e, x_min, x_max)?;
+        let rows = self.block_rows();
+        let eta = jackknife(&rows, |gm| {
+            power_law_fit(&x, gm, &e, x_min, x_max).map_or(f64::NAN, |f| f.exponent.mean)
+        });
+        fit.exponent = Estimate::new(fit.exponent.mean, eta.stderr);
+        Ok(fit)
     }
 }
 
