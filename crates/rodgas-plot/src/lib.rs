@@ -58,7 +58,7 @@ pub use data::{
     write_figure, write_png, write_spec_json, write_svg, FigureFiles, RenderedFigure,
 };
 pub use error::PlotError;
-pub use render::{render_png, render_rgb, render_svg, PALETTE};
+pub use render::{render_png, render_rgb, render_svg, value_color, PALETTE};
 pub use report::{
     checks_json, index_html, read_checks_json, write_checks_json, write_index_html, Check,
     CheckKind, ReportMeta,

@@ -135,6 +135,11 @@ pub enum SeriesKind {
     /// A guide to the eye (power laws): thin dash-dotted line. Guides do not
     /// enter the automatic axis ranges.
     Guide,
+    /// A thin solid line (a trajectory in a space-time picture), coloured
+    /// segment by segment by the series' `values` on the diverging map of
+    /// [`crate::value_color`] over `value_range`; without values, in the
+    /// series colour.
+    Path,
 }
 
 /// Marker shape of a point series.
@@ -176,6 +181,15 @@ pub struct Series {
     /// One standard error per point, drawn as y ± yerr.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub yerr: Option<Vec<f64>>,
+    /// For [`SeriesKind::Path`]: one value per point (e.g. the velocity
+    /// along a trajectory) that colours the segment starting there. Kept in
+    /// the figure's JSON metadata (it styles the line), not in its CSV.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub values: Option<Vec<f64>>,
+    /// The `[min, max]` of `values` mapped onto the colour scale (values
+    /// beyond it take the end colours).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub value_range: Option<[f64; 2]>,
 }
 
 impl Axis {
@@ -234,6 +248,24 @@ impl Series {
             x,
             y,
             yerr: None,
+            values: None,
+            value_range: None,
+        }
+    }
+
+    /// A trajectory: a thin line coloured point by point by `values` over
+    /// `range` ([`SeriesKind::Path`]). Non-finite x or y break the line.
+    pub fn path(
+        label: &str,
+        x: Vec<f64>,
+        y: Vec<f64>,
+        values: Vec<f64>,
+        range: [f64; 2],
+    ) -> Series {
+        Series {
+            values: Some(values),
+            value_range: Some(range),
+            ..Series::new(label, SeriesKind::Path, x, y)
         }
     }
 
@@ -554,6 +586,25 @@ impl FigureSpec {
                             e.len(),
                             s.y.len()
                         ));
+                    }
+                }
+                if let Some(v) = &s.values {
+                    if v.len() != s.x.len() {
+                        return bad(format!(
+                            "{pname} panel, series {:?}: values must have the length of x, got {} and {}",
+                            s.label,
+                            v.len(),
+                            s.x.len()
+                        ));
+                    }
+                    match s.value_range {
+                        Some([lo, hi]) if lo.is_finite() && hi.is_finite() && lo < hi => {}
+                        other => {
+                            return bad(format!(
+                                "{pname} panel, series {:?}: values need a finite value_range with min < max, got {other:?}",
+                                s.label
+                            ))
+                        }
                     }
                 }
                 if let Some(r) = s.marker_size {

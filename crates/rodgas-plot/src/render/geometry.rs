@@ -12,6 +12,9 @@ pub(super) struct Geometry {
     pub(super) markers: Vec<P>,
     /// (x, y_top, y_bottom, cap_top, cap_bottom)
     pub(super) bars: Vec<(f64, f64, f64, bool, bool)>,
+    /// Clipped segments with the value of their first point (series with
+    /// `values`).
+    pub(super) segments: Vec<(P, P, f64)>,
 }
 
 /// Liang–Barsky clipping of segment a-b to r.
@@ -58,6 +61,16 @@ pub(super) fn geometry(s: &Series, l: &Layout) -> Geometry {
                 _ => None,
             })
             .collect();
+    if let Some(values) = &s.values {
+        for (i, w) in pts.windows(2).enumerate() {
+            if let (Some(a), Some(b)) = (w[0], w[1]) {
+                if let Some((ca, cb)) = clip_segment(a, b, &r) {
+                    g.segments.push((ca, cb, values[i]));
+                }
+            }
+        }
+        return g;
+    }
     if s.kind != SeriesKind::Points {
         let mut cur: Vec<P> = Vec::new();
         for w in pts.windows(2) {

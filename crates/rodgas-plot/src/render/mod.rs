@@ -66,6 +66,23 @@ const LEGEND_EDGE: RGBColor = RGBColor(0xa0, 0xa0, 0xa0);
 const DASH: [f64; 2] = [11.0, 6.0];
 const DASH_DOT: [f64; 4] = [9.0, 4.0, 2.0, 4.0];
 
+/// The diverging colour scale of [`crate::SeriesKind::Path`] lines at
+/// t in [0, 1] (clamped; NaN is the middle): blue (0x2166AC) at 0 through
+/// grey (0xBEBEBE, visible on white) at 1/2 to red (0xB2182B) at 1, linear
+/// in RGB between (the end colours of ColorBrewer's RdBu).
+pub fn value_color(t: f64) -> [u8; 3] {
+    const LOW: [f64; 3] = [33.0, 102.0, 172.0];
+    const MID: [f64; 3] = [190.0, 190.0, 190.0];
+    const HIGH: [f64; 3] = [178.0, 24.0, 43.0];
+    let t = if t.is_nan() { 0.5 } else { t.clamp(0.0, 1.0) };
+    let (a, b, u) = if t < 0.5 {
+        (LOW, MID, 2.0 * t)
+    } else {
+        (MID, HIGH, 2.0 * t - 1.0)
+    };
+    [0, 1, 2].map(|i| (a[i] + u * (b[i] - a[i])).round() as u8)
+}
+
 fn series_color(i: usize) -> RGBColor {
     OKABE_ITO[i % OKABE_ITO.len()]
 }

@@ -48,7 +48,7 @@ where
     // then sparse points (error bars, markers) on top
     let geoms: Vec<Geometry> = panel.series.iter().map(|s| geometry(s, l)).collect();
     let layers: [&dyn Fn(SeriesKind) -> bool; 3] = [
-        &|k| k == SeriesKind::LineMarkers,
+        &|k| matches!(k, SeriesKind::LineMarkers | SeriesKind::Path),
         &|k| matches!(k, SeriesKind::Line | SeriesKind::Dashed | SeriesKind::Guide),
         &|k| k == SeriesKind::Points,
     ];

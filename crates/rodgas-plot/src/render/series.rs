@@ -16,6 +16,7 @@ fn line_style(kind: SeriesKind) -> Option<(f64, Option<&'static [f64]>)> {
         SeriesKind::Line => Some((2.6, None)),
         SeriesKind::Dashed => Some((2.2, Some(&DASH))),
         SeriesKind::Guide => Some((1.7, Some(&DASH_DOT))),
+        SeriesKind::Path => Some((1.1, None)),
     }
 }
 
@@ -116,6 +117,14 @@ where
     DB::ErrorType: 'static,
 {
     let col = series_color(s.color);
+    if let (Some(_), Some([lo, hi])) = (&s.values, s.value_range) {
+        let w = line_style(s.kind).map_or(1.1, |l| l.0);
+        for &(a, b, v) in &g.segments {
+            let rgb = crate::value_color((v - lo) / (hi - lo));
+            c.polyline(&[a, b], RGBColor(rgb[0], rgb[1], rgb[2]), w)?;
+        }
+        return Ok(());
+    }
     for line in &g.lines {
         draw_line(c, line, s.kind, col)?;
     }
