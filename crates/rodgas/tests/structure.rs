@@ -794,7 +794,12 @@ fn trajectory_window_is_bounded_and_samples_every_k_steps() {
     let lay = run::layout(&p, &c).unwrap();
     let mut long = Trajectory::new(&lay, 7, 1_000_000);
     let mut short = Trajectory::new(&lay, 7, 10);
-    let reports = run_with(&p, &c, &mut [&mut long as &mut dyn Observer, &mut short]);
+    let mut some = Trajectory::of_rods(&lay, 5..9, 7, 10);
+    let reports = run_with(
+        &p,
+        &c,
+        &mut [&mut long as &mut dyn Observer, &mut short, &mut some],
+    );
     let steps = lay.production_steps() as usize;
     assert_eq!(long.frames(), steps.div_ceil(7));
     assert_eq!(short.frames(), 10);
@@ -814,4 +819,20 @@ fn trajectory_window_is_bounded_and_samples_every_k_steps() {
     assert_eq!(t.rows(), 10 * 20);
     assert_eq!(t.column("x").unwrap(), short.positions());
     assert_eq!(t.column("rod").unwrap()[21], 1.0);
+    // A block of labels: the same numbers as the full frames hold.
+    assert_eq!(some.rods(), 5..9);
+    for f in 0..10 {
+        assert_eq!(
+            &some.positions()[4 * f..4 * f + 4],
+            &short.positions()[20 * f + 5..20 * f + 9]
+        );
+        assert_eq!(
+            &some.velocities()[4 * f..4 * f + 4],
+            &short.velocities()[20 * f + 5..20 * f + 9]
+        );
+    }
+    assert_eq!(
+        table(&reports[2], "trajectory").column("rod").unwrap()[..5],
+        [5.0, 6.0, 7.0, 8.0, 5.0]
+    );
 }

@@ -7,9 +7,12 @@ use crate::params::Params;
 use crate::state::State;
 
 /// Positions (unwrapped, as in [`State::x`]) \[length\] and velocities
-/// [length/time] of all N rods every `every` bath steps from the start of
+/// [length/time] of the rods with labels in `rods` (all of them by
+/// default: [`Trajectory::new`]) every `every` bath steps from the start of
 /// production, at most `max_frames` frames (the memory is bounded by
-/// 16 N `max_frames` bytes; later steps are not recorded).
+/// 16 `rods.len()` `max_frames` bytes; later steps are not recorded). Rods
+/// with collisions keep their order, so a block of consecutive labels is a
+/// stretch of the ring (it moves only as the rods diffuse).
 ///
 /// Table `trajectory`, one row per rod and frame (frame-major): `t` \[time\]
 /// (simulated time since the start of the run), `rod` (label), `x`
@@ -21,12 +24,24 @@ pub struct Trajectory {
     times: Vec<f64>,
     x: Vec<f64>,
     v: Vec<f64>,
-    rods: usize,
+    /// Labels recorded (clipped to the rods present).
+    rods: std::ops::Range<usize>,
 }
 
 impl Trajectory {
-    /// Frames every `every` (>= 1) bath steps, at most `max_frames` (>= 1).
-    pub fn new(_layout: &Layout, every: u64, max_frames: usize) -> Self {
+    /// All rods, frames every `every` (>= 1) bath steps, at most
+    /// `max_frames` (>= 1).
+    pub fn new(layout: &Layout, every: u64, max_frames: usize) -> Self {
+        Self::of_rods(layout, 0..usize::MAX, every, max_frames)
+    }
+
+    /// The rods with labels in `rods` only (clipped to 0..N).
+    pub fn of_rods(
+        _layout: &Layout,
+        rods: std::ops::Range<usize>,
+        every: u64,
+        max_frames: usize,
+    ) -> Self {
         assert!(every > 0 && max_frames > 0);
         Self {
             every,
@@ -34,7 +49,7 @@ impl Trajectory {
             times: Vec::new(),
             x: Vec::new(),
             v: Vec::new(),
-            rods: 0,
+            rods,
         }
     }
 
@@ -43,9 +58,9 @@ impl Trajectory {
         self.times.len()
     }
 
-    /// Rods per frame.
-    pub fn rods(&self) -> usize {
-        self.rods
+    /// Labels of the rods recorded, in the order of each frame.
+    pub fn rods(&self) -> std::ops::Range<usize> {
+        self.rods.clone()
     }
 
     /// Time of each frame \[time\].
@@ -53,7 +68,8 @@ impl Trajectory {
         &self.times
     }
 
-    /// Unwrapped positions, frame-major: frame f, rod i at f N + i \[length\].
+    /// Unwrapped positions, frame-major: frame f, the i-th recorded rod at
+    /// f n + i, n = `rods().len()` \[length\].
     pub fn positions(&self) -> &[f64] {
         &self.x
     }
@@ -73,21 +89,22 @@ impl Observer for Trajectory {
         if !step.step.is_multiple_of(self.every) || self.times.len() >= self.max_frames {
             return;
         }
-        self.rods = state.n();
+        let rods = self.rods.start.min(state.n())..self.rods.end.min(state.n());
+        self.rods = rods.clone();
         self.times.push(state.time);
-        self.x.extend_from_slice(&state.x);
-        self.v.extend_from_slice(&state.v);
+        self.x.extend_from_slice(&state.x[rods.clone()]);
+        self.v.extend_from_slice(&state.v[rods]);
     }
 
     fn report(&self, _p: &Params, _layout: &Layout) -> Report {
-        let n = self.rods;
+        let n = self.rods.len();
         let t = self
             .times
             .iter()
             .flat_map(|&t| std::iter::repeat_n(t, n))
             .collect();
         let rod = (0..self.times.len())
-            .flat_map(|_| (0..n).map(|i| i as f64))
+            .flat_map(|_| self.rods.clone().map(|i| i as f64))
             .collect();
         let mut r = Report::default();
         r.tables.push(
