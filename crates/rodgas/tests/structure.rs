@@ -605,7 +605,7 @@ fn chi2_deviate_matches_tabulated_quantiles() {
 #[test]
 fn windowed_oz_fit_stops_where_the_form_fails() {
     let k: Vec<f64> = (1..=400).map(|n| 2.0 * PI * n as f64 / 1000.0).collect();
-    let rule = OzWindow::for_rods(0.2, 1.0);
+    let rule = OzWindow::for_rods(0.2, 1.0, k[2]);
     assert!((rule.k_limit - 2.5).abs() < 1e-12);
     let (a, c2) = (0.4, 1.5);
     let mut rng = rand::rngs::StdRng::seed_from_u64(31);

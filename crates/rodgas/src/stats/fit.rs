@@ -211,17 +211,18 @@ pub fn ornstein_zernike_fit(
 
 /// How [`ornstein_zernike_fit_windowed`] chooses its k window. The OZ form
 /// is the small-k expansion of 1/S, so the window is the widest one on
-/// which it still describes the data: windows start after the `skip`
-/// smallest k (the slowest density modes, which relax in
-/// ~ S(0) L^2/(4 pi^2 n^2 D0): at N = L = 1000 modes n = 1, 2 need
-/// 10^3–10^4 time units, more than the blocks of a run, so their values
-/// and error bars are unreliable), hold `min_points` points at first and
-/// grow by the factor `growth` while k <= `k_limit`; the widest window
-/// whose chi^2 passes ([`chi2_z`] <= [`OzWindow::CHI2_Z_MAX`], a one-sided
-/// 1% level) before the first that fails is kept.
+/// which it still describes the data: windows start at the first k >=
+/// `k_min` (the caller's bound on modes too slow for their error bars: a
+/// density mode relaxes in ~ S(k)/(D0 k^2), so in a run with blocks of
+/// t_block the modes below sqrt(10 S(0)/(D0 t_block)) relax less than ten
+/// times per block), hold `min_points` points at first and grow by the
+/// factor `growth` while k <= `k_limit`; the widest window whose chi^2
+/// passes ([`chi2_z`] <= [`OzWindow::CHI2_Z_MAX`], a one-sided 1% level)
+/// before the first that fails is kept.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OzWindow {
-    pub skip: usize,
+    /// Smallest k used [1/length].
+    pub k_min: f64,
     pub min_points: usize,
     pub growth: f64,
     /// Widest k considered [1/length].
@@ -233,15 +234,15 @@ impl OzWindow {
     pub const CHI2_Z_MAX: f64 = 2.326;
 
     /// The default rule for rods of length sigma (> 0) or, for point
-    /// particles, mean spacing 1/rho: skip the two slowest modes, start
-    /// with 8 points, grow by 1.25, up to k sigma = 1/2 (where Percus'
-    /// 1/S(k) of elastic rods departs from its k^2 expansion by about 1%
-    /// at rho sigma = 0.2: the k^4 term over the k^2 term is
+    /// particles, mean spacing 1/rho, from `k_min`: start with 8 points,
+    /// grow by 1.25, up to k sigma = 1/2 (where Percus' 1/S(k) of elastic
+    /// rods departs from its k^2 expansion by about 1% at rho sigma = 0.2:
+    /// the k^4 term over the k^2 term is
     /// (k sigma)^2 (a/60 + a^2/360)/(a/3 + a^2/12), a = rho sigma/(1 - rho sigma)).
-    pub fn for_rods(sigma: f64, density: f64) -> Self {
+    pub fn for_rods(sigma: f64, density: f64, k_min: f64) -> Self {
         let scale = if sigma > 0.0 { sigma } else { 1.0 / density };
         Self {
-            skip: 2,
+            k_min,
             min_points: 8,
             growth: 1.25,
             k_limit: 0.5 / scale,
@@ -269,19 +270,20 @@ pub fn ornstein_zernike_fit_windowed(
     stderr: &[f64],
     rule: OzWindow,
 ) -> Result<OrnsteinZernikeFit, FitError> {
+    let first = k.iter().take_while(|&&kk| kk < rule.k_min).count();
     let usable = k.iter().take_while(|&&kk| kk <= rule.k_limit).count();
     let mut points = rule.min_points.max(3);
-    if usable < rule.skip + points {
+    if usable < first + points {
         return Err(FitError::TooFewPoints {
-            needed: rule.skip + points,
-            got: usable,
+            needed: points,
+            got: usable.saturating_sub(first),
         });
     }
-    let window = |m: usize| ornstein_zernike_fit(k, s, stderr, k[rule.skip], k[rule.skip + m - 1]);
+    let window = |m: usize| ornstein_zernike_fit(k, s, stderr, k[first], k[first + m - 1]);
     let mut best = window(points)?;
     loop {
         let next = ((points as f64 * rule.growth).ceil() as usize).max(points + 1);
-        if rule.skip + next > usable || !best.acceptable {
+        if first + next > usable || !best.acceptable {
             return Ok(best);
         }
         let fit = window(next)?;
