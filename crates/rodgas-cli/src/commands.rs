@@ -97,6 +97,13 @@ pub struct RunArgs {
     /// checkpoint is also written when SIGINT or SIGTERM stops the run.
     #[arg(long, value_name = "DURATION", allow_hyphen_values = true)]
     pub checkpoint_every: Option<String>,
+    /// Also record a trajectory window: positions and velocities of every
+    /// rod (or labels 0..observers.trajectory_rods) every
+    /// observers.trajectory_every bath steps (default tau_c/2), FRAMES
+    /// frames from the start of production, written as trajectory.csv/.npy
+    /// [default FRAMES: 500].
+    #[arg(long, value_name = "FRAMES", num_args = 0..=1, default_missing_value = "500")]
+    pub trajectory: Option<usize>,
 }
 
 #[derive(Args, Debug)]
@@ -165,7 +172,10 @@ pub fn print_out(s: &str) -> Result<()> {
 /// `rodgas run`.
 pub fn run(args: &RunArgs, stop: &AtomicBool) -> Result<Outcome> {
     let settings = Settings::gather(&args.physics, Some(&args.controls))?;
-    let spec = settings.resolve(&[], &ObserverConfig::default())?;
+    let mut spec = settings.resolve(&[], &ObserverConfig::default())?;
+    if let Some(frames) = args.trajectory {
+        spec.observers.trajectory_frames = frames;
+    }
     let every = args
         .checkpoint_every
         .as_deref()

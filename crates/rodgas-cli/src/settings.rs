@@ -54,7 +54,8 @@ pub struct ControlArgs {
     #[command(flatten)]
     pub flags: TableFlags<true>,
     /// Observers: all, none, or a comma list (velocity_pdf, spacing_pdf,
-    /// collision_time_pdf, structure_factor, velocity_structure, msd). The
+    /// collision_time_pdf, structure_factor, velocity_structure, msd,
+    /// pair_correlation, clusters). The
     /// thermodynamic scalars are always measured. Their settings are keys of
     /// the [observers] table of --config (bins, ranges, sampling in bath
     /// steps; sampling defaults from the mean free time tau_c: snapshots

@@ -118,6 +118,22 @@ vocabulary! {
             "Mean time between two successive collisions of the same rod (the tau_c of the paper's collision-time pdf); the inverse of rod_collision_rate.";
         CollisionTimePdfOutsideFraction = "collision_time_pdf_outside_fraction", "1",
             "Fraction of collision intervals outside the range of collision_time_pdf.";
+        StructureFactorZero = "structure_factor_zero", "1",
+            "S(0) of the Ornstein-Zernike fit S(k) = 1/(S(0)^-1 + c2 k^2) to the measured S(k) at small k (paper §IV.E; window: observe::structure::oz_window).";
+        OzC2 = "oz_c2", "length^2",
+            "c2 of the same Ornstein-Zernike fit (negative for elastic hard rods, positive for inelastic ones according to the paper).";
+        PairCorrelationContact = "pair_correlation_contact", "1",
+            "Contact value g(sigma+) of the pair correlation, log-linear extrapolation of the bins next to contact (elastic: 1/(1 - rho sigma), paper Eq. (pressure2)).";
+        PairCorrelationExponent = "pair_correlation_exponent", "1",
+            "Exponent eta of a power-law fit g(x) = A x^-eta over the window observers.pair_correlation_fit_from..fit_to (Williams & MacKintosh's long-range correlations of kicked rods), jackknife error over blocks.";
+        MeanClusterSize = "mean_cluster_size", "rods",
+            "Mean number of rods per cluster, N over the mean number of clusters (rods joined by gaps below observers.cluster_threshold lambda).";
+        ClusterSizeRodMean = "cluster_size_rod_mean", "rods",
+            "Size of the cluster a rod belongs to, averaged over rods (sum s^2 n_s / N).";
+        LargestClusterSize = "largest_cluster_size", "rods",
+            "Size of the largest cluster of a configuration, averaged over configurations.";
+        JoinedFraction = "joined_fraction", "1",
+            "Fraction of neighbour pairs whose gap is below the cluster threshold.";
         Compressibility = "compressibility", "length/energy",
             "Isothermal compressibility chi_T = (1/rho) d rho/dP at fixed T_b (closed form; from a density sweep in the figures).";
         CollisionRatePaper = "collision_rate_paper", "1/time (per rod)",
@@ -158,6 +174,15 @@ vocabulary! {
         VelocityStructure = "velocity_structure",
             &[("k", "1/label"), ("s_v", "(length/time)^2"), ("stderr", "(length/time)^2")],
             "Velocity structure function S_v(k) = <|v~(k)|^2> over rod labels, k = 2 pi n/N.";
+        PairCorrelation = "pair_correlation",
+            &[("x", "length"), ("g", "1"), ("stderr", "1")],
+            "Pair correlation g(x) (bin centres x from sigma), normalised by (N - 1)/L so that it averages to 1 over the ring.";
+        Clusters = "clusters",
+            &[("size", "rods"), ("fraction", "1"), ("stderr", "1"), ("per_configuration", "1"), ("per_configuration_stderr", "1")],
+            "Cluster sizes: the fraction of clusters with s rods, and the mean number of such clusters per configuration.";
+        Trajectory = "trajectory",
+            &[("t", "time"), ("rod", "label"), ("x", "length"), ("v", "length/time")],
+            "A window of the trajectory: unwrapped positions and velocities of the recorded rods, one row per rod and frame.";
         Msd = "msd",
             &[("t", "time"), ("msd", "length^2"), ("stderr", "length^2"), ("n_origins", "1"), ("error_groups", "1")],
             "Mean-square displacement R(t) of unwrapped positions, multiple-tau lags.";

@@ -18,8 +18,9 @@ use rand_distr::StandardNormal;
 use rodgas::observe::structure::{DensityModes, ModesMethod};
 use rodgas::observe::{
     clusters::cluster_sizes, Clusters, Layout, Observer, PairCorrelation, PairCorrelationSettings,
-    Report, StepInfo, StructureFactor, Table, Trajectory,
+    StepInfo, StructureFactor, Trajectory,
 };
+use rodgas::results::{Observable, Report, Table, TableKind};
 use rodgas::stats::fit::{
     chi2_z, ornstein_zernike_fit, ornstein_zernike_fit_windowed, power_law_fit, weighted_line_fit,
     OzWindow,
@@ -53,12 +54,12 @@ fn step(block: usize) -> StepInfo<'static> {
     }
 }
 
-fn table<'a>(r: &'a Report, name: &str) -> &'a Table {
-    r.tables.iter().find(|t| t.name == name).unwrap()
+fn table(r: &Report, kind: TableKind) -> &Table {
+    r.table(kind).unwrap()
 }
 
-fn scalar(r: &Report, name: &str) -> Estimate {
-    r.scalars.iter().find(|s| s.name == name).unwrap().value
+fn scalar(r: &Report, o: Observable) -> Estimate {
+    r.get(o).unwrap()
 }
 
 /// A hard-rod state with gaps drawn uniformly (seeded) and rescaled to the
@@ -293,6 +294,7 @@ fn pair_correlation_matches_all_pairs_reference() {
             every: 1,
             sort: free,
             contact_window: 0.1,
+            fit_window: [1.0, 2.0],
         };
         let lay = layout(2);
         let mut pc = PairCorrelation::new(&lay, length, settings);
@@ -332,6 +334,7 @@ fn structure_factor_from_pair_correlation_matches_direct_sums() {
             every: 1,
             sort: false,
             contact_window: 0.1,
+            fit_window: [1.0, 2.0],
         };
         let mut pc = PairCorrelation::new(&layout(1), length, settings);
         pc.observe(&s, &step(0));
@@ -407,6 +410,7 @@ fn dense_elastic_run() -> Measured {
         every,
         sort: false,
         contact_window: lambda,
+        fit_window: [1.0, 2.0],
     };
     let mut pair = PairCorrelation::new(&lay, p.length, settings(0.1 * lambda));
     let mut fine = PairCorrelation::new(&lay, p.length, settings(0.025 * lambda));
@@ -446,7 +450,7 @@ fn dense_elastic_run() -> Measured {
 fn elastic_pair_correlation_matches_the_exact_ring_form() {
     let m = dense_elastic_run();
     let r = &m.reports[0];
-    let t = table(r, "pair_correlation");
+    let t = table(r, TableKind::PairCorrelation);
     let (x, g, e) = (
         t.column("x").unwrap(),
         t.column("g").unwrap(),
@@ -480,7 +484,7 @@ fn elastic_pair_correlation_matches_the_exact_ring_form() {
     assert!((mean_z2 - 1.0).abs() < 0.3, "mean z^2 = {mean_z2}");
     assert!(worst_rel < 0.02, "{worst_rel}");
 
-    let contact = scalar(r, "pair_correlation_contact");
+    let contact = scalar(r, Observable::PairCorrelationContact);
     let want = length / (length - n as f64 * sigma);
     let zc = contact.z(want);
     eprintln!(
@@ -493,8 +497,11 @@ fn elastic_pair_correlation_matches_the_exact_ring_form() {
     let free = length - n as f64 * sigma;
     let c = 0.2 * free / n as f64;
     for (name, want) in [
-        ("joined_fraction", joined_fraction_ring(c, n, free)),
-        ("mean_cluster_size", mean_cluster_size_ring(c, n, free)),
+        (Observable::JoinedFraction, joined_fraction_ring(c, n, free)),
+        (
+            Observable::MeanClusterSize,
+            mean_cluster_size_ring(c, n, free),
+        ),
     ] {
         let v = scalar(cl, name);
         eprintln!(
@@ -516,8 +523,8 @@ fn elastic_pair_correlation_matches_the_exact_ring_form() {
     // which shifts their mean distance by ~ w^2/(12 lambda) and S by
     // ~ 2 k w^2/(12 lambda) <= 1e-4 at k_max = 15; the bin average of the
     // cosine adds (k w)^2/24 |S - 1| <= 2e-5. Bound: 3e-4.
-    let sk = table(&m.reports[2], "structure_factor");
-    let g = table(&m.reports[1], "pair_correlation")
+    let sk = table(&m.reports[2], TableKind::StructureFactor);
+    let g = table(&m.reports[1], TableKind::PairCorrelation)
         .column("g")
         .unwrap();
     let w = m.fine.width();
@@ -752,13 +759,13 @@ fn cluster_observer_on_hand_built_states() {
     cl.observe(&b, &step(1));
     let r = cl.report(&Params::default(), &lay);
     // Three clusters in each configuration: 6/3 = 2 rods per cluster.
-    assert!((scalar(&r, "mean_cluster_size").mean - 2.0).abs() < 1e-12);
+    assert!((scalar(&r, Observable::MeanClusterSize).mean - 2.0).abs() < 1e-12);
     // Rod-averaged size: (9 + 4 + 1)/6 and (1 + 1 + 16)/6.
-    let rod = scalar(&r, "cluster_size_rod_mean");
+    let rod = scalar(&r, Observable::ClusterSizeRodMean);
     assert!((rod.mean - 0.5 * (14.0 + 18.0) / 6.0).abs() < 1e-12);
-    assert!((scalar(&r, "largest_cluster_size").mean - 3.5).abs() < 1e-12);
-    assert!((scalar(&r, "joined_fraction").mean - 0.5).abs() < 1e-12);
-    let t = table(&r, "clusters");
+    assert!((scalar(&r, Observable::LargestClusterSize).mean - 3.5).abs() < 1e-12);
+    assert!((scalar(&r, Observable::JoinedFraction).mean - 0.5).abs() < 1e-12);
+    let t = table(&r, TableKind::Clusters);
     assert_eq!(t.column("size").unwrap(), &[1.0, 2.0, 3.0, 4.0]);
     let want = [3.0 / 6.0, 1.0 / 6.0, 1.0 / 6.0, 1.0 / 6.0];
     for (f, w) in t.column("fraction").unwrap().iter().zip(want) {
@@ -815,7 +822,7 @@ fn trajectory_window_is_bounded_and_samples_every_k_steps() {
             "overlap in frame {f}"
         );
     }
-    let t = table(&reports[1], "trajectory");
+    let t = table(&reports[1], TableKind::Trajectory);
     assert_eq!(t.rows(), 10 * 20);
     assert_eq!(t.column("x").unwrap(), short.positions());
     assert_eq!(t.column("rod").unwrap()[21], 1.0);
@@ -832,7 +839,9 @@ fn trajectory_window_is_bounded_and_samples_every_k_steps() {
         );
     }
     assert_eq!(
-        table(&reports[2], "trajectory").column("rod").unwrap()[..5],
+        table(&reports[2], TableKind::Trajectory)
+            .column("rod")
+            .unwrap()[..5],
         [5.0, 6.0, 7.0, 8.0, 5.0]
     );
 }

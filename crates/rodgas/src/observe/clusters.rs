@@ -7,8 +7,9 @@
 //! (a rod joined to neither neighbour is a cluster of size 1). The elastic
 //! references are in [`crate::theory::clusters`].
 
-use super::{Layout, Observer, Report, StepInfo, Table};
+use super::{Layout, Observer, StepInfo};
 use crate::params::Params;
+use crate::results::{Observable, Report, Table, TableKind};
 use crate::state::State;
 use crate::stats::{jackknife, BlockAverager, Estimate};
 
@@ -149,6 +150,8 @@ impl Observer for Clusters {
         "clusters"
     }
 
+    crate::accumulators!(sizes, configurations, scalars, rods);
+
     fn observe(&mut self, state: &State, step: &StepInfo) {
         if !step.step.is_multiple_of(self.every) || state.n() == 0 {
             return;
@@ -174,14 +177,13 @@ impl Observer for Clusters {
     fn report(&self, _p: &Params, _layout: &Layout) -> Report {
         let n = self.rods as f64;
         let mut r = Report::default();
-        r.scalar(
-            "mean_cluster_size",
-            "rods",
+        r.push(
+            Observable::MeanClusterSize,
             self.scalars.jackknife(|m| n / m[0]),
         );
-        r.scalar("cluster_size_rod_mean", "rods", self.scalars.mean(1));
-        r.scalar("largest_cluster_size", "rods", self.scalars.mean(2));
-        r.scalar("joined_fraction", "1", self.scalars.mean(3));
+        r.push(Observable::ClusterSizeRodMean, self.scalars.mean(1));
+        r.push(Observable::LargestClusterSize, self.scalars.mean(2));
+        r.push(Observable::JoinedFraction, self.scalars.mean(3));
         let max_size = self.sizes.iter().map(Vec::len).max().unwrap_or(0);
         let rows = self.block_rows(max_size);
         let mut fraction = Vec::with_capacity(max_size);
@@ -201,14 +203,16 @@ impl Observer for Clusters {
             per.push(e.mean);
             per_err.push(e.stderr);
         }
-        r.tables.push(
-            Table::new("clusters")
-                .with("size", "rods", (1..=max_size).map(|s| s as f64).collect())
-                .with("fraction", "1", fraction)
-                .with("stderr", "1", fraction_err)
-                .with("per_configuration", "1", per)
-                .with("per_configuration_stderr", "1", per_err),
-        );
+        r.push_table(Table::new(
+            TableKind::Clusters,
+            vec![
+                (1..=max_size).map(|s| s as f64).collect(),
+                fraction,
+                fraction_err,
+                per,
+                per_err,
+            ],
+        ));
         r
     }
 }

@@ -57,6 +57,10 @@ pub struct ObserverConfig {
     pub velocity_structure: bool,
     /// Mean-square displacement R(t), multiple-tau ([`Msd`]).
     pub msd: bool,
+    /// Pair correlation g(x) ([`PairCorrelation`]; N >= 2).
+    pub pair_correlation: bool,
+    /// Clusters of rods joined by small gaps ([`Clusters`]).
+    pub clusters: bool,
     /// Velocity histogram covers [-a, a), a = `velocity_pdf_range` sqrt(T_b/m). Default 6.
     pub velocity_pdf_range: f64,
     /// Bins of the velocity histogram. Default 120.
@@ -100,6 +104,34 @@ pub struct ObserverConfig {
     /// sample an origin), and the finest levels, pairing every sample with
     /// m - 1 stored ones, would otherwise be most of the observers' cost.
     pub msd_origin_every: Option<u64>,
+    /// g(x) covers [sigma, `pair_correlation_range` L) ([0, ...) for free
+    /// rods), in (0, 1/2]. Default 1/4.
+    pub pair_correlation_range: f64,
+    /// Bin width of g(x) in units of lambda (L/N for free rods); at most
+    /// 10^6 bins (wider bins beyond). Default 0.1.
+    pub pair_correlation_bin_width: f64,
+    /// Bath steps between g(x) samples. Default (None): the larger of
+    /// 2 tau_c and a cost floor that keeps g(x) under about 5% of the
+    /// engine's cost ([`PairCorrelation::default_every`]).
+    pub pair_correlation_every: Option<u64>,
+    /// Window of the power-law fit g(x) = A x^-eta
+    /// (`pair_correlation_exponent`): from `pair_correlation_fit_from`
+    /// lambda (past the contact structure) to `pair_correlation_fit_to` L
+    /// (well inside the ring, whose finite size bends g back to 1).
+    /// Defaults 5 and 1/20.
+    pub pair_correlation_fit_from: f64,
+    pub pair_correlation_fit_to: f64,
+    /// Gap below which neighbours are joined in a cluster, in units of
+    /// lambda (L/N for free rods); sampled with the snapshots. Default 0.1.
+    pub cluster_threshold: f64,
+    /// Trajectory window ([`Trajectory`]): frames recorded from the start
+    /// of production, 0 for none (at most 10^6). Default 0.
+    pub trajectory_frames: usize,
+    /// Bath steps between trajectory frames. Default (None): tau_c/2.
+    pub trajectory_every: Option<u64>,
+    /// Rods recorded: labels 0..`trajectory_rods` (a stretch of the ring).
+    /// Default (None): all.
+    pub trajectory_rods: Option<usize>,
 }
 
 impl Default for ObserverConfig {
@@ -132,6 +164,17 @@ impl ObserverConfig {
             msd_base: 8,
             msd_every: 1,
             msd_origin_every: None,
+            pair_correlation: true,
+            clusters: true,
+            pair_correlation_range: 0.25,
+            pair_correlation_bin_width: 0.1,
+            pair_correlation_every: None,
+            pair_correlation_fit_from: 5.0,
+            pair_correlation_fit_to: 0.05,
+            cluster_threshold: 0.1,
+            trajectory_frames: 0,
+            trajectory_every: None,
+            trajectory_rods: None,
         }
     }
 
@@ -144,6 +187,8 @@ impl ObserverConfig {
             structure_factor: false,
             velocity_structure: false,
             msd: false,
+            pair_correlation: false,
+            clusters: false,
             ..Self::all()
         }
     }
@@ -155,6 +200,12 @@ impl ObserverConfig {
             ("velocity_pdf_range", self.velocity_pdf_range),
             ("spacing_pdf_range", self.spacing_pdf_range),
             ("collision_time_pdf_range", self.collision_time_pdf_range),
+            (
+                "pair_correlation_bin_width",
+                self.pair_correlation_bin_width,
+            ),
+            ("pair_correlation_fit_from", self.pair_correlation_fit_from),
+            ("cluster_threshold", self.cluster_threshold),
         ];
         for (name, x) in ranges {
             if !(x.is_finite() && x > 0.0) {
@@ -189,6 +240,8 @@ impl ObserverConfig {
             ("structure_factor_every", self.structure_factor_every),
             ("msd_every", Some(self.msd_every)),
             ("msd_origin_every", self.msd_origin_every),
+            ("pair_correlation_every", self.pair_correlation_every),
+            ("trajectory_every", self.trajectory_every),
         ] {
             if x == Some(0) {
                 return Err(ParamError::new(name, "must be >= 1 (bath steps), got 0"));
@@ -199,6 +252,29 @@ impl ObserverConfig {
                 "msd_base",
                 format!("must be >= 2, got {}", self.msd_base),
             ));
+        }
+        for (name, x) in [
+            ("pair_correlation_range", self.pair_correlation_range),
+            ("pair_correlation_fit_to", self.pair_correlation_fit_to),
+        ] {
+            if !(x > 0.0 && x <= 0.5) {
+                return Err(ParamError::new(
+                    name,
+                    format!("must lie in (0, 0.5] (a fraction of L), got {x}"),
+                ));
+            }
+        }
+        if self.trajectory_frames > MAX_TRAJECTORY_FRAMES {
+            return Err(ParamError::new(
+                "trajectory_frames",
+                format!(
+                    "must be at most {MAX_TRAJECTORY_FRAMES}, got {}",
+                    self.trajectory_frames
+                ),
+            ));
+        }
+        if self.trajectory_rods == Some(0) {
+            return Err(ParamError::new("trajectory_rods", "must be >= 1, got 0"));
         }
         Ok(())
     }
@@ -313,6 +389,11 @@ impl Scales {
     }
 }
 
+/// Largest trajectory window, in frames.
+pub const MAX_TRAJECTORY_FRAMES: usize = 1_000_000;
+/// Most bins of g(x).
+const MAX_PAIR_BINS: f64 = 1e6;
+
 /// Default spacing of the MSD's time origins in units of
 /// [`Scales::velocity_time`].
 const MSD_ORIGIN_SPACING: f64 = 0.05;
@@ -402,6 +483,56 @@ pub fn build(p: &Params, layout: &Layout, cfg: &ObserverConfig) -> Vec<Box<dyn O
             cfg.msd_base,
             cfg.msd_every,
             origin_every.div_ceil(cfg.msd_every),
+        )));
+    }
+    let lo = if p.collisions { p.sigma } else { 0.0 };
+    let hi = cfg.pair_correlation_range * p.length;
+    if cfg.pair_correlation && p.n >= 2 && hi > lo {
+        let width = cfg.pair_correlation_bin_width * sc.mean_free_path;
+        let bins = ((hi - lo) / width).round().clamp(1.0, MAX_PAIR_BINS) as usize;
+        let every = cfg.pair_correlation_every.unwrap_or_else(|| {
+            steps_for(2.0 * sc.mean_free_time, layout.dt)
+                .max(PairCorrelation::default_every(p.n, p.length, hi))
+        });
+        let contact_window = if p.collisions {
+            p.sigma.min(sc.mean_free_path)
+        } else {
+            sc.mean_free_path
+        };
+        v.push(Box::new(PairCorrelation::new(
+            layout,
+            p.length,
+            PairCorrelationSettings {
+                lo,
+                hi,
+                bins,
+                every,
+                sort: !p.collisions,
+                contact_window,
+                fit_window: [
+                    cfg.pair_correlation_fit_from * sc.mean_free_path,
+                    cfg.pair_correlation_fit_to * p.length,
+                ],
+            },
+        )));
+    }
+    if cfg.clusters && p.n >= 1 {
+        v.push(Box::new(Clusters::new(
+            layout,
+            cfg.cluster_threshold * sc.mean_free_path,
+            snapshot_every,
+            !p.collisions,
+        )));
+    }
+    if cfg.trajectory_frames > 0 {
+        let every = cfg
+            .trajectory_every
+            .unwrap_or_else(|| steps_for(0.5 * sc.mean_free_time, layout.dt));
+        v.push(Box::new(Trajectory::of_rods(
+            layout,
+            0..cfg.trajectory_rods.unwrap_or(p.n),
+            every,
+            cfg.trajectory_frames,
         )));
     }
     v

@@ -7,8 +7,9 @@
 //! measured to the right only, up to at most L/2: every pair closer than
 //! that is counted once, and g(x) = g(L - x) gives the rest.
 
-use super::{Layout, Observer, Report, StepInfo, Table};
+use super::{Layout, Observer, StepInfo};
 use crate::params::Params;
+use crate::results::{Observable, Report, Table, TableKind};
 use crate::state::State;
 use crate::stats::fit::{line_fit, power_law_fit, FitError, PowerLawFit};
 use crate::stats::{jackknife, Estimate};
@@ -25,6 +26,9 @@ use crate::stats::{jackknife, Estimate};
 /// sorted first (lo = 0).
 ///
 /// Table `pair_correlation`: `x` (bin centre) \[length\], `g`, `stderr`.
+/// Scalar `pair_correlation_exponent`: eta of g(x) ≈ A x^{-eta} over the
+/// settings' fit window ([`PairCorrelation::power_law`]; NaN when the
+/// window holds fewer than three bins).
 /// Scalar `pair_correlation_contact`: g(lo+), the log-linear extrapolation
 /// to x = lo of the bins within `contact_window` of lo (at least three
 /// bins), by unweighted least squares of ln g on x, with a jackknife error
@@ -42,6 +46,7 @@ pub struct PairCorrelation {
     every: u64,
     sort: bool,
     contact_bins: usize,
+    fit_window: [f64; 2],
     /// Pair counts per block and bin (block-major).
     counts: Vec<f64>,
     /// Samples per block.
@@ -73,6 +78,9 @@ pub struct PairCorrelationSettings {
     /// Width above lo of the bins used for the contact value \[length\]
     /// (at least three bins are used).
     pub contact_window: f64,
+    /// Window [x_min, x_max] \[length\] of the power-law fit reported as
+    /// `pair_correlation_exponent` ([`PairCorrelation::power_law`]).
+    pub fit_window: [f64; 2],
 }
 
 impl PairCorrelation {
@@ -95,6 +103,7 @@ impl PairCorrelation {
             every: s.every,
             sort: s.sort,
             contact_bins: contact_bins.min(s.bins),
+            fit_window: s.fit_window,
             counts: vec![0.0; s.bins * layout.blocks],
             samples: vec![0; layout.blocks],
             rods: 0,
@@ -238,6 +247,8 @@ impl Observer for PairCorrelation {
         "pair_correlation"
     }
 
+    crate::accumulators!(counts, samples, rods);
+
     fn observe(&mut self, state: &State, step: &StepInfo) {
         if !step.step.is_multiple_of(self.every) || state.n() < 2 {
             return;
@@ -257,13 +268,16 @@ impl Observer for PairCorrelation {
     fn report(&self, _p: &Params, _layout: &Layout) -> Report {
         let (g, e) = self.estimates();
         let mut r = Report::default();
-        r.scalar("pair_correlation_contact", "1", self.contact_value());
-        r.tables.push(
-            Table::new("pair_correlation")
-                .with("x", "length", self.centres())
-                .with("g", "1", g)
-                .with("stderr", "1", e),
-        );
+        r.push(Observable::PairCorrelationContact, self.contact_value());
+        let [x_min, x_max] = self.fit_window;
+        let eta = self
+            .power_law(x_min, x_max)
+            .map_or(Estimate::new(f64::NAN, f64::NAN), |f| f.exponent);
+        r.push(Observable::PairCorrelationExponent, eta);
+        r.push_table(Table::new(
+            TableKind::PairCorrelation,
+            vec![self.centres(), g, e],
+        ));
         r
     }
 }

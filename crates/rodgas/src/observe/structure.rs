@@ -17,9 +17,11 @@
 
 use super::{Layout, Observer, StepInfo};
 use crate::params::Params;
-use crate::results::{Report, Table, TableKind};
+use crate::results::{Observable, Report, Table, TableKind};
 use crate::state::State;
-use crate::stats::StreamingBlockMeans;
+use crate::stats::fit::{ornstein_zernike_fit_windowed, OzWindow};
+use crate::stats::{Estimate, StreamingBlockMeans};
+use crate::theory;
 use rustfft::num_complex::Complex64;
 use rustfft::{Fft, FftPlanner};
 use std::f64::consts::PI;
@@ -354,14 +356,47 @@ impl Observer for StructureFactor {
         }
     }
 
-    fn report(&self, _p: &Params, _layout: &Layout) -> Report {
+    /// The table `structure_factor`, and the scalars `structure_factor_zero`
+    /// and `oz_c2` of the Ornstein–Zernike fit over [`oz_window`] (NaN when
+    /// the window holds too few modes).
+    fn report(&self, p: &Params, layout: &Layout) -> Report {
         let w = self.out.len();
         let (s, e) = self.blocks.estimates();
-        let k = (1..=w).map(|n| 2.0 * PI * n as f64 / self.length).collect();
+        let k: Vec<f64> = (1..=w).map(|n| 2.0 * PI * n as f64 / self.length).collect();
+        let block_time = layout.steps_per_block as f64 * layout.dt;
+        let none = Estimate::new(f64::NAN, f64::NAN);
+        let (s0, c2) = ornstein_zernike_fit_windowed(&k, &s, &e, oz_window(p, block_time))
+            .map_or((none, none), |f| (f.structure_factor_zero, f.c2));
         let mut r = Report::default();
+        r.push(Observable::StructureFactorZero, s0);
+        r.push(Observable::OzC2, c2);
         r.push_table(Table::new(TableKind::StructureFactor, vec![k, s, e]));
         r
     }
+}
+
+/// Density modes relaxing fewer times than this per block are too slow
+/// for their error bars ([`slow_mode_limit`]).
+pub const RELAXATIONS_PER_BLOCK: f64 = 10.0;
+
+/// Wave number [1/length] below which density modes relax fewer than
+/// [`RELAXATIONS_PER_BLOCK`] times per block of `block_time`, so that their
+/// block errors are underestimated: the mode k relaxes in about
+/// S(0)/(D0 k^2) (collective diffusion D0/S(0), paper Appendix A), so
+/// k_slow = sqrt(10 S(0)/(D0 t_block)), with Percus' S(0) = (1 - rho sigma)^2
+/// and the bath's D0 = T_b/(m gamma) ([`theory::diffusion_coefficient_free`]);
+/// 0 without friction (D0 infinite).
+pub fn slow_mode_limit(p: &Params, block_time: f64) -> f64 {
+    let s0 = theory::percus_structure_factor_k0(p.density(), p.sigma);
+    (RELAXATIONS_PER_BLOCK * s0 / (theory::diffusion_coefficient_free(p) * block_time)).sqrt()
+}
+
+/// The k window rule of the Ornstein–Zernike fit of S(k) reported by
+/// [`StructureFactor`]: [`OzWindow::for_rods`] from the larger of
+/// [`slow_mode_limit`] and the third mode 6 pi/L.
+pub fn oz_window(p: &Params, block_time: f64) -> OzWindow {
+    let k_min = slow_mode_limit(p, block_time).max(6.0 * PI / p.length);
+    OzWindow::for_rods(p.sigma, p.density(), k_min)
 }
 
 /// Velocity structure function S_v(k) = <|v~(k)|^2> [(length/time)^2],

@@ -2,8 +2,9 @@
 //! regular times, for space-time pictures (rods' positions against time)
 //! and for analysis outside rodgas.
 
-use super::{Layout, Observer, Report, StepInfo, Table};
+use super::{Layout, Observer, StepInfo};
 use crate::params::Params;
+use crate::results::{Report, Table, TableKind};
 use crate::state::State;
 
 /// Positions (unwrapped, as in [`State::x`]) \[length\] and velocities
@@ -85,6 +86,8 @@ impl Observer for Trajectory {
         "trajectory"
     }
 
+    crate::accumulators!(times, x, v, rods);
+
     fn observe(&mut self, state: &State, step: &StepInfo) {
         if !step.step.is_multiple_of(self.every) || self.times.len() >= self.max_frames {
             return;
@@ -107,13 +110,10 @@ impl Observer for Trajectory {
             .flat_map(|_| self.rods.clone().map(|i| i as f64))
             .collect();
         let mut r = Report::default();
-        r.tables.push(
-            Table::new("trajectory")
-                .with("t", "time", t)
-                .with("rod", "label", rod)
-                .with("x", "length", self.x.clone())
-                .with("v", "length/time", self.v.clone()),
-        );
+        r.push_table(Table::new(
+            TableKind::Trajectory,
+            vec![t, rod, self.x.clone(), self.v.clone()],
+        ));
         r
     }
 }

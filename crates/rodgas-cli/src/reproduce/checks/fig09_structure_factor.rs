@@ -5,11 +5,10 @@ use super::{chi2, chi2_check, exact, exceeds, filter3, ratio, Check, Checked, Fi
 use crate::reproduce::data::Data;
 use crate::reproduce::{paper, plan};
 use anyhow::Result;
+use rodgas::observe::structure::slow_mode_limit;
 use rodgas::results::TableKind;
 use rodgas::{theory, Estimate, Params};
 
-/// Modes kept in a check relax at least this many times per block.
-pub const RELAXATIONS_PER_BLOCK: f64 = 10.0;
 /// Upper end, in k sigma, of the small-k window.
 pub const SMALL_K_SIGMA: f64 = 0.1;
 
@@ -92,13 +91,8 @@ impl FigureChecks for StructureFactor {
         };
         for c in &self.curves {
             let (k, s, e) = (&c.k, &c.s, &c.stderr);
-            // Modes slower than a tenth of a block give underestimated errors: the
-            // density mode k relaxes in about S(k)/(D0 k^2) (collective diffusion
-            // D0/S(0), paper Appendix A), so keep k^2 > 10 S(0)/(D0 t_block).
-            let s0 = self.percus_k0();
-            let k_slow = (RELAXATIONS_PER_BLOCK * s0
-                / (theory::diffusion_coefficient_free(&c.params) * c.block_time))
-                .sqrt();
+            // Modes slower than a tenth of a block give underestimated errors.
+            let k_slow = slow_mode_limit(&c.params, c.block_time);
             o.k_slow.push((c.r, k_slow));
             let idx: Vec<usize> = (0..k.len())
                 .filter(|&i| k[i] > k_slow && k[i] * sigma < SMALL_K_SIGMA)
