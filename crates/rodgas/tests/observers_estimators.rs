@@ -726,7 +726,9 @@ fn build_returns_thermo_first_then_enabled_observers() {
             "collision_time_pdf",
             "structure_factor",
             "velocity_structure",
-            "msd"
+            "msd",
+            "pair_correlation",
+            "clusters"
         ]
     );
     assert_eq!(names(&ObserverConfig::scalars_only()), ["thermo"]);
@@ -742,7 +744,9 @@ fn build_returns_thermo_first_then_enabled_observers() {
             "spacing_pdf",
             "collision_time_pdf",
             "structure_factor",
-            "velocity_structure"
+            "velocity_structure",
+            "pair_correlation",
+            "clusters"
         ]
     );
 }

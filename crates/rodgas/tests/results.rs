@@ -24,7 +24,10 @@ fn folder() -> RunFolder {
         seed: 4,
         ..Controls::default()
     };
-    let cfg = ObserverConfig::all();
+    let cfg = ObserverConfig {
+        trajectory_frames: 4,
+        ..ObserverConfig::all()
+    };
     let out = run::run_configured(&p, &c, &cfg, |_| true).unwrap();
     RunFolder::from_outcome(&p, &c, &cfg, out, 1.25)
 }

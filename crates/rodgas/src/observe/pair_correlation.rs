@@ -27,8 +27,8 @@ use crate::stats::{jackknife, Estimate};
 ///
 /// Table `pair_correlation`: `x` (bin centre) \[length\], `g`, `stderr`.
 /// Scalar `pair_correlation_exponent`: eta of g(x) ≈ A x^{-eta} over the
-/// settings' fit window ([`PairCorrelation::power_law`]; NaN when the
-/// window holds fewer than three bins).
+/// settings' fit window ([`PairCorrelation::power_law`]; left out when the
+/// window holds fewer than three bins with g > 0).
 /// Scalar `pair_correlation_contact`: g(lo+), the log-linear extrapolation
 /// to x = lo of the bins within `contact_window` of lo (at least three
 /// bins), by unweighted least squares of ln g on x, with a jackknife error
@@ -270,10 +270,11 @@ impl Observer for PairCorrelation {
         let mut r = Report::default();
         r.push(Observable::PairCorrelationContact, self.contact_value());
         let [x_min, x_max] = self.fit_window;
-        let eta = self
-            .power_law(x_min, x_max)
-            .map_or(Estimate::new(f64::NAN, f64::NAN), |f| f.exponent);
-        r.push(Observable::PairCorrelationExponent, eta);
+        if let Ok(f) = self.power_law(x_min, x_max) {
+            if f.exponent.mean.is_finite() && f.exponent.stderr.is_finite() {
+                r.push(Observable::PairCorrelationExponent, f.exponent);
+            }
+        }
         r.push_table(Table::new(
             TableKind::PairCorrelation,
             vec![self.centres(), g, e],

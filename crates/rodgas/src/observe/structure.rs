@@ -357,19 +357,24 @@ impl Observer for StructureFactor {
     }
 
     /// The table `structure_factor`, and the scalars `structure_factor_zero`
-    /// and `oz_c2` of the Ornstein–Zernike fit over [`oz_window`] (NaN when
-    /// the window holds too few modes).
+    /// and `oz_c2` of the Ornstein–Zernike fit over [`oz_window`] (left out
+    /// when the window holds too few modes with errors, or, for S(0), when
+    /// the fitted 1/S(0) is not positive).
     fn report(&self, p: &Params, layout: &Layout) -> Report {
         let w = self.out.len();
         let (s, e) = self.blocks.estimates();
         let k: Vec<f64> = (1..=w).map(|n| 2.0 * PI * n as f64 / self.length).collect();
         let block_time = layout.steps_per_block as f64 * layout.dt;
-        let none = Estimate::new(f64::NAN, f64::NAN);
-        let (s0, c2) = ornstein_zernike_fit_windowed(&k, &s, &e, oz_window(p, block_time))
-            .map_or((none, none), |f| (f.structure_factor_zero, f.c2));
         let mut r = Report::default();
-        r.push(Observable::StructureFactorZero, s0);
-        r.push(Observable::OzC2, c2);
+        if let Ok(f) = ornstein_zernike_fit_windowed(&k, &s, &e, oz_window(p, block_time)) {
+            let finite = |x: &Estimate| x.mean.is_finite() && x.stderr.is_finite();
+            if finite(&f.structure_factor_zero) {
+                r.push(Observable::StructureFactorZero, f.structure_factor_zero);
+            }
+            if finite(&f.c2) {
+                r.push(Observable::OzC2, f.c2);
+            }
+        }
         r.push_table(Table::new(TableKind::StructureFactor, vec![k, s, e]));
         r
     }
