@@ -122,7 +122,8 @@ pub struct LoopPlan {
 
 impl LoopPlan {
     /// A plan for events on pairs 0..n and rods 0..n of a ring.
-    pub fn ring(horizon: f64, expected: usize, n: usize) -> Self {
+    #[cfg(test)]
+    fn ring(horizon: f64, expected: usize, n: usize) -> Self {
         Self {
             horizon,
             expected,
