@@ -255,7 +255,10 @@ impl<Q: EventQueue> EventLoop<'_, Q> {
     /// up. The loop is compiled twice, with and without friction
     /// (gamma = 0: s = t, no division and no logarithm per collision). The
     /// totals live in a local while it runs (so in registers, not behind
-    /// `self`).
+    /// `self`). Not inlined into `run_segment`: alone, the loop keeps more
+    /// of its state in registers (about 1% fewer instructions per
+    /// collision, measured with cachegrind).
+    #[inline(never)]
     pub(super) fn run(&mut self, candidates: &[u32]) -> Result<Totals, EngineError> {
         let f = self.frame;
         let mut tot = Totals::default();
