@@ -182,7 +182,7 @@ def run(**kwargs: Any) -> Result:
     Example::
 
         res = rodgas.run(n=1000, length=1000, restitution=0.6, time=5000, seed=1)
-        res.observables["temperature"]      # <0.4137 ± 0.0007 energy (k_B = 1)>
+        res.observables["temperature"]      # <0.4125 ± 0.0005 energy (k_B = 1)>
         pandas.DataFrame(res.tables["structure_factor"])
     """
     progress = kwargs.pop("progress", False)

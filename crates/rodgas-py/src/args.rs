@@ -40,9 +40,12 @@ pub const OBSERVERS: &str = "observers";
 pub const NO_OBSERVERS: &str = "no_observers";
 
 /// Help of the observer keywords (as `rodgas run --help`).
-pub const OBSERVERS_HELP: &str = "Observers: 'all', 'none', a comma list or a list of \
-velocity_pdf, spacing_pdf, collision_time_pdf, structure_factor, velocity_structure, msd \
-(the thermodynamic scalars are always measured)";
+pub fn observers_help() -> String {
+    format!(
+        "Observers: 'all', 'none', a comma list or a list of {} (the thermodynamic scalars are always measured)",
+        ObserverConfig::switch_names().join(", ")
+    )
+}
 pub const NO_OBSERVERS_HELP: &str = "Same as observers='none'";
 
 /// The scope of a table entry.

@@ -75,8 +75,13 @@ fn parameters(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
         list.append(d)?;
     }
     for (name, kind, help, default) in [
-        (args::OBSERVERS, "observers", args::OBSERVERS_HELP, "all"),
-        (args::NO_OBSERVERS, "bool", args::NO_OBSERVERS_HELP, ""),
+        (args::OBSERVERS, "observers", args::observers_help(), "all"),
+        (
+            args::NO_OBSERVERS,
+            "bool",
+            args::NO_OBSERVERS_HELP.to_string(),
+            "",
+        ),
     ] {
         let d = entry(name, kind, Scope::Run)?;
         d.set_item("sweepable", false)?;
