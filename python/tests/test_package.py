@@ -50,9 +50,11 @@ def test_keywords_are_the_cli_flags_with_the_cli_defaults(cli):
             assert shown == p["default"], p["name"]
         else:
             assert float(shown) == float(p["default"]), (p["name"], shown, p["default"])
-    # Every physics and control flag of `run` is a keyword (not --config, --out).
+    # Every physics and control flag of `run` is a keyword. Not keywords: the
+    # config file, the output folder and what only the CLI writes into it
+    # (checkpoints, the trajectory recording; Python has no equivalent yet).
     names = {p["name"].replace("_", "-") for p in rodgas.parameters()}
-    assert set(helped) - names == {"config", "out"}
+    assert set(helped) - names == {"config", "out", "checkpoint-every", "trajectory"}
 
 
 def _stub_classes(tree: ast.Module) -> dict:
