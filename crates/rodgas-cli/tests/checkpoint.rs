@@ -102,6 +102,29 @@ fn reference(tmp: &Path) -> PathBuf {
     dir
 }
 
+/// Wait for a checkpoint in `dir` newer than `before`, send `sig`, and
+/// check the exit status and an incomplete summary past `done_before`
+/// production steps; returns the output and the production steps done.
+fn stop_at_checkpoint(
+    child: Child,
+    dir: &Path,
+    before: Option<SystemTime>,
+    sig: &str,
+    status: i32,
+    done_before: u64,
+) -> (std::process::Output, u64) {
+    wait_for_checkpoint(dir, before);
+    signal(&child, sig);
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert_eq!(out.status.code(), Some(status), "{sig}: {err}");
+    let s = read_json(&dir.join("summary.json"));
+    assert_eq!(s["run"]["complete"], false, "{sig}");
+    let done = s["run"]["production_steps_done"].as_u64().unwrap();
+    assert!(done > done_before, "{sig}: {done} <= {done_before}");
+    (out, done)
+}
+
 fn read_json(p: &Path) -> Value {
     serde_json::from_slice(&std::fs::read(p).unwrap()).unwrap()
 }
@@ -115,36 +138,14 @@ fn sigterm_then_sigint_then_resume_equals_the_uninterrupted_run() {
     args.extend(RUN);
     args.extend(["--checkpoint-every", "0.2s"]);
     let child = spawn(&args, &["--out".as_ref(), dir.as_os_str()]);
-    wait_for_checkpoint(&dir, None);
-    signal(&child, "-TERM");
-    let out = child.wait_with_output().unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(143),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let s = read_json(&dir.join("summary.json"));
-    assert_eq!(s["run"]["complete"], false);
-    let first = s["run"]["production_steps_done"].as_u64().unwrap();
+    let (out, first) = stop_at_checkpoint(child, &dir, None, "-TERM", 143, 0);
     assert!(dir.join("checkpoint.rodgas").exists());
     assert!(String::from_utf8_lossy(&out.stderr).contains("rodgas resume"));
 
     // Resume, stop again with SIGINT at its next checkpoint.
     let before = mtime(&dir.join("checkpoint.rodgas"));
     let child = spawn(&["resume"], &[dir.as_os_str()]);
-    wait_for_checkpoint(&dir, before);
-    signal(&child, "-INT");
-    let out = child.wait_with_output().unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(130),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let s = read_json(&dir.join("summary.json"));
-    assert_eq!(s["run"]["complete"], false);
-    assert!(s["run"]["production_steps_done"].as_u64().unwrap() > first);
+    stop_at_checkpoint(child, &dir, before, "-INT", 130, first);
 
     // Resume to the end.
     Command::new(bin())
