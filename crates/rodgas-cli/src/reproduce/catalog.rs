@@ -21,6 +21,11 @@ use super::checks::fig07_spacing_pdf::SpacingPdf;
 use super::checks::fig08_collision_time_pdf::CollisionTimePdf;
 use super::checks::fig09_structure_factor::StructureFactor;
 use super::checks::fig10_msd::Msd;
+use super::checks::fig11_pair_correlation::PairCorrelation;
+use super::checks::fig12_ornstein_zernike::OrnsteinZernike;
+use super::checks::fig13_clusters::Clusters;
+use super::checks::fig14_space_time::SpaceTime;
+use super::checks::fig15_power_law::PowerLaw;
 use super::checks::{self, Check};
 use super::data::Data;
 use super::figures::{self, Built, Draw};
@@ -58,7 +63,7 @@ const DENSITY: &[Group] = &[Group::Density];
 const LARGE: &[Group] = &[Group::Large];
 
 /// Every figure, in order of number.
-pub const FIGURES: [Figure; 10] = [
+pub const FIGURES: [Figure; 15] = [
     row::<Temperature>(1, DENSITY),
     row::<Pressure>(2, DENSITY),
     row::<Compressibility>(3, DENSITY),
@@ -69,6 +74,11 @@ pub const FIGURES: [Figure; 10] = [
     row::<CollisionTimePdf>(8, LARGE),
     row::<StructureFactor>(9, LARGE),
     row::<Msd>(10, &[Group::Large, Group::Free]),
+    row::<PairCorrelation>(11, LARGE),
+    row::<OrnsteinZernike>(12, LARGE),
+    row::<Clusters>(13, LARGE),
+    row::<SpaceTime>(14, LARGE),
+    row::<PowerLaw>(15, &[Group::Kicks]),
 ];
 
 /// The figure of a number.

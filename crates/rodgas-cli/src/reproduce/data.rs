@@ -68,6 +68,11 @@ impl Data {
             .ok_or_else(|| anyhow!("point {name} has no observable {key}"))
     }
 
+    /// The observer settings a point ran with.
+    pub fn observers(&self, name: &str) -> Result<rodgas::observe::ObserverConfig> {
+        Ok(self.point(name)?.summary.observers.clone())
+    }
+
     pub fn params(&self, name: &str) -> Result<Params> {
         Ok(self.point(name)?.summary.params.clone())
     }

@@ -132,6 +132,13 @@ pub fn reproduce(args: &ReproduceArgs, stop: &AtomicBool) -> Result<Outcome> {
             plan::size_points(&preset, args.seed),
         ));
     }
+    let kicks = readers(Group::Kicks);
+    if !kicks.is_empty() {
+        groups.push((
+            label(kicks, "kicked rods, N = L"),
+            plan::kicks_points(&preset, args.seed),
+        ));
+    }
     let opts = RunOptions {
         threads: args.threads,
         reuse: !args.rerun,

@@ -22,6 +22,8 @@ pub enum Group {
     Large,
     Free,
     Size,
+    /// Kicked rods without friction (Fig. 15).
+    Kicks,
 }
 
 /// Run lengths and grids of a preset.
@@ -42,6 +44,9 @@ pub struct Preset {
     /// ~ S(0)/(D0 k_min^2) = S(0) L^2/(4 pi^2 D0) (~3000 at N = L = 1000 for
     /// r = 1, longer for r < 1, whose S(0) is larger).
     pub large_warmup: f64,
+    /// Production and warm-up of the kicked rods at N = L = large_n (Fig. 15).
+    pub kicks_time: f64,
+    pub kicks_warmup: f64,
     pub blocks: usize,
 }
 
@@ -59,6 +64,8 @@ impl Preset {
                 size_time: 400.0,
                 warmup: 20.0,
                 large_warmup: 100.0,
+                kicks_time: 200.0,
+                kicks_warmup: 50.0,
                 blocks: 16,
             },
             // The README's main job: <= 10 minutes on 2 cores.
@@ -72,6 +79,8 @@ impl Preset {
                 size_time: 6_000.0,
                 warmup: 200.0,
                 large_warmup: 5_000.0,
+                kicks_time: 3_000.0,
+                kicks_warmup: 1_000.0,
                 blocks: 32,
             },
             // Publication statistics: <= 2 hours on 2 cores.
@@ -88,6 +97,8 @@ impl Preset {
                 size_time: 25_000.0,
                 warmup: 500.0,
                 large_warmup: 20_000.0,
+                kicks_time: 12_000.0,
+                kicks_warmup: 5_000.0,
                 blocks: 64,
             },
             other => bail!("preset must be one of quick, default, paper, got {other:?}"),
@@ -109,6 +120,17 @@ pub fn large_name(r: Option<f64>) -> String {
 pub fn size_name(r: f64, n: usize) -> String {
     format!("size_r{r}_n{n}")
 }
+pub fn kicks_name(r: f64) -> String {
+    format!("kicks_r{r}")
+}
+
+/// Restitutions of the kicked rods (Fig. 15), descending.
+pub const KICKS_RESTITUTIONS: [f64; 3] = [0.9, 0.7, 0.5];
+/// Frames and rods of the trajectory window of the large r = 1 and r = 0.6
+/// points (Fig. 14): 400 frames every tau_c/2 (160 time units at the
+/// paper point), labels 0..150.
+pub const TRAJECTORY_FRAMES: usize = 400;
+pub const TRAJECTORY_RODS: usize = 150;
 
 /// FNV-1a hash of a name (stable across platforms and versions).
 fn name_hash(name: &str) -> u64 {
@@ -169,7 +191,15 @@ pub fn large_points(p: &Preset, seed: u64, free: bool) -> Vec<PointSpec> {
                 p.large_time,
                 p,
                 seed,
-                ObserverConfig::all(),
+                if r == 1.0 || r == paper::STRONG {
+                    ObserverConfig {
+                        trajectory_frames: TRAJECTORY_FRAMES,
+                        trajectory_rods: Some(TRAJECTORY_RODS),
+                        ..ObserverConfig::all()
+                    }
+                } else {
+                    ObserverConfig::all()
+                },
             )
         })
         .collect();
@@ -190,6 +220,27 @@ pub fn large_points(p: &Preset, seed: u64, free: bool) -> Vec<PointSpec> {
         v.push(s);
     }
     v
+}
+
+/// Kicked rods without friction at N = L = large_n, g(x) only.
+pub fn kicks_points(p: &Preset, seed: u64) -> Vec<PointSpec> {
+    let n = p.large_n;
+    KICKS_RESTITUTIONS
+        .iter()
+        .map(|&r| {
+            let params = Params {
+                bath: rodgas::BathKind::Kicks,
+                ..paper::params(n, n as f64, r)
+            };
+            let obs = ObserverConfig {
+                pair_correlation: true,
+                ..ObserverConfig::scalars_only()
+            };
+            let mut s = spec(kicks_name(r), params, p.kicks_time, p, seed, obs);
+            s.controls.warmup = p.kicks_warmup;
+            s
+        })
+        .collect()
 }
 
 pub fn size_points(p: &Preset, seed: u64) -> Vec<PointSpec> {

@@ -15,7 +15,12 @@ use std::f64::consts::PI;
 const DISPLAY_BINS: usize = 60;
 
 /// Average (x, y) in `bins` log-spaced bins; errors combined as for a mean.
-fn log_bin(x: &[f64], y: &[f64], e: &[f64], bins: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+pub(crate) fn log_bin(
+    x: &[f64],
+    y: &[f64],
+    e: &[f64],
+    bins: usize,
+) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let (lo, hi) = (x[0].ln(), x[x.len() - 1].ln() + 1e-12);
     let mut out = (Vec::new(), Vec::new(), Vec::new());
     let mut i = 0;

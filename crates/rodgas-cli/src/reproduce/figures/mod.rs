@@ -19,6 +19,11 @@ pub mod fig07_spacing_pdf;
 pub mod fig08_collision_time_pdf;
 pub mod fig09_structure_factor;
 pub mod fig10_msd;
+pub mod fig11_pair_correlation;
+pub mod fig12_ornstein_zernike;
+pub mod fig13_clusters;
+pub mod fig14_space_time;
+pub mod fig15_power_law;
 pub mod style;
 
 use super::checks::{Check, Checked, FigureChecks};
