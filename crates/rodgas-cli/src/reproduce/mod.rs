@@ -43,7 +43,7 @@ pub struct ReproduceArgs {
     /// quick (seconds, for tests), default (<= 10 min on 2 cores), paper (publication statistics, <= 2 h on 2 cores).
     #[arg(long, default_value = "default")]
     pub preset: String,
-    /// Figures to make, e.g. 1,4,9 [default: all ten].
+    /// Figures to make, e.g. 1,4,9 [default: all].
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     pub figures: Vec<u32>,
     /// Worker threads [default: all cores].

@@ -68,6 +68,7 @@ fn quick_checks_run_on_saved_data_without_drawing() {
         plan::density_points(&preset, 1),
         plan::large_points(&preset, 1, true),
         plan::size_points(&preset, 1),
+        plan::kicks_points(&preset, 1),
     ]
     .concat();
     let dir = tempfile::tempdir().unwrap();

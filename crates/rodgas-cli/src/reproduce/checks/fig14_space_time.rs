@@ -1,10 +1,13 @@
 //! Fig. 14: the space-time picture of the large system at the paper's
 //! point, r = 1 and r = 0.6: every rod's position against time over a
 //! window, coloured by its velocity (the trajectory window of the run,
-//! `observers.trajectory_*`). It shows clusters forming and dissolving; it
-//! draws, and checks nothing.
+//! `observers.trajectory_*`). The picture shows neighbours moving together
+//! in the inelastic gas; its checks read that from the same window: the
+//! correlation of neighbouring rods' velocities, <v_i v_{i+1}>/<v^2>, is 0
+//! for elastic rods (independent Maxwellians, DESIGN §4) and positive for
+//! r < 1 (the velocity correlations of the paper's §IV.C).
 
-use super::{Check, Checked, FigureChecks};
+use super::{exact, exceeds, Check, Checked, FigureChecks};
 use crate::reproduce::data::Data;
 use crate::reproduce::plan;
 use anyhow::{bail, Result};
@@ -31,8 +34,47 @@ pub struct SpaceTime {
     pub windows: Vec<Window>,
 }
 
-/// Nothing is checked: the picture illustrates Figs. 7, 13 and 11.
-pub struct SpaceTimeOutcome;
+/// Groups of consecutive frames the velocity correlation's error is
+/// estimated from.
+pub const FRAME_GROUPS: usize = 8;
+
+pub struct SpaceTimeOutcome {
+    /// The elastic neighbour velocity correlation against 0 (exact).
+    pub elastic: Option<Check>,
+    /// The inelastic one above 0.
+    pub inelastic: Vec<Check>,
+    /// (r, <v_i v_{i+1}>/<v^2>).
+    pub correlation: Vec<(f64, Estimate)>,
+}
+
+impl Window {
+    /// <v_i v_{i+1}>/<v^2> over neighbouring recorded rods, per frame,
+    /// averaged in [`FRAME_GROUPS`] groups of consecutive frames (mean and
+    /// standard error over the groups).
+    pub fn neighbour_correlation(&self) -> Estimate {
+        let frames = self.times.len();
+        let per_frame: Vec<f64> = (0..frames)
+            .map(|f| {
+                let (mut cross, mut square) = (0.0, 0.0);
+                for i in 0..self.v.len() {
+                    square += self.v[i][f] * self.v[i][f];
+                    if i + 1 < self.v.len() {
+                        cross += self.v[i][f] * self.v[i + 1][f];
+                    }
+                }
+                let pairs = self.v.len().saturating_sub(1).max(1) as f64;
+                (cross / pairs) / (square / self.v.len().max(1) as f64)
+            })
+            .collect();
+        let size = (frames / FRAME_GROUPS).max(1);
+        let groups: Vec<f64> = per_frame
+            .chunks(size)
+            .filter(|c| c.len() == size)
+            .map(|c| c.iter().sum::<f64>() / c.len() as f64)
+            .collect();
+        Estimate::of_samples(&groups)
+    }
+}
 
 impl FigureChecks for SpaceTime {
     type Outcome = SpaceTimeOutcome;
@@ -70,12 +112,40 @@ impl FigureChecks for SpaceTime {
     }
 
     fn check(&self) -> SpaceTimeOutcome {
-        SpaceTimeOutcome
+        let fig = Self::FIGURE;
+        let mut o = SpaceTimeOutcome {
+            elastic: None,
+            inelastic: Vec::new(),
+            correlation: Vec::new(),
+        };
+        for w in &self.windows {
+            let c = w.neighbour_correlation();
+            o.correlation.push((w.r, c));
+            let name = format!("neighbour velocity correlation in the window, r = {}", w.r);
+            if w.r == 1.0 {
+                o.elastic = Some(exact(&name, fig, c, 0.0).note(&format!(
+                    "<v_i v_(i+1)>/<v²> over the recorded rods, error over {FRAME_GROUPS} groups of consecutive frames; elastic rods have independent Maxwellian velocities"
+                )));
+            } else {
+                o.inelastic.push(exceeds(
+                    &name,
+                    fig,
+                    c,
+                    0.0,
+                    "paper §IV.C: inelastic collisions align neighbours' velocities",
+                ));
+            }
+        }
+        o
     }
 }
 
 impl Checked for SpaceTimeOutcome {
     fn checks(&self) -> Vec<Check> {
-        Vec::new()
+        self.elastic
+            .iter()
+            .chain(&self.inelastic)
+            .cloned()
+            .collect()
     }
 }

@@ -23,7 +23,7 @@ impl Draw for PowerLaw {
             Axis::log("distance", "x/λ", ""),
             Axis::log("pair correlation", "g(x)", ""),
         )
-        .legend(Legend::LowerLeft);
+        .legend(Legend::UpperRight);
         let mut etas = Vec::new();
         for (k, c) in self.curves.iter().enumerate() {
             if c.x.is_empty() {
@@ -68,9 +68,19 @@ impl Draw for PowerLaw {
                 c.params.length / c.window[1]
             )
         });
+        let point = self.curves.first().map_or(String::new(), |c| {
+            let p = &c.params;
+            format!(
+                "Kicks bath (white-noise kicks of strength γT_b = {} without friction), N = {}, L = {}, σ = {}. ",
+                p.gamma * p.bath_temperature,
+                p.n,
+                p.length,
+                p.sigma
+            )
+        });
         let caption = format!(
             "Paper (§IV.E, after Williams & MacKintosh, PRE 54, R9 (1996)): for randomly kicked rods without friction g(x) ∝ x^{{−η}}, with η → 0 as r → 1 and η → 1/2 as r → 0. \
-             Kicks bath (γT_b = 0.2 with no friction), N = L = 1000, σ = 0.2. Fitted on log–log axes over {window} (past the contact structure, well inside the ring, whose finite size brings g back to 1 at large x); errors by jackknife over blocks: η = {}. {}. {}. \
+             {point}Fitted on log–log axes over {window} (past the contact structure, well inside the ring, whose finite size brings g back to 1 at large x); errors by jackknife over blocks: η = {}. {}. {}. \
              Bins averaged in log-spaced x for display.",
             etas.join(", "),
             conclusion(&o.range, "η lies between 0 and 1/2", "η between 0 and 1/2"),
