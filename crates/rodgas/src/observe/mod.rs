@@ -18,19 +18,26 @@ use serde::{Deserialize, Serialize};
 pub use crate::run::Layout;
 
 pub mod clusters;
+pub mod com_frame;
+pub mod correlator;
 pub mod msd;
 pub mod pair_correlation;
 pub mod pdf;
+pub mod scattering;
 pub mod structure;
 pub mod thermo;
 pub mod trajectory;
 pub use clusters::Clusters;
+pub mod vacf;
+pub use com_frame::ComFrame;
 pub use msd::Msd;
 pub use pair_correlation::{PairCorrelation, PairCorrelationSettings};
 pub use pdf::{CollisionTimePdf, SpacingPdf, VelocityPdf};
+pub use scattering::Scattering;
 pub use structure::{DensityModes, StructureFactor, VelocityStructure};
 pub use thermo::Thermo;
 pub use trajectory::Trajectory;
+pub use vacf::Vacf;
 
 /// Which observers a run carries, and their settings. The thermodynamic
 /// scalars ([`Thermo`]) are always on. TOML/JSON keys are the field names;

@@ -49,6 +49,7 @@ pub mod pair;
 pub mod pressure;
 mod summary;
 pub mod temperature;
+pub mod transport;
 
 pub use collisions::{
     collision_rate_estimate, collision_time_pdf, collision_time_pdf_bin, elastic_collision_rate,

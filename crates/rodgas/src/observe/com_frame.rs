@@ -1,0 +1,163 @@
+//! Granular quantities in the centre-of-mass frame: peculiar velocities
+//! c_i = v_i - V, V = (1/N) sum_j v_j.
+//!
+//! Collisions conserve momentum, so with the white-noise `kicks` bath
+//! (no friction) nothing pins the centre of mass: V random-walks, and the
+//! lab-frame T_g = m <v^2> = m <c^2> + m V^2 grows without bound. In the
+//! centre-of-mass frame the granular temperature, the kurtosis and P(v)
+//! are those of the internal motion. With the Kramers bath V is an
+//! Ornstein-Uhlenbeck process with m <V^2> = T_b/N, so the lab-frame T_g
+//! exceeds the centre-of-mass one by T_b/N (1.2% at N = 80).
+//!
+//! Definitions (sums over the N rods, snapshots after every bath step):
+//! - `temperature_com_frame` = m (1/N) sum_i c_i^2 (for elastic rods in
+//!   a Kramers bath exactly T_b (N-1)/N);
+//! - `centre_of_mass_temperature` = N m V^2 (T_b in a Kramers bath);
+//! - `kurtosis_com_frame` = <c^4>/<c^2>^2, with <c^n> = (1/N) sum c_i^n
+//!   averaged over time;
+//! - `energy_fluctuation_com_frame`: (<E'^2> - <E'>^2)/<E'>^2 of
+//!   E' = m sum c_i^2/2;
+//! - `pressure_com_frame` = rho m <c^2> + (sigma/(L t_obs)) sum of impulses
+//!   (the collisional part depends on relative velocities only, so it is
+//!   the lab-frame `pressure_collisional`), and `pressure_kinetic_com_frame`;
+//! - table `velocity_pdf_com_frame`: P(c) with the Gaussian of the same
+//!   variance, as [`super::VelocityPdf`] does in the lab frame.
+//!
+//! S_v(k) needs no frame: v~(k) at k = 2 pi n/N, n != 0, does not change
+//! when the same V is subtracted from every v_j.
+
+use super::pdf::bin_average;
+use super::{Layout, Observer, Report, StepInfo, Table};
+use crate::params::Params;
+use crate::state::State;
+use crate::stats::{BlockAverager, BlockedHistogram};
+
+const C2: usize = 0; // (1/N) sum c^2
+const C4: usize = 1; // (1/N) sum c^4
+const E: usize = 2; // E' = m sum c^2 / 2
+const E2: usize = 3; // E'^2
+const V2: usize = 4; // V^2
+const IMPULSE_RATE: usize = 5; // sum of impulses / dt
+const WIDTH: usize = 6;
+
+/// Centre-of-mass frame scalars and P(c) (see the module documentation).
+#[derive(Debug, Clone)]
+pub struct ComFrame {
+    blocks: BlockAverager,
+    hist: BlockedHistogram,
+    max_speed: f64,
+    every: u64,
+    peculiar: Vec<f64>,
+}
+
+/// Centre-of-mass velocity and the peculiar velocities v_i - V.
+pub fn peculiar_velocities(v: &[f64], out: &mut Vec<f64>) -> f64 {
+    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    out.clear();
+    out.extend(v.iter().map(|x| x - mean));
+    mean
+}
+
+impl ComFrame {
+    /// Scalars every bath step; P(c) on [-max_speed, max_speed) with `bins`
+    /// bins, from a snapshot every `every` bath steps.
+    pub fn new(layout: &Layout, max_speed: f64, bins: usize, every: u64) -> Self {
+        assert!(max_speed > 0.0 && bins > 0 && every > 0);
+        Self {
+            blocks: BlockAverager::new(WIDTH, layout.blocks),
+            hist: BlockedHistogram::new(-max_speed, max_speed, bins, layout.blocks),
+            max_speed,
+            every,
+            peculiar: Vec::new(),
+        }
+    }
+}
+
+impl Observer for ComFrame {
+    fn name(&self) -> &str {
+        "com_frame"
+    }
+
+    fn observe(&mut self, state: &State, step: &StepInfo) {
+        let n = state.n() as f64;
+        let vcm = peculiar_velocities(&state.v, &mut self.peculiar);
+        let (mut s2, mut s4) = (0.0, 0.0);
+        for &c in &self.peculiar {
+            let c2 = c * c;
+            s2 += c2;
+            s4 += c2 * c2;
+        }
+        let e = 0.5 * state.mass * s2;
+        self.blocks.push(
+            step.block,
+            &[
+                s2 / n,
+                s4 / n,
+                e,
+                e * e,
+                vcm * vcm,
+                step.impulse_sum / step.dt,
+            ],
+        );
+        if step.step.is_multiple_of(self.every) {
+            for &c in &self.peculiar {
+                self.hist.add(step.block, c, 1.0);
+            }
+        }
+    }
+
+    fn report(&self, p: &Params, _layout: &Layout) -> Report {
+        let (rho, mass, n) = (p.density(), p.mass, p.n as f64);
+        let coll = p.sigma / p.length;
+        let b = &self.blocks;
+        let mut r = Report::default();
+        const T: &str = "energy (k_B = 1)";
+        r.scalar("temperature_com_frame", T, b.jackknife(|m| mass * m[C2]));
+        r.scalar(
+            "centre_of_mass_temperature",
+            T,
+            b.jackknife(|m| n * mass * m[V2]),
+        );
+        r.scalar(
+            "pressure_com_frame",
+            "energy/length",
+            b.jackknife(|m| rho * mass * m[C2] + coll * m[IMPULSE_RATE]),
+        );
+        r.scalar(
+            "pressure_kinetic_com_frame",
+            "energy/length",
+            b.jackknife(|m| rho * mass * m[C2]),
+        );
+        r.scalar(
+            "kurtosis_com_frame",
+            "1",
+            b.jackknife(|m| m[C4] / (m[C2] * m[C2])),
+        );
+        r.scalar(
+            "energy_fluctuation_com_frame",
+            "1",
+            b.jackknife(|m| (m[E2] - m[E] * m[E]) / (m[E] * m[E])),
+        );
+        let d = self.hist.finish();
+        let var = b.mean(C2).mean;
+        let w = 2.0 * self.max_speed / d.centers.len() as f64;
+        let norm = 1.0 / (2.0 * std::f64::consts::PI * var).sqrt();
+        let gaussian = d
+            .centers
+            .iter()
+            .map(|&c| {
+                bin_average(c - 0.5 * w, c + 0.5 * w, |v| {
+                    norm * (-v * v / (2.0 * var)).exp()
+                })
+            })
+            .collect();
+        r.tables.push(
+            Table::new("velocity_pdf_com_frame")
+                .with("v", "length/time", d.centers)
+                .with("pdf", "time/length", d.density)
+                .with("stderr", "time/length", d.stderr)
+                .with("gaussian", "time/length", gaussian),
+        );
+        r
+    }
+}

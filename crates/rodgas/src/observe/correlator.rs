@@ -1,0 +1,303 @@
+//! An exact multiple-tau time correlator with block-resolved sums, shared
+//! by the velocity autocorrelation ([`super::Vacf`]) and the intermediate
+//! scattering function ([`super::Scattering`]).
+//!
+//! Each sample is a vector of `width` numbers (the N velocities, or the
+//! real and imaginary parts of a few density modes). A pair function maps
+//! (sample now, sample at a time origin) to `channels` numbers (for the
+//! VACF one: (1/N) sum_i v_i(t) v_i(0); for F(k,t) one per mode:
+//! Re rho_k(t) rho_k(0)^* / N); the correlator sums them per lag and per
+//! block of the run.
+//!
+//! Lags and origins are those of the MSD ([`super::Msd`], the "order-n"
+//! scheme of Frenkel & Smit, Understanding Molecular Simulation, 2nd ed.,
+//! §4.4.2, kept exact): level l works on every m^l-th sample and gives the
+//! lags j m^l samples, j = 1..m-1, pairing each new level-l sample with the
+//! stored level-l origins (multiples of m^l ceil(s/m^l) samples for an
+//! origin spacing of s samples). Nothing is coarse-grained, so every lag's
+//! sum equals the O(T^2) sum over its origins. Lag 0 pairs every sample
+//! with itself. Memory: `width` ceil(J_l/ceil(s/m^l)) numbers at level l,
+//! J_l = min(m-1, (T-1)/m^l) for T samples.
+//!
+//! Errors (as for the MSD): a pair belongs to the block where it ends; for
+//! lag t the blocks are merged, from the end of the run backwards, into
+//! groups of g = ceil(t/t_block) consecutive blocks, and an estimate's
+//! error is the delete-one-group jackknife over the groups that hold
+//! pairs; NaN with fewer than [`super::msd::MIN_ERROR_GROUPS`] groups.
+
+use super::msd::MIN_ERROR_GROUPS;
+use super::Layout;
+use crate::stats::{jackknife, Estimate};
+
+/// One lag of a [`MultipleTau`]: its length in samples and the index of
+/// its sums.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Lag {
+    /// Lag in samples (0 for the equal-time row).
+    pub samples: u64,
+    /// Row of the lag in the sums (0 = lag 0).
+    row: usize,
+}
+
+/// Exact multiple-tau correlator (see the module documentation).
+#[derive(Debug, Clone)]
+pub struct MultipleTau {
+    width: usize,
+    channels: usize,
+    base: usize,
+    levels: usize,
+    every: u64,
+    dt: f64,
+    blocks: usize,
+    steps_per_block: u64,
+    /// Per level: level-l samples between origins, ceil(s / m^l).
+    stride: Vec<u64>,
+    /// Per level: ring of the last stored origins, slot-major.
+    hist: Vec<Vec<f64>>,
+    head: Vec<usize>,
+    filled: Vec<usize>,
+    samples: u64,
+    /// (row * channels + channel) * blocks + block; row 0 is lag 0, row
+    /// 1 + l (m-1) + j - 1 is lag j m^l.
+    sums: Vec<f64>,
+    /// row * blocks + block: pairs summed.
+    counts: Vec<u64>,
+    scratch: Vec<f64>,
+}
+
+impl MultipleTau {
+    /// Samples of `width` numbers, `channels` outputs per pair, level base
+    /// `base` (>= 2), a sample every `every` bath steps, time origins at
+    /// least `spacing` (>= 1) samples apart. Enough levels are made to reach
+    /// the run's length.
+    pub fn new(
+        layout: &Layout,
+        width: usize,
+        channels: usize,
+        base: usize,
+        every: u64,
+        spacing: u64,
+    ) -> Self {
+        assert!(base >= 2 && every > 0 && width > 0 && channels > 0 && spacing > 0);
+        let samples = layout.production_steps().div_ceil(every);
+        let mut levels = 1;
+        let mut longest = (base - 1) as u64;
+        while longest < samples.saturating_sub(1) {
+            levels += 1;
+            longest = longest.saturating_mul(base as u64);
+        }
+        let mut stride = Vec::with_capacity(levels);
+        let mut hist = Vec::with_capacity(levels);
+        let mut scale = 1u64;
+        for _ in 0..levels {
+            let k = spacing.div_ceil(scale);
+            let longest = ((base - 1) as u64).min(samples.saturating_sub(1) / scale);
+            stride.push(k);
+            hist.push(vec![0.0; width * longest.div_ceil(k).max(1) as usize]);
+            scale = scale.saturating_mul(base as u64);
+        }
+        let rows = 1 + levels * (base - 1);
+        Self {
+            width,
+            channels,
+            base,
+            levels,
+            every,
+            dt: layout.dt,
+            blocks: layout.blocks,
+            steps_per_block: layout.steps_per_block,
+            stride,
+            hist,
+            head: vec![0; levels],
+            filled: vec![0; levels],
+            samples: 0,
+            sums: vec![0.0; rows * channels * layout.blocks],
+            counts: vec![0; rows * layout.blocks],
+            scratch: vec![0.0; channels],
+        }
+    }
+
+    /// Bath steps between samples (the shortest non-zero lag).
+    pub fn every(&self) -> u64 {
+        self.every
+    }
+
+    /// Whether production step `step` is a sampling step.
+    #[inline]
+    pub fn samples_at(&self, step: u64) -> bool {
+        step.is_multiple_of(self.every)
+    }
+
+    /// Add one sample (taken in `block`); `pair(now, origin, out)` writes
+    /// the `channels` outputs of a pair into `out` (zeroed before).
+    pub fn push(
+        &mut self,
+        sample: &[f64],
+        block: usize,
+        mut pair: impl FnMut(&[f64], &[f64], &mut [f64]),
+    ) {
+        assert_eq!(sample.len(), self.width, "sample of the wrong width");
+        let (w, ch, nb) = (self.width, self.channels, self.blocks);
+        let slots = self.base - 1;
+        let c = self.samples;
+        self.samples += 1;
+        let mut scratch = std::mem::take(&mut self.scratch);
+        let add = |sums: &mut [f64], counts: &mut [u64], row: usize, out: &[f64]| {
+            for (q, o) in out.iter().enumerate() {
+                sums[(row * ch + q) * nb + block] += o;
+            }
+            counts[row * nb + block] += 1;
+        };
+        scratch.fill(0.0);
+        pair(sample, sample, &mut scratch);
+        add(&mut self.sums, &mut self.counts, 0, &scratch);
+        let mut scale = 1u64;
+        for l in 0..self.levels {
+            if !c.is_multiple_of(scale) {
+                break;
+            }
+            let q = c / scale;
+            let k = self.stride[l];
+            let hist = &mut self.hist[l];
+            let cap = hist.len() / w;
+            let head = self.head[l];
+            if q > 0 {
+                // The newest stored origin is (q-1) mod k + 1 level-l
+                // samples back, the next ones k, 2k, ... further.
+                let mut j = ((q - 1) % k + 1) as usize;
+                for i in 0..self.filled[l] {
+                    if j > slots {
+                        break;
+                    }
+                    let slot = (head + cap - 1 - i) % cap;
+                    scratch.fill(0.0);
+                    pair(sample, &hist[slot * w..(slot + 1) * w], &mut scratch);
+                    add(
+                        &mut self.sums,
+                        &mut self.counts,
+                        1 + l * slots + j - 1,
+                        &scratch,
+                    );
+                    j = j.saturating_add(k as usize);
+                }
+            }
+            if q.is_multiple_of(k) {
+                hist[head * w..(head + 1) * w].copy_from_slice(sample);
+                self.head[l] = (head + 1) % cap;
+                self.filled[l] = (self.filled[l] + 1).min(cap);
+            }
+            scale = scale.saturating_mul(self.base as u64);
+        }
+        self.scratch = scratch;
+    }
+
+    /// The lags that hold pairs, lag 0 first, in increasing order.
+    pub fn lags(&self) -> Vec<Lag> {
+        let mut out = Vec::with_capacity(1 + self.levels * (self.base - 1));
+        out.push(Lag { samples: 0, row: 0 });
+        let mut scale = 1u64;
+        for l in 0..self.levels {
+            for j in 1..self.base {
+                out.push(Lag {
+                    samples: j as u64 * scale,
+                    row: 1 + l * (self.base - 1) + j - 1,
+                });
+            }
+            scale = scale.saturating_mul(self.base as u64);
+        }
+        out.retain(|lag| self.pairs(*lag) > 0);
+        out
+    }
+
+    /// Lag length \[time\].
+    pub fn time(&self, lag: Lag) -> f64 {
+        (lag.samples * self.every) as f64 * self.dt
+    }
+
+    /// Pairs (time origins) summed at `lag`.
+    pub fn pairs(&self, lag: Lag) -> u64 {
+        let nb = self.blocks;
+        self.counts[lag.row * nb..(lag.row + 1) * nb].iter().sum()
+    }
+
+    /// Mean of `channel` at `lag` over all its pairs.
+    pub fn mean(&self, lag: Lag, channel: usize) -> f64 {
+        let nb = self.blocks;
+        let i = (lag.row * self.channels + channel) * nb;
+        self.sums[i..i + nb].iter().sum::<f64>() / self.pairs(lag) as f64
+    }
+
+    /// Blocks per error group for lags up to `longest` samples:
+    /// ceil(longest / t_block), within 1..=blocks.
+    pub fn group_size(&self, longest: u64) -> usize {
+        ((longest * self.every).div_ceil(self.steps_per_block) as usize).clamp(1, self.blocks)
+    }
+
+    /// Per group of `g` consecutive blocks (from the end of the run
+    /// backwards), for each of `lags` in turn: the sum of each of
+    /// `channels` and the number of pairs. Groups without any pair are
+    /// left out; also returns how many groups hold pairs of every lag.
+    pub fn grouped(&self, lags: &[Lag], channels: &[usize], g: usize) -> (Vec<Vec<f64>>, usize) {
+        let nb = self.blocks;
+        let mut out = Vec::new();
+        let mut full = 0;
+        let mut end = nb;
+        while end > 0 {
+            let start = end.saturating_sub(g);
+            let mut row = Vec::with_capacity(lags.len() * (channels.len() + 1));
+            let (mut complete, mut any) = (true, false);
+            for lag in lags {
+                for &q in channels {
+                    let i = (lag.row * self.channels + q) * nb;
+                    row.push(self.sums[i + start..i + end].iter().sum::<f64>());
+                }
+                let c: u64 = self.counts[lag.row * nb + start..lag.row * nb + end]
+                    .iter()
+                    .sum();
+                complete &= c > 0;
+                any |= c > 0;
+                row.push(c as f64);
+            }
+            if any {
+                out.push(row);
+            }
+            full += complete as usize;
+            end = start;
+        }
+        (out, full)
+    }
+
+    /// f of the per-lag channel means, with its delete-one-group jackknife
+    /// error over groups sized for the longest of `lags`. f gets, for each
+    /// lag in turn, the means of `channels` (lag-major). Also returns the
+    /// number of groups that hold pairs of every lag; the error is NaN
+    /// when that is below [`MIN_ERROR_GROUPS`].
+    pub fn estimate(
+        &self,
+        lags: &[Lag],
+        channels: &[usize],
+        f: impl Fn(&[f64]) -> f64,
+    ) -> (Estimate, usize) {
+        let longest = lags.iter().map(|l| l.samples).max().unwrap_or(0);
+        let (groups, full) = self.grouped(lags, channels, self.group_size(longest));
+        let per = channels.len() + 1;
+        let means = |row: &[f64]| -> Vec<f64> {
+            row.chunks_exact(per)
+                .flat_map(|c| {
+                    let n = c[per - 1];
+                    c[..per - 1].iter().map(move |s| s / n)
+                })
+                .collect()
+        };
+        if groups.is_empty() {
+            return (Estimate::new(f64::NAN, f64::NAN), 0);
+        }
+        let est = jackknife(&groups, |m| f(&means(m)));
+        let stderr = if full >= MIN_ERROR_GROUPS {
+            est.stderr
+        } else {
+            f64::NAN
+        };
+        (Estimate::new(est.mean, stderr), full)
+    }
+}
