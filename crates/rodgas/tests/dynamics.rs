@@ -364,15 +364,46 @@ fn resting_equilibrium(p: &Params, seed: u64) -> State {
 /// Lebowitz–Percus: elastic rods without bath from a Maxwellian start at T
 /// diffuse normally, R(t) = 2 D_coll t with D_coll = lambda sqrt(T/(2 pi m))
 /// (paper Eq. (eq:fabia); theory::transport::lebowitz_percus_diffusion).
-/// R(t)/(2t) at the lags in [20, 60] (tau_c = 0.8; the approach from the
-/// ballistic start, R = 2 D t - c, leaves about -0.5% there) on a ring whose
-/// crossing time L_free/<|v|> = 2e4 is long against them (finite-ring
-/// corrections of order t <v^2>/(<|v|> L_free) < 0.5%).
+/// The approach from the ballistic start leaves a constant offset,
+/// R(t) ~ 2 D t - c (c ~ 0.14 at lambda = 0.8: R/(2t) is still 0.9% low at
+/// t = 25), so D is the slope of a line R = 2 D t - c fitted over the lags
+/// in [12.8, 51.2] (tau_c = 0.8), on rings whose crossing time
+/// L_free/<|v|> = 2e4 is long against them (finite-ring corrections of
+/// order t <v^2>/(<|v|> L_free), 0.5% on the slope). The error is that of
+/// the mean over independent replicas, each compared with its own exact
+/// D_coll = lambda <|v|>/2 at the realized mean speed (elastic collisions
+/// exchange velocities, so the set of speeds is the initial one forever).
 #[test]
 fn lebowitz_percus_diffusion() {
+    let ratios: Vec<f64> = (0..6)
+        .map(|seed| lebowitz_percus_slope(20_000, 800.0, 20 + seed, (12.8, 51.2)))
+        .collect();
+    let e = Estimate::of_samples(&ratios);
+    println!("D_fit/D_coll over replicas: {} +- {}", e.mean, e.stderr);
+    assert!(e.z(1.0).abs() < 4.0, "D_fit/D_coll = {e:?}");
+    // About 3 standard errors (2% here); the misprinted <|v|> would be 50% off.
+    assert!((e.mean - 1.0).abs() < 0.06, "D_fit/D_coll = {e:?}");
+    assert!(e.stderr < 0.03, "replica error {e:?} larger than expected");
+}
+
+/// As [`lebowitz_percus_diffusion`] with one ring of 2e5 rods over 6400
+/// and the lags in [25.6, 409.6] (finite-ring correction 0.3% at the end;
+/// about 90 s): D to a fraction of a percent.
+#[test]
+#[ignore]
+fn lebowitz_percus_diffusion_long() {
+    let ratio = lebowitz_percus_slope(200_000, 6400.0, 10, (25.6, 409.6));
+    assert!((ratio - 1.0).abs() < 0.01, "D_fit/D_coll = {ratio}");
+}
+
+/// Elastic rods without bath (N = L = `n`, sigma = 0.2, Maxwellian start at
+/// T = 1 with the total momentum removed) over `time`: the slope D of
+/// R(t) = 2 D t - c over the lags within `window`, divided by the exact
+/// D_coll at the realized mean speed.
+fn lebowitz_percus_slope(n: usize, time: f64, seed: u64, window: (f64, f64)) -> f64 {
     let p = Params {
-        n: 20_000,
-        length: 20_000.0,
+        n,
+        length: n as f64,
         sigma: 0.2,
         restitution: 1.0,
         gamma: 0.0,
@@ -380,73 +411,36 @@ fn lebowitz_percus_diffusion() {
     };
     let c = Controls {
         warmup: 0.0,
-        time: 3200.0,
-        seed: 9,
+        time,
+        seed,
         ..Controls::default()
     };
     let layout = run::layout(&p, &c).unwrap();
     let mut msd = Msd::new(&layout, p.n, 8, 1);
     let start = resting_equilibrium(&p, c.seed);
     let realized = start.v.iter().map(|v| v.abs()).sum::<f64>() / p.n as f64;
-    println!(
-        "realized <|v|> = {realized}, Maxwellian {}",
-        (2.0 / PI).sqrt()
-    );
     let mut engine: Engine<BucketQueue> =
         Engine::from_state(&p, &c, start, BucketQueue::default()).unwrap();
     for k in 0..layout.production_steps() {
-        let tot = engine.step().unwrap();
-        let mut info = step_info(k, &layout);
-        info.n_collisions = tot.collisions;
-        msd.observe(engine.state(), &info);
+        engine.step().unwrap();
+        msd.observe(engine.state(), &step_info(k, &layout));
     }
     let r = msd.report(&p, &layout);
     let t = table(&r, "msd");
-    let (ts, rs, es): (Vec<f64>, Vec<f64>, Vec<f64>) = (0..t.rows())
-        .filter(|&i| (5.0..=500.0).contains(&t.column("t").unwrap()[i]))
-        .map(|i| {
-            (
-                t.column("t").unwrap()[i],
-                t.column("msd").unwrap()[i],
-                t.column("stderr").unwrap()[i],
-            )
-        })
-        .fold(
-            (vec![], vec![], vec![]),
-            |(mut a, mut b, mut c), (x, y, z)| {
-                a.push(x);
-                b.push(y);
-                c.push(z);
-                (a, b, c)
-            },
-        );
-    // Elastic collisions exchange velocities, so the set of velocities is
-    // the initial one forever: D_coll = lambda <|v|>/2 with the realized
-    // mean speed (0.2% above the Maxwellian's at this seed).
-    let exact = 0.5 * p.mean_free_path() * realized;
-    let maxwell =
-        rodgas::theory::transport::lebowitz_percus_diffusion(p.mean_free_path(), 1.0, 1.0);
-    println!("D_coll = {exact:.5} (Maxwellian {maxwell:.5})");
-    let mut checked = 0;
-    for i in 0..ts.len() {
-        let (d, e) = (rs[i] / (2.0 * ts[i]), es[i] / (2.0 * ts[i]));
-        println!("t = {:7.2}  R/(2t) = {d:.5} +- {e:.5}", ts[i]);
-        if !(20.0..=60.0).contains(&ts[i]) {
-            continue;
-        }
-        assert!(
-            ((d - exact) / e).abs() < 4.0,
-            "t = {}: R/2t = {d} +- {e} vs {exact}",
-            ts[i]
-        );
-        assert!(
-            (d / exact - 1.0).abs() < 0.03,
-            "t = {}: R/2t = {d} vs {exact}",
-            ts[i]
-        );
-        checked += 1;
-    }
-    assert!(checked >= 4);
+    let (ts, rs): (Vec<f64>, Vec<f64>) = (0..t.rows())
+        .map(|i| (t.column("t").unwrap()[i], t.column("msd").unwrap()[i]))
+        .filter(|&(x, _)| (window.0..=window.1).contains(&x))
+        .unzip();
+    assert!(ts.len() >= 4);
+    let d = 0.5 * rodgas::observe::scattering::slope(&ts, &rs);
+    let exact = rodgas::theory::transport::lebowitz_percus_diffusion(
+        p.mean_free_path(),
+        PI / 2.0 * realized * realized,
+        1.0,
+    );
+    let offset = 2.0 * d * ts[0] - rs[0];
+    println!("seed {seed}: D = {d:.5}, D_coll = {exact:.5} (realized <|v|> = {realized:.5}), offset c = {offset:.3}");
+    d / exact
 }
 
 /// Elastic rods in a Kramers bath: the centre of mass is an
@@ -486,6 +480,271 @@ fn com_frame_of_elastic_rods() {
         assert!(
             (e.mean / exact - 1.0).abs() < 0.1,
             "{name}: {e:?} vs {exact}"
+        );
+    }
+}
+
+/// 1/S(k) = 1/S(0) + c2 k^2 (Ornstein–Zernike, paper §IV.D) fitted by
+/// weighted least squares over the modes with k <= `k_max`; S(0) with its
+/// error propagated from the fit's intercept.
+fn structure_factor_k0(k: &[f64], s: &[f64], e: &[f64], k_max: f64) -> Estimate {
+    let (mut sw, mut sx, mut sy, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for i in 0..k.len() {
+        if k[i] > k_max || !(e[i] > 0.0) {
+            continue;
+        }
+        let (x, y, ey) = (k[i] * k[i], 1.0 / s[i], e[i] / (s[i] * s[i]));
+        let w = 1.0 / (ey * ey);
+        sw += w;
+        sx += w * x;
+        sy += w * y;
+        sxx += w * x * x;
+        sxy += w * x * y;
+    }
+    let det = sw * sxx - sx * sx;
+    let a = (sxx * sy - sx * sxy) / det;
+    let var_a = sxx / det;
+    Estimate::new(1.0 / a, var_a.sqrt() / (a * a))
+}
+
+/// The paper's large system (N = L = 1000, sigma = gamma = 0.2, T_b = 1)
+/// at restitution `RODGAS_R` (default 0.6; "free" for free rods), run for
+/// `RODGAS_TIME` (default 12000) after `RODGAS_WARMUP` (default 5000):
+/// prints the VACF's negative region and tail, D(k) S(0)/D0, and R(t)/sqrt(t)
+/// against (2/rho) sqrt(D0 S(0)/pi) with S(0) from an OZ fit of S(k).
+/// A measurement, not a check:
+/// `RODGAS_R=0.6 cargo test --release -p rodgas --test dynamics paper_point -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn paper_point_dynamics() {
+    use rodgas::observe::{StructureFactor, Vacf};
+    let env = |k: &str, d: f64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(d)
+    };
+    let free = std::env::var("RODGAS_R").is_ok_and(|v| v == "free");
+    let r = env("RODGAS_R", 0.6);
+    let p = Params {
+        n: 1000,
+        length: 1000.0,
+        restitution: if free { 1.0 } else { r },
+        collisions: !free,
+        ..Params::default()
+    };
+    let c = Controls {
+        warmup: env("RODGAS_WARMUP", 5000.0),
+        time: env("RODGAS_TIME", 12_000.0),
+        seed: env("RODGAS_SEED", 1.0) as u64,
+        ..Controls::default()
+    };
+    let layout = run::layout(&p, &c).unwrap();
+    let tau_c = p.mean_free_path();
+    let every_origin = ((0.05 * tau_c.min(5.0)) / layout.dt).round().max(1.0) as u64;
+    let mut vacf = Vacf::new(&layout, p.n, 8, 1, every_origin);
+    let fit_start = Scattering::default_fit_start(&p, tau_c);
+    let mut sc = Scattering::new(&layout, p.n, p.length, 16, 8, 20, fit_start);
+    let mut msd = Msd::with_origin_spacing(&layout, p.n, 8, 1, every_origin);
+    let mut sk = StructureFactor::new(&layout, p.n, p.length, 64, 500);
+    let started = std::time::Instant::now();
+    let out = run::run(
+        &p,
+        &c,
+        &mut [&mut vacf as &mut dyn Observer, &mut sc, &mut msd, &mut sk],
+        |_| true,
+    )
+    .unwrap();
+    println!(
+        "r = {} (free: {free}), dt = {}, {} steps, {:.0} s",
+        p.restitution,
+        layout.dt,
+        out.run.production_steps,
+        started.elapsed().as_secs_f64()
+    );
+    let d0 = rodgas::theory::diffusion_coefficient_free(&p);
+    // S(0): OZ fit over k <= 0.1 (modes 1..16).
+    let rs = sk.report(&p, &layout);
+    let st = table(&rs, "structure_factor");
+    let (k, s, e) = (
+        st.column("k").unwrap(),
+        st.column("s").unwrap(),
+        st.column("stderr").unwrap(),
+    );
+    let s0 = structure_factor_k0(k, s, e, 0.1);
+    println!(
+        "S(k1..4) = {:.3?}; S(0) (OZ fit k <= 0.1) = {:.4} +- {:.4}; elastic (1 - rho sigma)^2 = 0.64",
+        &s[..4],
+        s0.mean,
+        s0.stderr
+    );
+    // VACF.
+    let rv = vacf.report(&p, &layout);
+    let tv = table(&rv, "vacf");
+    let (t, cv, ce) = (
+        tv.column("t").unwrap(),
+        tv.column("vacf").unwrap(),
+        tv.column("stderr").unwrap(),
+    );
+    let imin = (0..t.len())
+        .min_by(|&a, &b| cv[a].total_cmp(&cv[b]))
+        .unwrap();
+    let zero = (1..t.len()).find(|&i| cv[i] < 0.0).map(|i| t[i]);
+    println!(
+        "VACF: first negative at t = {zero:?}; minimum {:.4} +- {:.4} at t = {:.3}",
+        cv[imin], ce[imin], t[imin]
+    );
+    for i in 0..t.len() {
+        if t[i] >= 0.5 && (i % 3 == 0 || t[i] > 20.0) && t[i] < 2000.0 {
+            println!(
+                "  t = {:9.3}  C = {:+.3e} +- {:.1e}   e^(-gamma t) = {:.3e}",
+                t[i],
+                cv[i],
+                ce[i],
+                (-p.gamma * t[i]).exp()
+            );
+        }
+    }
+    // D(k).
+    let rsc = sc.report(&p, &layout);
+    let d = table(&rsc, "collective_diffusion");
+    for q in 0..d.rows() {
+        let (k, dv, de) = (
+            d.column("k").unwrap()[q],
+            d.column("diffusion").unwrap()[q],
+            d.column("stderr").unwrap()[q],
+        );
+        println!(
+            "  k = {k:.4}  S(k) = {:.3} +- {:.3}  D = {dv:.3} +- {de:.3}  D S(0)/D0 = {:.3} +- {:.3}  D S(k)/D0 = {:.3}  window {:.0}..{:.0} ({} lags)",
+            d.column("structure_factor").unwrap()[q],
+            d.column("structure_factor_stderr").unwrap()[q],
+            dv * s0.mean / d0,
+            de * s0.mean / d0,
+            dv * d.column("structure_factor").unwrap()[q] / d0,
+            d.column("fit_start").unwrap()[q],
+            d.column("fit_end").unwrap()[q],
+            d.column("fit_lags").unwrap()[q]
+        );
+    }
+    // R(t)/sqrt(t).
+    let rm = msd.report(&p, &layout);
+    let tm = table(&rm, "msd");
+    let pred = rodgas::theory::msd_single_file_general(1.0, p.density(), d0, s0.mean);
+    let harris = rodgas::theory::msd_single_file(1.0, &p);
+    println!("R/sqrt(t): (2/rho) sqrt(D0 S(0)/pi) = {pred:.4} (+- {:.4} from S(0)); Harris (S(0) = 0.64) {harris:.4}", 0.5 * pred * s0.stderr / s0.mean);
+    for i in 0..tm.rows() {
+        let t = tm.column("t").unwrap()[i];
+        if t >= 5.0 {
+            println!(
+                "  t = {t:9.2}  R/sqrt(t) = {:.4} +- {:.4}",
+                tm.column("msd").unwrap()[i] / t.sqrt(),
+                tm.column("stderr").unwrap()[i] / t.sqrt()
+            );
+        }
+    }
+}
+
+/// One state point of the Williams–MacKintosh study: N = L = 100,
+/// r = 0.8, injection Omega = gamma T_b = 1; prints the centre-of-mass
+/// frame T_g, kurtosis and P next to the lab-frame T_g, Eq. (Tg) at this
+/// point and the Williams–MacKintosh law T_WM (sigma -> 0, gamma -> 0,
+/// injection Omega (N-1)/N into the internal motion).
+fn wm_point(label: &str, p: &Params, time: f64, seed: u64) {
+    use rodgas::observe::Thermo;
+    let omega = p.gamma * p.bath_temperature;
+    let n = p.n as f64;
+    let t_wm = rodgas::theory::transport::williams_mackintosh_temperature(
+        omega * (n - 1.0) / n,
+        p.density(),
+        p.restitution,
+        p.mass,
+    );
+    // Bath step from the expected (not the bath's) temperature: 0.004 tau_c.
+    let dt = 0.004 * p.mean_free_path() / t_wm.sqrt();
+    let c = Controls {
+        dt: Some(dt),
+        warmup: 200.0,
+        time,
+        seed,
+        ..Controls::default()
+    };
+    let layout = run::layout(&p, &c).unwrap();
+    let mut com = ComFrame::new(&layout, 6.0 * t_wm.sqrt(), 60, 50);
+    let mut thermo = Thermo::new(&layout);
+    let started = std::time::Instant::now();
+    let out = run::run(
+        p,
+        &c,
+        &mut [&mut com as &mut dyn Observer, &mut thermo],
+        |_| true,
+    )
+    .unwrap();
+    let rc = com.report(p, &layout);
+    let rt = thermo.report(p, &layout);
+    let (tc, tl, k, pc) = (
+        scalar(&rc, "temperature_com_frame"),
+        scalar(&rt, "temperature"),
+        scalar(&rc, "kurtosis_com_frame"),
+        scalar(&rc, "pressure_com_frame"),
+    );
+    let eq_tg = rodgas::theory::granular_temperature(p);
+    println!(
+        "{label:34} T_com = {:.3} +- {:.3}  T_lab = {:.2} +- {:.2}  kurt_com = {:.3} +- {:.3}  P_com = {:.3} +- {:.3}  \
+         Eq.(Tg) = {eq_tg:.3}  T_WM = {t_wm:.3}  T_com/T_WM = {:.3}  guard {}  ({:.0} s)",
+        tc.mean,
+        tc.stderr,
+        tl.mean,
+        tl.stderr,
+        k.mean,
+        k.stderr,
+        pc.mean,
+        pc.stderr,
+        tc.mean / t_wm,
+        out.counters.guard_triggers,
+        started.elapsed().as_secs_f64()
+    );
+}
+
+/// The Williams–MacKintosh limit (paper §III.B): kicks without friction at
+/// decreasing sigma, and the Kramers bath at decreasing gamma with
+/// gamma T_b = 1. A measurement:
+/// `cargo test --release -p rodgas --test dynamics williams -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn williams_mackintosh_limit() {
+    use rodgas::BathKind;
+    let base = Params {
+        n: 100,
+        length: 100.0,
+        restitution: 0.8,
+        ..Params::default()
+    };
+    let time = std::env::var("RODGAS_TIME")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(2000.0);
+    for sigma in [0.1, 0.01, 0.001] {
+        let p = Params {
+            sigma,
+            gamma: 0.001,
+            bath_temperature: 1000.0,
+            bath: BathKind::Kicks,
+            ..base.clone()
+        };
+        wm_point(&format!("kicks sigma = {sigma}"), &p, time, 1);
+    }
+    for gamma in [0.3, 0.1, 0.03, 0.01] {
+        let p = Params {
+            sigma: 0.001,
+            gamma,
+            bath_temperature: 1.0 / gamma,
+            ..base.clone()
+        };
+        wm_point(
+            &format!("kramers sigma = 0.001 gamma = {gamma}"),
+            &p,
+            time,
+            1,
         );
     }
 }

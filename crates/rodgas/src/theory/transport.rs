@@ -18,6 +18,17 @@ pub fn vacf_free(t: f64, rate: f64) -> f64 {
     (-rate * t.abs()).exp()
 }
 
+/// Long-time tail of the normalised VACF implied by single-file
+/// subdiffusion R(t) = A sqrt(t) \[1\]: since R(t) = 2 int_0^t (t - s)
+/// <v(s) v(0)> ds, C(t) = R''(t)/(2 <v^2>) = -A t^{-3/2}/(8 <v^2>), with
+/// <v^2> = T/m. Negative, its integral from t to infinity cancelling the
+/// positive part of C (no normal self-diffusion). With
+/// A = (2/rho) sqrt(D0 S(0)/pi) ([`super::msd_single_file_general`] at
+/// t = 1) this is the tail of the paper's §V.A cage effect.
+pub fn vacf_single_file_tail(t: f64, prefactor: f64, temperature: f64, mass: f64) -> f64 {
+    -prefactor / (8.0 * temperature / mass) * t.powf(-1.5)
+}
+
 /// Collective diffusion coefficient in the overdamped regime,
 /// D = D0/S(0) [length^2/time] (paper Appendix A: Eq. (collective) with
 /// S(0) = (T_b/rho) d rho/d mu), D0 = T_b/(m gamma) the free-rod
