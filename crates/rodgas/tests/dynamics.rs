@@ -490,7 +490,7 @@ fn com_frame_of_elastic_rods() {
 fn structure_factor_k0(k: &[f64], s: &[f64], e: &[f64], k_max: f64) -> Estimate {
     let (mut sw, mut sx, mut sy, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0, 0.0);
     for i in 0..k.len() {
-        if k[i] > k_max || !(e[i] > 0.0) {
+        if k[i] > k_max || e[i].is_nan() || e[i] <= 0.0 {
             continue;
         }
         let (x, y, ey) = (k[i] * k[i], 1.0 / s[i], e[i] / (s[i] * s[i]));
@@ -668,7 +668,7 @@ fn wm_point(label: &str, p: &Params, time: f64, seed: u64) {
         seed,
         ..Controls::default()
     };
-    let layout = run::layout(&p, &c).unwrap();
+    let layout = run::layout(p, &c).unwrap();
     let mut com = ComFrame::new(&layout, 6.0 * t_wm.sqrt(), 60, 50);
     let mut thermo = Thermo::new(&layout);
     let started = std::time::Instant::now();
