@@ -21,6 +21,9 @@ use super::checks::fig07_spacing_pdf::SpacingPdf;
 use super::checks::fig08_collision_time_pdf::CollisionTimePdf;
 use super::checks::fig09_structure_factor::StructureFactor;
 use super::checks::fig10_msd::Msd;
+use super::checks::fig11_vacf::Vacf;
+use super::checks::fig12_collective_diffusion::CollectiveDiffusion;
+use super::checks::fig13_msd_structure::MsdStructure;
 use super::checks::{self, Check};
 use super::data::Data;
 use super::figures::{self, Built, Draw};
@@ -58,7 +61,7 @@ const DENSITY: &[Group] = &[Group::Density];
 const LARGE: &[Group] = &[Group::Large];
 
 /// Every figure, in order of number.
-pub const FIGURES: [Figure; 10] = [
+pub const FIGURES: [Figure; 13] = [
     row::<Temperature>(1, DENSITY),
     row::<Pressure>(2, DENSITY),
     row::<Compressibility>(3, DENSITY),
@@ -69,6 +72,9 @@ pub const FIGURES: [Figure; 10] = [
     row::<CollisionTimePdf>(8, LARGE),
     row::<StructureFactor>(9, LARGE),
     row::<Msd>(10, &[Group::Large, Group::Free]),
+    row::<Vacf>(11, &[Group::Large, Group::Free]),
+    row::<CollectiveDiffusion>(12, LARGE),
+    row::<MsdStructure>(13, LARGE),
 ];
 
 /// The figure of a number.

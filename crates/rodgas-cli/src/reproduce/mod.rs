@@ -43,7 +43,7 @@ pub struct ReproduceArgs {
     /// quick (seconds, for tests), default (<= 10 min on 2 cores), paper (publication statistics, <= 2 h on 2 cores).
     #[arg(long, default_value = "default")]
     pub preset: String,
-    /// Figures to make, e.g. 1,4,9 [default: all ten].
+    /// Figures to make, e.g. 1,4,9 [default: all].
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     pub figures: Vec<u32>,
     /// Worker threads [default: all cores].
@@ -207,7 +207,7 @@ pub fn reproduce(args: &ReproduceArgs, stop: &AtomicBool) -> Result<Outcome> {
             ("master seed".into(), args.seed.to_string()),
             ("common parameters".into(), format!("{}, automatic dt", paper::describe())),
             ("Figs. 1-3".into(), format!("L = {}, N = {:?}, production time {}", paper::DENSITY_L, preset.density_n, preset.density_time)),
-            ("Figs. 4, 6-10".into(), format!("N = L = {}, production time {}", preset.large_n, preset.large_time)),
+            ("Figs. 4, 6-13".into(), format!("N = L = {}, production time {}", preset.large_n, preset.large_time)),
             ("Fig. 5".into(), format!("ρ = 1, N = {:?}, production time {}", preset.size_n, preset.size_time)),
             ("error bars".into(), format!("one standard error from {} blocks", preset.blocks)),
         ],

@@ -3,9 +3,9 @@
 //! Every point has the paper's common parameters ([`paper`]), in groups:
 //! - [`Group::Density`] (Figs. 1–3): L = 40, N over rho sigma from 0.02 to
 //!   0.8, r = 0.6, 0.8 and 1 (the elastic runs check the exact results);
-//! - [`Group::Large`] (Figs. 4, 6–10): N = L = 1000, r = 1, 0.8, 0.6 with
+//! - [`Group::Large`] (Figs. 4, 6–13): N = L = 1000, r = 1, 0.8, 0.6 with
 //!   every observer; [`Group::Free`]: free rods (no collisions) at the same
-//!   N = L for Fig. 10;
+//!   N = L for Figs. 10 and 11;
 //! - [`Group::Size`] (Fig. 5): rho = 1, N from 10 to 1000, r = 1, 0.8, 0.6.
 
 use super::paper::{self, DENSITY_L, RESTITUTIONS};
@@ -183,6 +183,7 @@ pub fn large_points(p: &Preset, seed: u64, free: bool) -> Vec<PointSpec> {
         };
         let obs = ObserverConfig {
             msd: true,
+            vacf: true,
             ..ObserverConfig::scalars_only()
         };
         let mut s = spec(large_name(None), free, p.large_time, p, seed, obs);

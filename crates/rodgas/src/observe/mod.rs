@@ -68,6 +68,14 @@ pub struct ObserverConfig {
     pub pair_correlation: bool,
     /// Clusters of rods joined by small gaps ([`Clusters`]).
     pub clusters: bool,
+    /// Velocity autocorrelation C(t), multiple-tau ([`Vacf`]; lags,
+    /// sampling and origins as the MSD's).
+    pub vacf: bool,
+    /// Intermediate scattering function F(k,t) at the smallest
+    /// wavevectors and the collective diffusion D(k) ([`Scattering`]).
+    pub intermediate_scattering: bool,
+    /// Centre-of-mass frame T_g, kurtosis, pressure and P(v) ([`ComFrame`]).
+    pub com_frame: bool,
     /// Velocity histogram covers [-a, a), a = `velocity_pdf_range` sqrt(T_b/m). Default 6.
     pub velocity_pdf_range: f64,
     /// Bins of the velocity histogram. Default 120.
@@ -139,6 +147,10 @@ pub struct ObserverConfig {
     /// Rods recorded: labels 0..`trajectory_rods` (a stretch of the ring).
     /// Default (None): all.
     pub trajectory_rods: Option<usize>,
+    /// Modes n = 1..`intermediate_scattering_modes` of F(k,t), k = 2 pi n/L. Default 16.
+    pub intermediate_scattering_modes: usize,
+    /// Bath steps between F(k,t) samples. Default (None): tau_c/4, at least 1.
+    pub intermediate_scattering_every: Option<u64>,
 }
 
 impl Default for ObserverConfig {
@@ -158,6 +170,9 @@ impl ObserverConfig {
             structure_factor: true,
             velocity_structure: true,
             msd: true,
+            vacf: true,
+            intermediate_scattering: true,
+            com_frame: true,
             velocity_pdf_range: 6.0,
             velocity_pdf_bins: 120,
             spacing_pdf_range: 12.0,
@@ -182,6 +197,8 @@ impl ObserverConfig {
             trajectory_frames: 0,
             trajectory_every: None,
             trajectory_rods: None,
+            intermediate_scattering_modes: 16,
+            intermediate_scattering_every: None,
         }
     }
 
@@ -196,6 +213,9 @@ impl ObserverConfig {
             msd: false,
             pair_correlation: false,
             clusters: false,
+            vacf: false,
+            intermediate_scattering: false,
+            com_frame: false,
             ..Self::all()
         }
     }
@@ -230,6 +250,10 @@ impl ObserverConfig {
                 "structure_factor_max_modes",
                 self.structure_factor_max_modes,
             ),
+            (
+                "intermediate_scattering_modes",
+                self.intermediate_scattering_modes,
+            ),
         ];
         for (name, x) in counts {
             if x == 0 {
@@ -249,6 +273,10 @@ impl ObserverConfig {
             ("msd_origin_every", self.msd_origin_every),
             ("pair_correlation_every", self.pair_correlation_every),
             ("trajectory_every", self.trajectory_every),
+            (
+                "intermediate_scattering_every",
+                self.intermediate_scattering_every,
+            ),
         ] {
             if x == Some(0) {
                 return Err(ParamError::new(name, "must be >= 1 (bath steps), got 0"));
@@ -480,16 +508,56 @@ pub fn build(p: &Params, layout: &Layout, cfg: &ObserverConfig) -> Vec<Box<dyn O
             snapshot_every,
         )));
     }
+    let origin_every = cfg
+        .msd_origin_every
+        .unwrap_or_else(|| steps_for(MSD_ORIGIN_SPACING * sc.velocity_time, layout.dt))
+        .div_ceil(cfg.msd_every);
     if cfg.msd {
-        let origin_every = cfg
-            .msd_origin_every
-            .unwrap_or_else(|| steps_for(MSD_ORIGIN_SPACING * sc.velocity_time, layout.dt));
         v.push(Box::new(Msd::with_origin_spacing(
             layout,
             p.n,
             cfg.msd_base,
             cfg.msd_every,
-            origin_every.div_ceil(cfg.msd_every),
+            origin_every,
+        )));
+    }
+    if cfg.vacf {
+        v.push(Box::new(Vacf::new(
+            layout,
+            p.n,
+            cfg.msd_base,
+            cfg.msd_every,
+            origin_every,
+        )));
+    }
+    if cfg.intermediate_scattering {
+        let every = cfg
+            .intermediate_scattering_every
+            .unwrap_or_else(|| steps_for(0.25 * sc.mean_free_time, layout.dt));
+        v.push(Box::new(Scattering::new(
+            layout,
+            p.n,
+            p.length,
+            cfg.intermediate_scattering_modes,
+            SCATTERING_BASE,
+            every,
+            Scattering::default_fit_start(p, sc.mean_free_time),
+        )));
+    }
+    if cfg.com_frame {
+        // P(c) scaled by the expected granular temperature (Eq. (Tg), or the
+        // Williams–MacKintosh form for kicks), T_b when it has none.
+        let t_g = crate::theory::granular_temperature(p);
+        let t = if t_g.is_finite() && t_g > 0.0 {
+            t_g
+        } else {
+            sc.temperature
+        };
+        v.push(Box::new(ComFrame::new(
+            layout,
+            cfg.velocity_pdf_range * (t / p.mass).sqrt(),
+            cfg.velocity_pdf_bins,
+            snapshot_every,
         )));
     }
     let lo = if p.collisions { p.sigma } else { 0.0 };
@@ -544,6 +612,10 @@ pub fn build(p: &Params, layout: &Layout, cfg: &ObserverConfig) -> Vec<Box<dyn O
     }
     v
 }
+
+/// Level base of the F(k,t) correlator: 15 lags per factor 16 of lag,
+/// enough points for the fit of D(k) over its window.
+const SCATTERING_BASE: usize = 16;
 
 /// What happened during one bath step.
 #[derive(Debug, Clone, Copy)]

@@ -33,7 +33,7 @@ use rustfft::num_complex::Complex64;
 use std::f64::consts::PI;
 
 /// The fit window starts at FIT_START max(1/gamma, tau_c) by default.
-pub const FIT_START: f64 = 5.0;
+pub const FIT_START: f64 = 3.0;
 /// The fit window ends where F(k,t)/F(k,0) falls below e^{-FIT_END_DECAY}.
 pub const FIT_END_DECAY: f64 = 1.5;
 /// Fewest lags in a fit window.

@@ -22,6 +22,9 @@ pub mod fig07_spacing_pdf;
 pub mod fig08_collision_time_pdf;
 pub mod fig09_structure_factor;
 pub mod fig10_msd;
+pub mod fig11_vacf;
+pub mod fig12_collective_diffusion;
+pub mod fig13_msd_structure;
 
 use super::data::Data;
 use anyhow::Result;
