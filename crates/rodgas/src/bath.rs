@@ -13,6 +13,7 @@
 //! | [`Bath::thermalizes`] | gamma > 0 | nu > 0 | never |
 //! | [`Bath::is_active`] | gamma T_b > 0 | nu > 0 | gamma T_b > 0 |
 //! | [`Bath::redraws`] | none | rate nu, sd sqrt(T_b/m) | none |
+//! | [`Bath::removes_mean_kick`] | option | never | option |
 //!
 //! (gamma = `Params::gamma`, nu = `Params::andersen_rate`, T_b =
 //! `Params::bath_temperature`, m = `Params::mass`, tau the bath step.)
@@ -34,6 +35,8 @@ pub struct Bath {
     temperature: f64,
     /// m \[mass\].
     mass: f64,
+    /// Whether the mean of each step's kicks is removed.
+    momentum_conserving: bool,
 }
 
 /// Velocity redraws at Poisson times (the Andersen thermostat): each rod,
@@ -56,6 +59,7 @@ impl Bath {
             andersen_rate: p.andersen_rate,
             temperature: p.bath_temperature,
             mass: p.mass,
+            momentum_conserving: p.momentum_conserving,
         }
     }
 
@@ -68,8 +72,22 @@ impl Bath {
     pub fn validate(&self) -> Result<(), ParamError> {
         match self.kind {
             BathKind::Kramers | BathKind::Kicks => Ok(()),
+            BathKind::Andersen if self.momentum_conserving => Err(ParamError::new(
+                "momentum_conserving",
+                "applies to the kramers and kicks baths only (it removes the mean of each step's kicks), got bath = andersen",
+            )),
             BathKind::Andersen => non_negative("andersen_rate", self.andersen_rate),
         }
+    }
+
+    /// Whether the engine removes the start's total momentum and the mean
+    /// of every step's kicks (`Params::momentum_conserving`, for the baths
+    /// that kick): the centre of mass stays at rest. Collisions conserve
+    /// momentum and friction only scales it, so this is exactly the
+    /// removal of the mean kick (Williams & MacKintosh, PRE 54, R9 (1996)
+    /// drive their rods this way).
+    pub fn removes_mean_kick(&self) -> bool {
+        self.momentum_conserving && matches!(self.kind, BathKind::Kramers | BathKind::Kicks)
     }
 
     /// Friction rate during the flights between kicks [1/time]: every rod

@@ -92,6 +92,13 @@ pub struct Params {
     pub andersen_rate: f64,
     /// Hard-core collisions on (false = free rods that pass through each other).
     pub collisions: bool,
+    /// Momentum-conserving kicks (kramers and kicks baths): the start's
+    /// total momentum and the mean of every step's kicks are removed, so
+    /// the centre of mass stays at rest, as in Williams–MacKintosh-type
+    /// simulations; the internal motion then receives (N - 1)/N of the
+    /// bath's power. Off by default.
+    #[serde(default)]
+    pub momentum_conserving: bool,
 }
 
 impl Default for Params {
@@ -109,6 +116,7 @@ impl Default for Params {
             bath: BathKind::Kramers,
             andersen_rate: 1.0,
             collisions: true,
+            momentum_conserving: false,
         }
     }
 }

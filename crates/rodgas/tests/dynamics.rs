@@ -748,3 +748,141 @@ fn williams_mackintosh_limit() {
         );
     }
 }
+
+/// Momentum-conserving kicks keep the total momentum at zero (to
+/// rounding) at every step, for the kicks and the Kramers bath, with and
+/// without collisions.
+#[test]
+fn momentum_conserving_kicks_hold_the_centre_of_mass() {
+    use rodgas::BathKind;
+    for (bath, gamma, t_b, collisions) in [
+        (BathKind::Kicks, 0.01, 100.0, true),
+        (BathKind::Kramers, 0.5, 1.0, true),
+        (BathKind::Kramers, 0.5, 1.0, false),
+    ] {
+        let p = Params {
+            n: 64,
+            length: 64.0,
+            bath,
+            gamma,
+            bath_temperature: t_b,
+            collisions,
+            momentum_conserving: true,
+            ..Params::default()
+        };
+        let c = Controls {
+            dt: Some(0.01),
+            time: 20.0,
+            seed: 4,
+            ..Controls::default()
+        };
+        let mut e = Engine::new(&p, &c).unwrap();
+        let scale = p.n as f64 * (t_b / p.mass).sqrt();
+        assert!(
+            e.state().momentum().abs() < 1e-12 * scale,
+            "{bath:?}: start"
+        );
+        for _ in 0..2000 {
+            e.step().unwrap();
+            let q = e.state().momentum();
+            assert!(q.abs() < 1e-12 * scale, "{bath:?}: momentum {q}");
+        }
+        if collisions {
+            e.state().check_hard_core(1e-9).unwrap();
+        }
+    }
+    // Andersen redraws do not kick: the option is refused.
+    let p = Params {
+        bath: BathKind::Andersen,
+        momentum_conserving: true,
+        ..Params::default()
+    };
+    let err = p.validate().unwrap_err().to_string();
+    assert!(
+        err.starts_with("momentum_conserving applies to the kramers and kicks baths"),
+        "{err}"
+    );
+}
+
+/// Elastic rods in a Kramers bath with the mean kick removed: the peculiar
+/// velocities are an Ornstein-Uhlenbeck process with covariance
+/// (T_b/m)(delta_ij - 1/N) (the kicks projected off the centre of mass),
+/// which elastic collisions leave in equilibrium: m (1/N) sum v^2 =
+/// T_b (N - 1)/N exactly, and the lab frame is the centre-of-mass frame.
+#[test]
+fn momentum_conserving_elastic_rods_equipartition() {
+    let p = Params {
+        n: 20,
+        length: 20.0,
+        restitution: 1.0,
+        gamma: 1.0,
+        momentum_conserving: true,
+        ..Params::default()
+    };
+    let c = Controls {
+        warmup: 10.0,
+        time: 4000.0,
+        seed: 6,
+        ..Controls::default()
+    };
+    let layout = run::layout(&p, &c).unwrap();
+    let mut com = ComFrame::new(&layout, 6.0, 60, 10);
+    let mut thermo = rodgas::observe::Thermo::new(&layout);
+    run::run(
+        &p,
+        &c,
+        &mut [&mut com as &mut dyn Observer, &mut thermo],
+        |_| true,
+    )
+    .unwrap();
+    let exact = (p.n as f64 - 1.0) / p.n as f64;
+    let lab = scalar(&thermo.report(&p, &layout), "temperature");
+    let r = com.report(&p, &layout);
+    let in_com = scalar(&r, "temperature_com_frame");
+    println!("T lab {lab:?}, T com {in_com:?}, exact {exact}");
+    for e in [lab, in_com] {
+        assert!(e.z(exact).abs() < 4.0, "{e:?} vs {exact}");
+        assert!((e.mean / exact - 1.0).abs() < 0.03, "{e:?} vs {exact}");
+    }
+    assert!(scalar(&r, "centre_of_mass_temperature").mean < 1e-20);
+}
+
+/// The kicks bath without friction (Williams–MacKintosh): with or without
+/// the mean kick removed, the peculiar velocities get the same projected
+/// kicks (same seed) and collisions see only relative motion, so the
+/// internal trajectory is the same up to rounding (which the dissipation
+/// damps) and so is the centre-of-mass frame T_g; the lab-frame T_g of the
+/// plain kicks contains the centre of mass's random walk. Omega =
+/// gamma T_b = 1, r = 0.8, N = L = 50, sigma = 0.01.
+#[test]
+fn kicks_com_frame_temperature_does_not_depend_on_the_frame() {
+    use rodgas::BathKind;
+    let run_kicks = |conserving: bool| {
+        let p = Params {
+            n: 50,
+            length: 50.0,
+            sigma: 0.01,
+            restitution: 0.8,
+            gamma: 0.001,
+            bath_temperature: 1000.0,
+            bath: BathKind::Kicks,
+            momentum_conserving: conserving,
+            ..Params::default()
+        };
+        let c = Controls {
+            dt: Some(0.003),
+            warmup: 100.0,
+            time: 1500.0,
+            seed: 8,
+            ..Controls::default()
+        };
+        let layout = run::layout(&p, &c).unwrap();
+        let mut com = ComFrame::new(&layout, 20.0, 60, 10);
+        run::run(&p, &c, &mut [&mut com as &mut dyn Observer], |_| true).unwrap();
+        scalar(&com.report(&p, &layout), "temperature_com_frame")
+    };
+    let (a, b) = (run_kicks(false), run_kicks(true));
+    println!("T_com plain kicks {a:?}, momentum-conserving {b:?}");
+    assert!((a.mean / b.mean - 1.0).abs() < 1e-6, "{a:?} vs {b:?}");
+    assert!((a.stderr / b.stderr - 1.0).abs() < 1e-3, "{a:?} vs {b:?}");
+}

@@ -326,7 +326,8 @@ prop_compose! {
         -> (Params, State, f64)
     {
         let p = Params { n, length, sigma: packing * length / n as f64, mass: 1.7, restitution: 1.0, gamma,
-                         bath_temperature: tb, bath, andersen_rate: 1.3, collisions: true };
+                         bath_temperature: tb, bath, andersen_rate: 1.3, collisions: true,
+                         momentum_conserving: false };
         let s = random_state(&p, &gaps, &v, offset);
         (p, s, dt)
     }

@@ -70,6 +70,7 @@ fn tg_satisfies_its_equation_on_a_wide_grid() {
                                 bath,
                                 andersen_rate: 2.0 * gamma,
                                 collisions: true,
+                                momentum_conserving: false,
                             };
                             p.validate().unwrap();
                             let t_g = granular_temperature(&p);

@@ -215,6 +215,8 @@ pub struct Engine<Q: EventQueue = BucketQueue> {
     /// The error a step returned: the state is mid-step, so no step runs
     /// after it.
     failed: Option<EngineError>,
+    /// Whether the centre of mass is held at rest ([`Bath::removes_mean_kick`]).
+    rest_frame: bool,
 }
 
 /// Everything an engine carries from one bath step to the next beyond its
@@ -319,6 +321,11 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
         };
         let noise = Noise::new(controls.seed);
         let redraws = bath.redraws().map(|r| RedrawClock::new(r, n, &noise));
+        let mut state = state;
+        let rest_frame = bath.removes_mean_kick();
+        if rest_frame {
+            remove_mean_velocity(&mut state.v);
+        }
         let v_range = velocity_range(&state.v);
         let mut engine = Self {
             params: params.clone(),
@@ -343,6 +350,7 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             order: Vec::new(),
             segments: Vec::new(),
             failed: None,
+            rest_frame,
         };
         engine.find_candidates();
         Ok(engine)
@@ -419,6 +427,16 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             }
         }
         let kin = self.finish();
+        if self.rest_frame {
+            // The momentum is zero before the kicks (collisions conserve
+            // it, friction scales it), so this removes the mean kick (and
+            // the rounding of the step). A uniform shift leaves every
+            // relative velocity, but not its rounding: find the next
+            // step's candidates afresh.
+            remove_mean_velocity(&mut self.state.v);
+            self.v_range = velocity_range(&self.state.v);
+            self.find_candidates();
+        }
         self.state.time += self.c.dt;
         self.step += 1;
         self.counters.steps += 1;
@@ -520,6 +538,12 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             }
         }
     }
+}
+
+/// Subtract the mean velocity from every rod (zero total momentum).
+fn remove_mean_velocity(v: &mut [f64]) {
+    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    v.iter_mut().for_each(|w| *w -= mean);
 }
 
 fn velocity_range(v: &[f64]) -> (f64, f64) {

@@ -475,6 +475,21 @@ pub const PARAMETERS: &[ParamSpec] = &[
         },
     },
     ParamSpec {
+        key: "momentum_conserving",
+        flag: "momentum-conserving",
+        value_name: "",
+        kind: ParamKind::Bool,
+        unit: "",
+        help: "Centre of mass at rest: remove the start's momentum and the mean of every step's kicks (kramers, kicks)",
+        sweepable: false,
+        automatic: "",
+        replaces: None,
+        field: Field::Params {
+            get: |p| Some(Bool(p.momentum_conserving)),
+            set: |p, v| put(&mut p.momentum_conserving, v.bool()),
+        },
+    },
+    ParamSpec {
         key: "dt",
         flag: "dt",
         value_name: "TAU",
