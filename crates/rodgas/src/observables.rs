@@ -83,7 +83,7 @@ vocabulary! {
     /// ([`Observable::MeanCollisionInterval`]).
     pub enum Observable (unit: &'static str) {
         Temperature = "temperature", "energy (k_B = 1)",
-            "Granular temperature T_g = m <v^2> over rods, snapshots after every bath step.";
+            "Granular temperature T_g = m <v^2> over rods, snapshots after every bath step; lab frame (it includes the centre of mass: see temperature_com_frame).";
         Pressure = "pressure", "energy/length",
             "Pressure P = rho T_g + sigma/(L t_obs) * (sum of collision impulses) (virial).";
         PressureKinetic = "pressure_kinetic", "energy/length",
@@ -97,9 +97,9 @@ vocabulary! {
         CollisionRateFast = "collision_rate_fast", "1/time (per rod)",
             "As collision_rate (each collision once), for collisions with approach speed above 1e-3 sqrt(T_b/m); independent of how the collapse guard cuts a cascade off.";
         Kurtosis = "kurtosis", "1",
-            "Velocity kurtosis <v^4>/<v^2>^2 (3 for a Gaussian).";
+            "Velocity kurtosis <v^4>/<v^2>^2 (3 for a Gaussian); lab frame (see kurtosis_com_frame).";
         EnergyFluctuation = "energy_fluctuation", "1",
-            "Relative energy fluctuation (<E^2> - <E>^2)/<E>^2, E = m sum v_i^2/2 sampled in time.";
+            "Relative energy fluctuation (<E^2> - <E>^2)/<E>^2, E = m sum v_i^2/2 sampled in time; lab frame (see energy_fluctuation_com_frame).";
         TemperatureInStepAverage = "temperature_in_step_average", "energy (k_B = 1)",
             "Diagnostic: time average of m v^2 along the in-step trajectory (below temperature by O(gamma dt) T_b).";
         VelocityMoment1 = "velocity_moment_1", "length/time",
@@ -134,6 +134,18 @@ vocabulary! {
             "Size of the largest cluster of a configuration, averaged over configurations.";
         JoinedFraction = "joined_fraction", "1",
             "Fraction of neighbour pairs whose gap is below the cluster threshold.";
+        TemperatureComFrame = "temperature_com_frame", "energy (k_B = 1)",
+            "Granular temperature in the centre-of-mass frame, m <(v - V)^2> over rods (V the mean velocity), snapshots after every bath step; T_b (N-1)/N for elastic rods in a Kramers bath.";
+        CentreOfMassTemperature = "centre_of_mass_temperature", "energy (k_B = 1)",
+            "N m V^2 of the centre-of-mass velocity V (T_b in a Kramers bath; grows without bound under plain kicks; 0 with momentum_conserving).";
+        PressureComFrame = "pressure_com_frame", "energy/length",
+            "Pressure with the kinetic term in the centre-of-mass frame, rho m <(v - V)^2> + pressure_collisional (the collisional term is frame-independent).";
+        PressureKineticComFrame = "pressure_kinetic_com_frame", "energy/length",
+            "Kinetic term of the pressure in the centre-of-mass frame, rho m <(v - V)^2>.";
+        KurtosisComFrame = "kurtosis_com_frame", "1",
+            "Kurtosis <c^4>/<c^2>^2 of the peculiar velocities c = v - V (centre-of-mass frame).";
+        EnergyFluctuationComFrame = "energy_fluctuation_com_frame", "1",
+            "Relative fluctuation of the centre-of-mass frame kinetic energy E' = m sum (v_i - V)^2/2.";
         Compressibility = "compressibility", "length/energy",
             "Isothermal compressibility chi_T = (1/rho) d rho/dP at fixed T_b (closed form; from a density sweep in the figures).";
         CollisionRatePaper = "collision_rate_paper", "1/time (per rod)",
@@ -161,7 +173,7 @@ vocabulary! {
     pub enum TableKind (columns: &'static [(&'static str, &'static str)]) {
         VelocityPdf = "velocity_pdf",
             &[("v", "length/time"), ("pdf", "time/length"), ("stderr", "time/length"), ("gaussian", "time/length")],
-            "Velocity distribution P(v) of single rods, with the Gaussian of the measured mean and variance averaged over each bin.";
+            "Velocity distribution P(v) of single rods (lab frame), with the Gaussian of the measured mean and variance averaged over each bin.";
         SpacingPdf = "spacing_pdf",
             &[("dx", "length"), ("pdf", "1/length"), ("stderr", "1/length")],
             "Distribution P(dx) of the centre-to-centre spacings of neighbours.";
@@ -186,6 +198,18 @@ vocabulary! {
         Msd = "msd",
             &[("t", "time"), ("msd", "length^2"), ("stderr", "length^2"), ("n_origins", "1"), ("error_groups", "1")],
             "Mean-square displacement R(t) of unwrapped positions, multiple-tau lags.";
+        Vacf = "vacf",
+            &[("t", "time"), ("vacf", "1"), ("stderr", "1"), ("velocity_correlation", "length^2/time^2"), ("velocity_correlation_stderr", "length^2/time^2"), ("n_origins", "1"), ("error_groups", "1")],
+            "Velocity autocorrelation C(t) = <v_i(t) v_i(0)>/<v^2> (lab frame), rods and time origins averaged, multiple-tau lags.";
+        IntermediateScattering = "intermediate_scattering",
+            &[("n", "1"), ("k", "1/length"), ("t", "time"), ("f", "1"), ("stderr", "1"), ("f_normalized", "1"), ("f_normalized_stderr", "1"), ("n_origins", "1"), ("error_groups", "1")],
+            "Intermediate scattering function F(k,t) = <rho_k(t) rho_-k(0)>/N at k = 2 pi n/L, n = 1..modes, multiple-tau lags (one row per mode and lag).";
+        CollectiveDiffusion = "collective_diffusion",
+            &[("n", "1"), ("k", "1/length"), ("structure_factor", "1"), ("structure_factor_stderr", "1"), ("diffusion", "length^2/time"), ("stderr", "length^2/time"), ("fit_start", "time"), ("fit_end", "time"), ("fit_lags", "1")],
+            "Collective diffusion D(k) = -(1/k^2) d ln F(k,t)/dt from a line fit over a window of lags, with S(k) = F(k,0).";
+        VelocityPdfComFrame = "velocity_pdf_com_frame",
+            &[("v", "length/time"), ("pdf", "time/length"), ("stderr", "time/length"), ("gaussian", "time/length")],
+            "Distribution of the peculiar velocities v - V (centre-of-mass frame), with the zero-mean Gaussian of the measured variance averaged over each bin.";
     }
 }
 

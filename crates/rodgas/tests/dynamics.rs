@@ -14,22 +14,23 @@
 #![allow(clippy::needless_range_loop)]
 
 use rodgas::noise::{Noise, Purpose};
-use rodgas::observe::{ComFrame, Layout, Msd, Observer, Report, Scattering, StepInfo, Table, Vacf};
+use rodgas::observe::{ComFrame, Layout, Msd, Observer, Scattering, StepInfo, Vacf};
 use rodgas::queue::BucketQueue;
+use rodgas::results::{Report, Table};
 use rodgas::{run, Controls, Engine, Estimate, Params, State};
 use std::f64::consts::PI;
 
 fn table<'a>(r: &'a Report, name: &str) -> &'a Table {
     r.tables
         .iter()
-        .find(|t| t.name == name)
+        .find(|t| t.name() == name)
         .unwrap_or_else(|| panic!("no table {name}"))
 }
 
 fn scalar(r: &Report, name: &str) -> Estimate {
     r.scalars
         .iter()
-        .find(|s| s.name == name)
+        .find(|s| s.observable.name() == name)
         .unwrap_or_else(|| panic!("no scalar {name}"))
         .value
 }

@@ -27,8 +27,9 @@
 //! when the same V is subtracted from every v_j.
 
 use super::pdf::bin_average;
-use super::{Layout, Observer, Report, StepInfo, Table};
+use super::{Layout, Observer, StepInfo};
 use crate::params::Params;
+use crate::results::{Observable, Report, Table, TableKind};
 use crate::state::State;
 use crate::stats::{BlockAverager, BlockedHistogram};
 
@@ -111,31 +112,28 @@ impl Observer for ComFrame {
         let coll = p.sigma / p.length;
         let b = &self.blocks;
         let mut r = Report::default();
-        const T: &str = "energy (k_B = 1)";
-        r.scalar("temperature_com_frame", T, b.jackknife(|m| mass * m[C2]));
-        r.scalar(
-            "centre_of_mass_temperature",
-            T,
+        r.push(
+            Observable::TemperatureComFrame,
+            b.jackknife(|m| mass * m[C2]),
+        );
+        r.push(
+            Observable::CentreOfMassTemperature,
             b.jackknife(|m| n * mass * m[V2]),
         );
-        r.scalar(
-            "pressure_com_frame",
-            "energy/length",
+        r.push(
+            Observable::PressureComFrame,
             b.jackknife(|m| rho * mass * m[C2] + coll * m[IMPULSE_RATE]),
         );
-        r.scalar(
-            "pressure_kinetic_com_frame",
-            "energy/length",
+        r.push(
+            Observable::PressureKineticComFrame,
             b.jackknife(|m| rho * mass * m[C2]),
         );
-        r.scalar(
-            "kurtosis_com_frame",
-            "1",
+        r.push(
+            Observable::KurtosisComFrame,
             b.jackknife(|m| m[C4] / (m[C2] * m[C2])),
         );
-        r.scalar(
-            "energy_fluctuation_com_frame",
-            "1",
+        r.push(
+            Observable::EnergyFluctuationComFrame,
             b.jackknife(|m| (m[E2] - m[E] * m[E]) / (m[E] * m[E])),
         );
         let d = self.hist.finish();
@@ -151,13 +149,10 @@ impl Observer for ComFrame {
                 })
             })
             .collect();
-        r.tables.push(
-            Table::new("velocity_pdf_com_frame")
-                .with("v", "length/time", d.centers)
-                .with("pdf", "time/length", d.density)
-                .with("stderr", "time/length", d.stderr)
-                .with("gaussian", "time/length", gaussian),
-        );
+        r.push_table(Table::new(
+            TableKind::VelocityPdfComFrame,
+            vec![d.centers, d.density, d.stderr, gaussian],
+        ));
         r
     }
 }

@@ -26,8 +26,9 @@
 
 use super::correlator::{Lag, MultipleTau};
 use super::structure::{DensityModes, ModesMethod};
-use super::{Layout, Observer, Report, StepInfo, Table};
+use super::{Layout, Observer, StepInfo};
 use crate::params::Params;
+use crate::results::{Report, Table, TableKind};
 use crate::state::State;
 use rustfft::num_complex::Complex64;
 use std::f64::consts::PI;
@@ -216,33 +217,9 @@ impl Observer for Scattering {
                 }
             }
         }
-        let [n, k, t, fv, fe, fnv, fne, origins, groups] = f;
         let mut r = Report::default();
-        r.tables.push(
-            Table::new("intermediate_scattering")
-                .with("n", "1", n)
-                .with("k", "1/length", k)
-                .with("t", "time", t)
-                .with("f", "1", fv)
-                .with("stderr", "1", fe)
-                .with("f_normalized", "1", fnv)
-                .with("f_normalized_stderr", "1", fne)
-                .with("n_origins", "1", origins)
-                .with("error_groups", "1", groups),
-        );
-        let [n, k, s, se, dv, de, t0, t1, nl] = d;
-        r.tables.push(
-            Table::new("collective_diffusion")
-                .with("n", "1", n)
-                .with("k", "1/length", k)
-                .with("structure_factor", "1", s)
-                .with("structure_factor_stderr", "1", se)
-                .with("diffusion", "length^2/time", dv)
-                .with("stderr", "length^2/time", de)
-                .with("fit_start", "time", t0)
-                .with("fit_end", "time", t1)
-                .with("fit_lags", "1", nl),
-        );
+        r.push_table(Table::new(TableKind::IntermediateScattering, f.into()));
+        r.push_table(Table::new(TableKind::CollectiveDiffusion, d.into()));
         r
     }
 }

@@ -18,8 +18,9 @@
 //! C(t).
 
 use super::correlator::MultipleTau;
-use super::{Layout, Observer, Report, StepInfo, Table};
+use super::{Layout, Observer, StepInfo};
 use crate::params::Params;
+use crate::results::{Report, Table, TableKind};
 use crate::state::State;
 
 /// Velocity autocorrelation, multiple-tau.
@@ -101,18 +102,8 @@ impl Observer for Vacf {
                 }
             }
         }
-        let [t, c, e, raw, raw_e, origins, groups] = cols;
         let mut r = Report::default();
-        r.tables.push(
-            Table::new("vacf")
-                .with("t", "time", t)
-                .with("vacf", "1", c)
-                .with("stderr", "1", e)
-                .with("velocity_correlation", "length^2/time^2", raw)
-                .with("velocity_correlation_stderr", "length^2/time^2", raw_e)
-                .with("n_origins", "1", origins)
-                .with("error_groups", "1", groups),
-        );
+        r.push_table(Table::new(TableKind::Vacf, cols.into()));
         r
     }
 }

@@ -7,6 +7,7 @@ use super::{approx, below, max_z_check, Check, Checked, FigureChecks};
 use crate::reproduce::data::Data;
 use crate::reproduce::{paper, plan};
 use anyhow::Result;
+use rodgas::results::{Observable, TableKind};
 use rodgas::theory::transport::{vacf_free, vacf_single_file_tail};
 use rodgas::{theory, Estimate, Params};
 
@@ -118,12 +119,15 @@ pub struct VacfOutcome {
 }
 
 fn curve(d: &Data, name: &str, r: Option<f64>) -> Result<VacfCurve> {
-    let [t, c, stderr, groups] =
-        d.columns(name, "vacf", ["t", "vacf", "stderr", "error_groups"])?;
+    let [t, c, stderr, groups] = d.columns(
+        name,
+        TableKind::Vacf,
+        ["t", "vacf", "stderr", "error_groups"],
+    )?;
     Ok(VacfCurve {
         r,
         params: d.params(name)?,
-        temperature: d.obs(name, "temperature")?.mean,
+        temperature: d.obs(name, Observable::Temperature)?.mean,
         t,
         c,
         stderr,

@@ -8,6 +8,7 @@ use super::{approx, Check, Checked, FigureChecks};
 use crate::reproduce::data::Data;
 use crate::reproduce::{paper, plan};
 use anyhow::Result;
+use rodgas::results::TableKind;
 use rodgas::theory::transport::{density_relaxation_rate, isothermal_sound_speed_squared};
 use rodgas::{theory, Estimate, Params};
 
@@ -117,8 +118,11 @@ impl FigureChecks for CollectiveDiffusion {
             .map(|&r| {
                 let name = plan::large_name(Some(r));
                 let params = d.params(&name)?;
-                let [k, dv, stderr] =
-                    d.columns(&name, "collective_diffusion", ["k", "diffusion", "stderr"])?;
+                let [k, dv, stderr] = d.columns(
+                    &name,
+                    TableKind::CollectiveDiffusion,
+                    ["k", "diffusion", "stderr"],
+                )?;
                 let s0 = if r == 1.0 {
                     Estimate::new(
                         theory::percus_structure_factor_k0(params.density(), params.sigma),

@@ -9,6 +9,7 @@ use super::{approx, Check, Checked, FigureChecks};
 use crate::reproduce::data::Data;
 use crate::reproduce::{paper, plan};
 use anyhow::{anyhow, Result};
+use rodgas::results::TableKind;
 use rodgas::{theory, Estimate, Params};
 
 /// The prefactor is read at the longest lag below RING_FRACTION times the
@@ -27,7 +28,7 @@ pub const OZ_MODES: (usize, usize) = (3, 40);
 /// (paper §IV.E), weighted least squares over the modes [`OZ_MODES`], the
 /// error of 1/S being stderr/S^2.
 pub fn structure_factor_k0(d: &Data, name: &str) -> Result<Estimate> {
-    let [k, s, e] = d.columns(name, "structure_factor", ["k", "s", "stderr"])?;
+    let [k, s, e] = d.columns(name, TableKind::StructureFactor, ["k", "s", "stderr"])?;
     let (lo, hi) = OZ_MODES;
     let rows: Vec<usize> = (lo - 1..hi.min(k.len()))
         .filter(|&i| s[i] > 0.0 && e[i] > 0.0)
@@ -130,7 +131,7 @@ impl FigureChecks for MsdStructure {
                     structure_factor_k0(d, &name)?
                 };
                 let [t, msd, e, origins] =
-                    d.columns(&name, "msd", ["t", "msd", "stderr", "n_origins"])?;
+                    d.columns(&name, TableKind::Msd, ["t", "msd", "stderr", "n_origins"])?;
                 let root: Vec<f64> = t.iter().map(|x| x.sqrt()).collect();
                 Ok(PrefactorCurve {
                     r,
