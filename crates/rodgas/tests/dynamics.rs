@@ -724,17 +724,25 @@ fn williams_mackintosh_limit() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(2000.0);
-    for sigma in [0.1, 0.01, 0.001] {
-        let p = Params {
-            sigma,
-            gamma: 0.001,
-            bath_temperature: 1000.0,
-            bath: BathKind::Kicks,
-            ..base.clone()
-        };
-        wm_point(&format!("kicks sigma = {sigma}"), &p, time, 1);
+    for sigma in [0.1, 0.01, 0.001, 0.0001] {
+        for momentum_conserving in [false, true] {
+            let p = Params {
+                sigma,
+                gamma: 0.001,
+                bath_temperature: 1000.0,
+                bath: BathKind::Kicks,
+                momentum_conserving,
+                ..base.clone()
+            };
+            let label = if momentum_conserving {
+                "kicks (mean removed)"
+            } else {
+                "kicks"
+            };
+            wm_point(&format!("{label} sigma = {sigma}"), &p, time, 1);
+        }
     }
-    for gamma in [0.3, 0.1, 0.03, 0.01] {
+    for gamma in [0.3, 0.1, 0.03, 0.01, 0.003] {
         let p = Params {
             sigma: 0.001,
             gamma,

@@ -130,10 +130,10 @@ mod tests {
 
     #[test]
     fn williams_mackintosh_matches_the_issue_example() {
-        // Omega = 1, rho = 1, r = 0.8: T_g = (2/0.36)^{2/3} = 3.1356...
+        // Omega = 1, rho = 1, r = 0.8: T_g = (2/0.36)^{2/3} = 3.1368...
         let t = williams_mackintosh_temperature(1.0, 1.0, 0.8, 1.0);
         assert!((t - (2.0f64 / 0.36).powf(2.0 / 3.0)).abs() < 1e-12);
-        assert!((t - 3.1356).abs() < 1e-4);
+        assert!((t - 3.1368).abs() < 1e-4);
         // Lebowitz-Percus at lambda = 0.8, T = 1: 0.8 / sqrt(2 pi).
         let d = lebowitz_percus_diffusion(0.8, 1.0, 1.0);
         assert!((d - 0.8 / (2.0 * std::f64::consts::PI).sqrt()).abs() < 1e-15);
