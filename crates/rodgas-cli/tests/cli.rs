@@ -536,7 +536,7 @@ fn toml_config_equals_flags_and_flags_override_it() {
         ])
         .args([
             "--observers",
-            "velocity_pdf,spacing_pdf,collision_time_pdf,structure_factor,velocity_structure,pair_correlation,clusters",
+            "velocity_pdf,spacing_pdf,collision_time_pdf,structure_factor,velocity_structure,vacf,intermediate_scattering,com_frame,pair_correlation,clusters",
         ])
         .arg("--out")
         .arg(&from_flags)

@@ -159,8 +159,8 @@ fn bad_reproduce_input_exits_2() {
     let dir = tempfile::tempdir().unwrap();
     for (args, msg) in [
         (
-            vec!["--figures", "11"],
-            "figures must be numbers in 1..=10, got 11",
+            vec!["--figures", "14"],
+            "figures must be numbers in 1..=13, got 14",
         ),
         (
             vec!["--preset", "huge"],

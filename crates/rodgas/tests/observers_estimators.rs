@@ -727,6 +727,9 @@ fn build_returns_thermo_first_then_enabled_observers() {
             "structure_factor",
             "velocity_structure",
             "msd",
+            "vacf",
+            "intermediate_scattering",
+            "com_frame",
             "pair_correlation",
             "clusters"
         ]
@@ -745,6 +748,9 @@ fn build_returns_thermo_first_then_enabled_observers() {
             "collision_time_pdf",
             "structure_factor",
             "velocity_structure",
+            "vacf",
+            "intermediate_scattering",
+            "com_frame",
             "pair_correlation",
             "clusters"
         ]

@@ -13,7 +13,7 @@ use rodgas::results::TableKind;
 use rodgas::{theory, Estimate, Params};
 
 /// The prefactor is read at the longest lag below RING_FRACTION times the
-/// ring's relaxation time, and not before LONG_TIME/gamma.
+/// ring's relaxation time, which should lie beyond LONG_TIME/gamma.
 pub const LONG_TIME: f64 = 20.0;
 /// Fewest time origins behind the lag read.
 pub const MIN_ORIGINS: f64 = 50.0;
@@ -90,12 +90,13 @@ impl PrefactorCurve {
             .collect()
     }
 
-    /// (t, R/sqrt(t)) at the longest shown lag in [LONG_TIME/gamma, t_max].
+    /// (t, R/sqrt(t)) at the longest shown lag up to t_max; a run too
+    /// short to reach LONG_TIME/gamma there is read at its longest lag all
+    /// the same (and the check says so).
     pub fn long_time(&self, t_max: f64) -> Option<(f64, Estimate)> {
-        let t_min = LONG_TIME / self.params.gamma;
         self.shown()
             .into_iter()
-            .rfind(|&i| self.t[i] >= t_min && self.t[i] <= t_max)
+            .rfind(|&i| self.t[i] <= t_max)
             .map(|i| (self.t[i], Estimate::new(self.ratio[i], self.stderr[i])))
     }
 }
@@ -156,6 +157,11 @@ impl FigureChecks for MsdStructure {
             .filter_map(|c| {
                 let (t, q) = c.long_time(t_max)?;
                 let pred = c.prediction();
+                let early = if t < LONG_TIME / c.params.gamma {
+                    format!("; t < {LONG_TIME}/γ: the run is too short for the asymptote")
+                } else {
+                    String::new()
+                };
                 let (rel, source) = if c.r == 1.0 {
                     (0.1, "S(0) = (1-ρσ)² exact: Harris' law")
                 } else {
@@ -168,7 +174,7 @@ impl FigureChecks for MsdStructure {
                     pred.mean,
                     rel,
                     &format!(
-                        "paper §V.B (Alexander–Pincus, Kollmann); {source}, S(0) = {:.3} ± {:.3}; longest lag in [{LONG_TIME}/γ, {RING_FRACTION} L²/(4π²D)]",
+                        "paper §V.B (Alexander–Pincus, Kollmann); {source}, S(0) = {:.3} ± {:.3}; longest lag up to {RING_FRACTION} L²/(4π²D), meant to be beyond {LONG_TIME}/γ{early}",
                         c.s0.mean, c.s0.stderr
                     ),
                 );

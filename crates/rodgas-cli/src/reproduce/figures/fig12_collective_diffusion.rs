@@ -71,15 +71,15 @@ impl Draw for CollectiveDiffusion {
         );
         for (r, q, c) in &o.inelastic {
             caption.push_str(&format!(
-                "r = {r}: D S(0)/D₀ = {:.2} ± {:.2} at k < {:.3} ({}). ",
+                "r = {r}: D S(0)/D₀ = {:.2} ± {:.2} at k < {:.3}: {}. ",
                 q.mean,
                 q.stderr,
                 o.k_max,
-                if c.pass {
-                    "the relation holds within 30%"
-                } else {
-                    "the relation is not seen within 30%"
-                }
+                conclusion(
+                    [c],
+                    "the relation holds within 30%",
+                    "D = D₀/S(0) within 30%"
+                )
             ));
         }
         caption.push_str("S(0) is (1-ρσ)² for r = 1 and the Ornstein–Zernike extrapolation of S(k) for r < 1; the slowest modes relax in S(0)L²/(4π²D₀), longer than the run, so their points scatter.");
