@@ -75,6 +75,8 @@ impl ComFrame {
 }
 
 impl Observer for ComFrame {
+    crate::accumulators!(blocks, hist);
+
     fn name(&self) -> &str {
         "com_frame"
     }

@@ -28,6 +28,7 @@
 use super::msd::MIN_ERROR_GROUPS;
 use super::Layout;
 use crate::stats::{jackknife, Estimate};
+use serde::{Deserialize, Serialize};
 
 /// One lag of a [`MultipleTau`]: its length in samples and the index of
 /// its sums.
@@ -39,8 +40,9 @@ pub struct Lag {
     row: usize,
 }
 
-/// Exact multiple-tau correlator (see the module documentation).
-#[derive(Debug, Clone)]
+/// Exact multiple-tau correlator (see the module documentation). Its
+/// serde form (every field) is what an observer's checkpoint saves.
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct MultipleTau {
     width: usize,
     channels: usize,

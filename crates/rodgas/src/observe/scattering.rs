@@ -137,6 +137,8 @@ pub fn slope(t: &[f64], y: &[f64]) -> f64 {
 }
 
 impl Observer for Scattering {
+    crate::accumulators!(corr);
+
     fn name(&self) -> &str {
         "intermediate_scattering"
     }

@@ -69,6 +69,8 @@ impl Vacf {
 }
 
 impl Observer for Vacf {
+    crate::accumulators!(corr);
+
     fn name(&self) -> &str {
         "vacf"
     }
