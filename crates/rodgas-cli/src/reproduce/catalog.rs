@@ -26,6 +26,9 @@ use super::checks::fig12_ornstein_zernike::OrnsteinZernike;
 use super::checks::fig13_clusters::Clusters;
 use super::checks::fig14_space_time::SpaceTime;
 use super::checks::fig15_power_law::PowerLaw;
+use super::checks::fig16_vacf::Vacf;
+use super::checks::fig17_collective_diffusion::CollectiveDiffusion;
+use super::checks::fig18_msd_structure::MsdStructure;
 use super::checks::{self, Check};
 use super::data::Data;
 use super::figures::{self, Built, Draw};
@@ -63,7 +66,7 @@ const DENSITY: &[Group] = &[Group::Density];
 const LARGE: &[Group] = &[Group::Large];
 
 /// Every figure, in order of number.
-pub const FIGURES: [Figure; 15] = [
+pub const FIGURES: [Figure; 18] = [
     row::<Temperature>(1, DENSITY),
     row::<Pressure>(2, DENSITY),
     row::<Compressibility>(3, DENSITY),
@@ -79,6 +82,9 @@ pub const FIGURES: [Figure; 15] = [
     row::<Clusters>(13, LARGE),
     row::<SpaceTime>(14, LARGE),
     row::<PowerLaw>(15, &[Group::Kicks]),
+    row::<Vacf>(16, &[Group::Large, Group::Free]),
+    row::<CollectiveDiffusion>(17, LARGE),
+    row::<MsdStructure>(18, LARGE),
 ];
 
 /// The figure of a number.

@@ -214,7 +214,7 @@ pub fn reproduce(args: &ReproduceArgs, stop: &AtomicBool) -> Result<Outcome> {
             ("master seed".into(), args.seed.to_string()),
             ("common parameters".into(), format!("{}, automatic dt", paper::describe())),
             ("Figs. 1-3".into(), format!("L = {}, N = {:?}, production time {}", paper::DENSITY_L, preset.density_n, preset.density_time)),
-            ("Figs. 4, 6-10".into(), format!("N = L = {}, production time {}", preset.large_n, preset.large_time)),
+            ("Figs. 4, 6-13".into(), format!("N = L = {}, production time {}", preset.large_n, preset.large_time)),
             ("Fig. 5".into(), format!("ρ = 1, N = {:?}, production time {}", preset.size_n, preset.size_time)),
             ("error bars".into(), format!("one standard error from {} blocks", preset.blocks)),
         ],

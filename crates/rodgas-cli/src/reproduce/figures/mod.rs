@@ -24,6 +24,9 @@ pub mod fig12_ornstein_zernike;
 pub mod fig13_clusters;
 pub mod fig14_space_time;
 pub mod fig15_power_law;
+pub mod fig16_vacf;
+pub mod fig17_collective_diffusion;
+pub mod fig18_msd_structure;
 pub mod style;
 
 use super::checks::{Check, Checked, FigureChecks};
