@@ -117,5 +117,5 @@ fn quick_checks_run_on_saved_data_without_drawing() {
         exact.len() >= 15 && exact.iter().all(|c| c.pass),
         "{exact:?}"
     );
-    assert_eq!(catalog::readers(&figs, plan::Group::Free), vec![10, 11]);
+    assert_eq!(catalog::readers(&figs, plan::Group::Free), vec![10, 16]);
 }
