@@ -30,6 +30,7 @@ class PhysicsArgs(TypedDict, total=False):
     bath: str
     andersen_rate: float
     no_collisions: bool
+    momentum_conserving: bool
 
 class EngineArgs(PhysicsArgs, total=False):
     """The state point and the engine's controls (Simulation)."""
