@@ -30,10 +30,12 @@ use crate::stats::{jackknife, Estimate};
 /// settings' fit window ([`PairCorrelation::power_law`]; left out when the
 /// window holds fewer than three bins with g > 0).
 /// Scalar `pair_correlation_contact`: g(lo+), the log-linear extrapolation
-/// to x = lo of the bins within `contact_window` of lo (at least three
-/// bins), by unweighted least squares of ln g on x, with a jackknife error
-/// over blocks. For elastic rods below 2 sigma only the nearest neighbour
-/// contributes and g(x) = g(sigma+) e^{-(x - sigma)/lambda} in the
+/// to x = lo of the bins that lie wholly within `contact_window` of lo (at
+/// least two; the line through them when two, else unweighted least
+/// squares of ln g on x), with a jackknife error over blocks. For hard rods
+/// the window must end by 2 sigma, where the second neighbour sets in.
+/// For elastic rods below 2 sigma only the nearest neighbour contributes
+/// and g(x) = g(sigma+) e^{-(x - sigma)/lambda} in the
 /// thermodynamic limit, so the extrapolation is exact there but for a
 /// relative bias ~ (w/lambda)^2/24 from the bin averages; for inelastic
 /// rods it reads the contact peak through the same line.
@@ -94,7 +96,8 @@ impl PairCorrelation {
             "pair correlation needs 0 <= lo < hi <= L/2, bins >= 1, every >= 1"
         );
         let width = (s.hi - s.lo) / s.bins as f64;
-        let contact_bins = ((s.contact_window / width).floor() as usize).max(3);
+        // Bins wholly inside the window, at least two.
+        let contact_bins = ((s.contact_window / width * (1.0 + 1e-9)).floor() as usize).max(2);
         Self {
             lo: s.lo,
             width,
@@ -219,6 +222,11 @@ impl PairCorrelation {
         let lo = self.lo;
         jackknife(&rows, |g| {
             let y: Vec<f64> = g[..x.len()].iter().map(|v| v.ln()).collect();
+            if x.len() == 2 {
+                // The line through the two bins.
+                let slope = (y[1] - y[0]) / (x[1] - x[0]);
+                return (y[0] + slope * (lo - x[0])).exp();
+            }
             line_fit(&x, &y).map_or(f64::NAN, |l| l.value_at(lo).mean.exp())
         })
     }

@@ -216,9 +216,10 @@ pub fn ornstein_zernike_fit(
 /// density mode relaxes in ~ S(k)/(D0 k^2), so in a run with blocks of
 /// t_block the modes below sqrt(10 S(0)/(D0 t_block)) relax less than ten
 /// times per block), hold `min_points` points at first and grow by the
-/// factor `growth` while k <= `k_limit`; the widest window whose chi^2
+/// factor `growth` while k <= `k_limit`; the widest of them whose chi^2
 /// passes ([`chi2_z`] <= [`OzWindow::CHI2_Z_MAX`], a one-sided 1% level)
-/// before the first that fails is kept.
+/// is kept (a window may fail by chance, 1% of the time, without ending
+/// the search; where the form fails, every wider window fails too).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OzWindow {
     /// Smallest k used [1/length].
@@ -262,7 +263,7 @@ pub fn chi2_z(chi2: f64, dof: usize) -> f64 {
 
 /// Ornstein–Zernike fit over the window chosen by `rule` (see
 /// [`OzWindow`]); `k` ascending, as in the `structure_factor` table. When
-/// even the narrowest window fails the chi^2 test it is returned with
+/// no window passes the chi^2 test the narrowest is returned, with
 /// `acceptable == false`.
 pub fn ornstein_zernike_fit_windowed(
     k: &[f64],
@@ -280,18 +281,17 @@ pub fn ornstein_zernike_fit_windowed(
         });
     }
     let window = |m: usize| ornstein_zernike_fit(k, s, stderr, k[first], k[first + m - 1]);
-    let mut best = window(points)?;
+    let narrowest = window(points)?;
+    let mut best = narrowest.acceptable.then_some(narrowest);
     loop {
-        let next = ((points as f64 * rule.growth).ceil() as usize).max(points + 1);
-        if first + next > usable || !best.acceptable {
-            return Ok(best);
+        points = ((points as f64 * rule.growth).ceil() as usize).max(points + 1);
+        if first + points > usable {
+            return Ok(best.unwrap_or(narrowest));
         }
-        let fit = window(next)?;
-        if !fit.acceptable {
-            return Ok(best);
+        let fit = window(points)?;
+        if fit.acceptable {
+            best = Some(fit);
         }
-        best = fit;
-        points = next;
     }
 }
 
