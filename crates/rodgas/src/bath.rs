@@ -202,12 +202,15 @@ impl RedrawClock {
         self.next.len() == n && self.count.len() == n
     }
 
-    /// The first redraw times of `n` rods (exponential waits from time 0).
-    pub(crate) fn new(redraws: Redraws, n: usize, noise: &Noise) -> Self {
+    /// The first redraw times of `n` rods: exponential waits from `origin`,
+    /// the simulated time of the start \[time\]. (Each later time is the
+    /// previous one plus a fresh exponential wait: a sum of unequal terms,
+    /// not of a fixed step.)
+    pub(crate) fn new(redraws: Redraws, n: usize, noise: &Noise, origin: f64) -> Self {
         let key = noise.step_key(u64::MAX, Purpose::Andersen);
         Self {
             next: (0..n)
-                .map(|i| key.rod(i as u64).exponential() / redraws.rate)
+                .map(|i| origin + key.rod(i as u64).exponential() / redraws.rate)
                 .collect(),
             count: vec![0; n],
             redraws,

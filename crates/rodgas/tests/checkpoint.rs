@@ -172,12 +172,18 @@ fn damaged_or_foreign_checkpoints_are_refused() {
             "byte {at}: {e}"
         );
     }
-    // Another format version, another rodgas version, not a checkpoint.
+    // Another format version (the previous one, whose engine snapshot had
+    // no time origin, and a later one), another rodgas version, not a
+    // checkpoint.
+    for format in [FORMAT_VERSION - 1, FORMAT_VERSION + 1] {
+        let mut other = good.clone();
+        other[8..12].copy_from_slice(&format.to_le_bytes());
+        let e = Checkpoint::from_bytes(&other, path).unwrap_err();
+        assert!(matches!(e, CheckpointError::Version { .. }), "{e}");
+        assert!(e.to_string().contains("resume it with that version"), "{e}");
+    }
     let mut other = good.clone();
     other[8..12].copy_from_slice(&(FORMAT_VERSION + 1).to_le_bytes());
-    let e = Checkpoint::from_bytes(&other, path).unwrap_err();
-    assert!(matches!(e, CheckpointError::Version { .. }), "{e}");
-    assert!(e.to_string().contains("resume it with that version"), "{e}");
     let mut other = good.clone();
     other[14] = b'9';
     assert!(matches!(

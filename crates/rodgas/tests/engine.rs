@@ -450,3 +450,92 @@ fn from_state_rejects_states_that_do_not_fit() {
     };
     assert!(Engine::from_state(&free, &c, bad, HeapQueue::default()).is_err());
 }
+
+/// Simulated time is origin + step x tau (one product, one sum) after any
+/// number of steps, from a state whose time is not 0 too, and after a
+/// snapshot that puts the step counter at 2^40; the running sum of tau it
+/// replaces differs from it in the last bits (checked, so the comparison
+/// can tell the two apart). A snapshot whose time is not origin + step x
+/// tau is refused.
+#[test]
+fn time_is_origin_plus_step_count_times_tau() {
+    let p = Params {
+        n: 16,
+        ..Params::default()
+    };
+    let dt = 0.01;
+    let c = controls(dt, 3);
+    let start = Engine::new(&p, &c).unwrap().state().clone();
+    for origin in [0.0, 12.3] {
+        let s = State {
+            time: origin,
+            ..start.clone()
+        };
+        let mut e = Engine::from_state(&p, &c, s, HeapQueue::default()).unwrap();
+        assert_eq!(e.time_origin(), origin);
+        let mut sum = origin;
+        for _ in 0..20_000 {
+            e.step().unwrap();
+            sum += dt;
+        }
+        assert_eq!(e.step_count(), 20_000);
+        assert_eq!(e.state().time, origin + 20_000.0 * dt);
+        assert_eq!(e.state().time, e.time_at(20_000));
+        assert_ne!(e.state().time, sum, "the running sum should drift");
+
+        let high = 1u64 << 40;
+        let mut snap = e.snapshot().unwrap();
+        snap.step = high;
+        let mut bad = snap.clone();
+        snap.state.time = origin + high as f64 * dt;
+        let mut e = Engine::<HeapQueue>::from_snapshot(&p, &c, snap).unwrap();
+        let mut sum = e.state().time;
+        for _ in 0..1000 {
+            e.step().unwrap();
+            sum += dt;
+        }
+        assert_eq!(e.state().time, origin + (high + 1000) as f64 * dt);
+        assert_ne!(e.state().time, sum, "the running sum should drift");
+        // The step moved, the time did not: not a snapshot this engine wrote.
+        bad.state.time = origin + 20_000.0 * dt;
+        let err = Engine::<HeapQueue>::from_snapshot(&p, &c, bad)
+            .err()
+            .expect("a snapshot whose time does not fit its step");
+        assert!(
+            err.to_string().contains("time is not origin + step x dt"),
+            "{err}"
+        );
+    }
+}
+
+/// The Andersen redraw clock starts at the state's time: an engine started
+/// at time 1000 redraws as one started at 0 (the same waits, shifted),
+/// not every rod at once in its first step.
+#[test]
+fn redraw_clock_starts_at_the_state_time() {
+    let p = Params {
+        n: 16,
+        bath: BathKind::Andersen,
+        gamma: 0.0,
+        ..Params::default()
+    };
+    let c = controls(0.01, 5);
+    let start = Engine::new(&p, &c).unwrap().state().clone();
+    let redraws = |origin: f64| {
+        let s = State {
+            time: origin,
+            ..start.clone()
+        };
+        let mut e = Engine::from_state(&p, &c, s, HeapQueue::default()).unwrap();
+        e.step().unwrap();
+        let first = e.counters().andersen_events;
+        for _ in 0..199 {
+            e.step().unwrap();
+        }
+        (first, e.counters().andersen_events)
+    };
+    let (first, total) = redraws(0.0);
+    // N nu tau = 0.16 redraws expected in the first step, N nu 2 = 32 in all.
+    assert!(first < 4 && total > 10, "{first} {total}");
+    assert_eq!(redraws(1000.0), (first, total));
+}

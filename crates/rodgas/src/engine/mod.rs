@@ -182,6 +182,12 @@ pub struct Engine<Q: EventQueue = BucketQueue> {
     noise: Noise,
     state: State,
     step: u64,
+    /// Simulated time at step 0 \[time\]: the state's time when the engine
+    /// was built. After k steps the time is `origin + k as f64 * dt`, one
+    /// rounding from the exact k tau whatever k (a running sum of tau would
+    /// drift by about sqrt(k) ulps of the time, or by k where tau is not
+    /// representable and every addition rounds the same way).
+    origin: f64,
     /// Per-pair schedule counters (lazy invalidation of queued events).
     version: Vec<u32>,
     /// Absolute time of each rod's last collision (for the TC guard).
@@ -229,6 +235,9 @@ pub struct Engine<Q: EventQueue = BucketQueue> {
 pub struct EngineSnapshot {
     pub state: State,
     pub step: u64,
+    /// Simulated time at step 0 \[time\] (the state's time is
+    /// `origin + step as f64 * dt`).
+    pub origin: f64,
     pub counters: Counters,
     version: Vec<u32>,
     last_collision: Vec<f64>,
@@ -320,7 +329,9 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             collisions: params.collisions && n > 1,
         };
         let noise = Noise::new(controls.seed);
-        let redraws = bath.redraws().map(|r| RedrawClock::new(r, n, &noise));
+        let redraws = bath
+            .redraws()
+            .map(|r| RedrawClock::new(r, n, &noise, state.time));
         let mut state = state;
         let rest_frame = bath.removes_mean_kick();
         if rest_frame {
@@ -331,6 +342,7 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             params: params.clone(),
             c,
             noise,
+            origin: state.time,
             state,
             step: 0,
             version: vec![0; n],
@@ -372,6 +384,21 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
     }
     pub fn counters(&self) -> Counters {
         self.counters
+    }
+    /// Bath steps this engine (and the ones it was resumed from) has taken.
+    pub fn step_count(&self) -> u64 {
+        self.step
+    }
+    /// Simulated time at step 0 \[time\]: the state's time when the engine
+    /// was built.
+    pub fn time_origin(&self) -> f64 {
+        self.origin
+    }
+    /// Simulated time after `step` bath steps \[time\]: origin + step tau,
+    /// computed as one product and one sum (so exact to one rounding, not
+    /// a running sum).
+    pub fn time_at(&self, step: u64) -> f64 {
+        self.origin + step as f64 * self.c.dt
     }
     /// Record every collision of each step (for observers that want them).
     pub fn set_record_collisions(&mut self, on: bool) {
@@ -437,8 +464,8 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             self.v_range = velocity_range(&self.state.v);
             self.find_candidates();
         }
-        self.state.time += self.c.dt;
         self.step += 1;
+        self.state.time = self.time_at(self.step);
         self.counters.steps += 1;
         self.counters.collisions += totals.collisions;
         self.counters.fast_collisions += totals.fast;
@@ -466,6 +493,7 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
         Some(EngineSnapshot {
             state: self.state.clone(),
             step: self.step,
+            origin: self.origin,
             counters: self.counters,
             version: self.version.clone(),
             last_collision: self.last_collision.clone(),
@@ -507,7 +535,11 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
         {
             return Err(misfit("redraw clock of another bath or size"));
         }
+        if snap.origin + snap.step as f64 * e.c.dt != e.state.time {
+            return Err(misfit("time is not origin + step x dt"));
+        }
         e.step = snap.step;
+        e.origin = snap.origin;
         e.counters = snap.counters;
         e.version = snap.version;
         e.last_collision = snap.last_collision;
