@@ -499,8 +499,7 @@ fn time_is_origin_plus_step_count_times_tau() {
         // The step moved, the time did not: not a snapshot this engine wrote.
         bad.state.time = origin + 20_000.0 * dt;
         let err = Engine::<HeapQueue>::from_snapshot(&p, &c, bad)
-            .err()
-            .expect("a snapshot whose time does not fit its step");
+            .expect_err("a snapshot whose time does not fit its step");
         assert!(
             err.to_string().contains("time is not origin + step x dt"),
             "{err}"
