@@ -30,8 +30,8 @@
 //! momentum-conserving moves it by orders of magnitude more). The
 //! discrepancy is printed as a centre-of-mass offset in units of sigma.
 //!
-//! The full soak (at least 1e9 collisions per point, about 40 minutes per
-//! point on one core):
+//! The full soak (at least 1e9 collisions per point; on one core about 40
+//! minutes at r = 0.6, 8 at r = 0.1):
 //!
 //! ```text
 //! cargo test --release -p rodgas --test soak -- --ignored --nocapture
@@ -296,7 +296,7 @@ fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
 /// The documented soak: at least 1e9 collisions (`RODGAS_SOAK_COLLISIONS`)
 /// at each restitution of `RODGAS_SOAK_POINTS` (default 0.6 and 0.1).
 #[test]
-#[ignore = "long soak (about 40 minutes per point): cargo test --release -p rodgas --test soak -- --ignored --nocapture"]
+#[ignore = "long soak (about 50 minutes for both points): cargo test --release -p rodgas --test soak -- --ignored --nocapture"]
 fn soak_no_overlap_no_nan() {
     let target = env_or::<f64>("RODGAS_SOAK_COLLISIONS", 1e9) as u64;
     let seed = env_or::<u64>("RODGAS_SOAK_SEED", 1);
