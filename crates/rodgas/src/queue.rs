@@ -210,7 +210,10 @@ impl EventQueue for HeapQueue {
 /// finds the next one with a `trailing_zeros` instead of a loop over empty
 /// buckets whose length the branch predictor cannot guess; events and
 /// their bucket links in one array (one capacity check per push); events
-/// compared as one 128-bit key.
+/// compared as one 128-bit key. A crowded bucket whose events a finer grid
+/// would not spread (a cluster of touching rods, an inelastic collapse:
+/// many events at one time, most of them stale) moves into a binary heap,
+/// so pops stay O(log n) instead of a scan of the whole bucket.
 #[derive(Debug, Clone, Default)]
 pub struct BucketQueue {
     /// Queued events, each with the index of the next one in its bucket;
@@ -229,6 +232,10 @@ pub struct BucketQueue {
     last_bucket: f64,
     current: usize,
     len: usize,
+    /// The bucket whose events live in `hot_heap` instead of its list
+    /// (always the current one while it is not empty).
+    hot: Option<usize>,
+    hot_heap: BinaryHeap<Reverse<u128>>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -262,6 +269,8 @@ impl BucketQueue {
         self.free = NONE;
         self.current = 0;
         self.len = 0;
+        self.hot = None;
+        self.hot_heap.clear();
         self.inv_width = if self.horizon > 0.0 && self.horizon.is_finite() {
             nb as f64 / self.horizon
         } else {
@@ -296,6 +305,22 @@ impl BucketQueue {
         (hi - lo) * self.inv_width > 0.25
     }
 
+    /// Move bucket b's list into the heap: from now on its events are
+    /// pushed to and popped from the heap until it is empty.
+    #[cold]
+    fn make_hot(&mut self, b: usize) {
+        let mut k = self.heads[b];
+        while k != NONE {
+            let Slot { key, next } = self.slots[k as usize];
+            self.hot_heap.push(Reverse(key));
+            self.slots[k as usize].next = self.free;
+            self.free = k;
+            k = next;
+        }
+        self.heads[b] = NONE;
+        self.hot = Some(b);
+    }
+
     /// Four times as many buckets, when a pop had to scan a crowded bucket:
     /// the expected count was far too low, or the events crowd near the
     /// present (a step much longer than the time between collisions). Keeps
@@ -303,6 +328,7 @@ impl BucketQueue {
     #[cold]
     fn grow(&mut self) {
         let mut live = Vec::with_capacity(self.len);
+        live.extend(self.hot_heap.drain().map(|Reverse(key)| key));
         for b in self.current..self.heads.len() {
             let mut k = self.heads[b];
             while k != NONE {
@@ -337,6 +363,11 @@ impl EventQueue for BucketQueue {
             self.begin(0.0, 0);
         }
         let b = self.bucket(e.time());
+        if self.hot == Some(b) {
+            self.hot_heap.push(Reverse(e.key()));
+            self.len += 1;
+            return;
+        }
         let slot = Slot {
             key: e.key(),
             next: self.heads[b],
@@ -368,6 +399,15 @@ impl EventQueue for BucketQueue {
         }
         let b = word * 64 + bits.trailing_zeros() as usize;
         self.current = b;
+        if self.hot == Some(b) {
+            let Reverse(key) = self.hot_heap.pop().expect("the hot bucket is not empty");
+            if self.hot_heap.is_empty() {
+                self.hot = None;
+                self.occupied[word] &= !(1 << (b % 64));
+            }
+            self.len -= 1;
+            return Some(Event::from_key(key));
+        }
         // The minimum of the bucket's list, and the link that points to it.
         let head = self.heads[b];
         let (mut best, mut best_prev) = (head, NONE);
@@ -394,8 +434,12 @@ impl EventQueue for BucketQueue {
         self.slots[best as usize].next = self.free;
         self.free = best;
         self.len -= 1;
-        if scanned > CROWDED && self.heads.len() < MAX_BUCKETS && self.splittable(b) {
-            self.grow();
+        if scanned > CROWDED {
+            if self.heads.len() < MAX_BUCKETS && self.splittable(b) {
+                self.grow();
+            } else {
+                self.make_hot(b);
+            }
         }
         Some(Event::from_key(key))
     }
@@ -406,6 +450,8 @@ impl EventQueue for BucketQueue {
         self.free = NONE;
         self.current = 0;
         self.len = 0;
+        self.hot = None;
+        self.hot_heap.clear();
     }
     fn len(&self) -> usize {
         self.len
@@ -660,6 +706,39 @@ mod tests {
         let a = Event::andersen(0.25, 7);
         assert_eq!(a.kind(), EventKind::Andersen { rod: 7 });
         assert_eq!(a.time(), 0.25);
+    }
+
+    /// Thousands of events at one time (a cluster of touching rods), with
+    /// pushes between pops: the crowded bucket cannot be split, moves into
+    /// the heap, and pops in the reference order; the queue then goes on
+    /// with its buckets.
+    #[test]
+    fn crowded_bucket_moves_into_the_heap() {
+        let mut b = BucketQueue::default();
+        let mut s = SortedVecQueue::default();
+        b.begin_step(&LoopPlan::ring(1.0, 4, 50));
+        fn both(b: &mut BucketQueue, s: &mut SortedVecQueue, e: Event) {
+            b.push(e);
+            s.push(e);
+        }
+        for k in 0..2000u32 {
+            both(&mut b, &mut s, Event::collision(0.25, k % 50, k));
+        }
+        both(&mut b, &mut s, Event::collision(0.75, 3, 0));
+        let mut popped = 0;
+        while let Some(e) = s.pop() {
+            assert_eq!(b.pop(), Some(e));
+            popped += 1;
+            if popped == 20 {
+                assert!(b.hot.is_some());
+            }
+            if popped % 3 == 0 && e.time() < 0.5 {
+                both(&mut b, &mut s, Event::collision(0.25, 7, 5000 + popped));
+                both(&mut b, &mut s, Event::collision(0.5, 8, popped));
+            }
+            assert_eq!(b.len(), s.len());
+        }
+        assert!(b.is_empty() && b.hot.is_none());
     }
 
     proptest! {
