@@ -14,25 +14,9 @@ use rodgas::results::Observable;
 use rodgas::theory::{dynamics::msd_ornstein_uhlenbeck, pressure};
 use rodgas::{run, Bath, Controls, Engine, EngineError, Estimate, Params, State};
 
-/// |value - expected| < 6 stderr and < `rel` relative.
-fn assert_close(name: &str, e: Estimate, expected: f64, rel: f64) {
-    let z = e.z(expected);
-    eprintln!(
-        "{name}: {:.6e} ± {:.3e} vs {expected:.6e} (z = {z:.2})",
-        e.mean, e.stderr
-    );
-    assert!(
-        e.stderr > 0.0 && e.stderr.is_finite(),
-        "{name}: bad stderr {}",
-        e.stderr
-    );
-    assert!(z.abs() < 6.0, "{name}: z = {z}");
-    assert!(
-        ((e.mean - expected) / expected).abs() < rel,
-        "{name}: {} vs {expected}: relative error above {rel}",
-        e.mean
-    );
-}
+#[path = "common/close.rs"]
+mod close;
+use close::assert_close;
 
 /// The thermodynamic scalars of a run (Thermo only).
 fn scalars(p: &Params, c: &Controls) -> (run::RunOutcome, impl Fn(Observable) -> Estimate) {

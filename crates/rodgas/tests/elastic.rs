@@ -7,35 +7,15 @@ use rodgas::observe::{Observer, ObserverConfig, Thermo};
 use rodgas::results::Observable;
 use rodgas::{run, BathKind, Controls, Estimate, Params};
 
+#[path = "common/close.rs"]
+mod close;
+use close::assert_close;
+
 fn scalars(p: &Params, c: &Controls) -> impl Fn(Observable) -> Estimate {
     let layout = run::layout(p, c).unwrap();
     let mut thermo = Thermo::new(&layout);
     let out = run::run(p, c, &mut [&mut thermo as &mut dyn Observer], |_| true).unwrap();
     move |o: Observable| out.get(o).unwrap_or_else(|| panic!("no {o}"))
-}
-
-/// |value - expected| < 6 stderr and < `rel` relative (HOOMD's assert_close).
-fn assert_close(name: &str, e: Estimate, expected: f64, rel: f64) {
-    let z = e.z(expected);
-    eprintln!(
-        "{name}: {:.6} ± {:.6} vs {expected:.6} (z = {z:.2})",
-        e.mean, e.stderr
-    );
-    assert!(
-        e.stderr > 0.0 && e.stderr.is_finite(),
-        "{name}: bad stderr {}",
-        e.stderr
-    );
-    assert!(
-        z.abs() < 6.0,
-        "{name}: {} ± {} vs {expected}, z = {z}",
-        e.mean,
-        e.stderr
-    );
-    assert!(
-        ((e.mean - expected) / expected).abs() < rel,
-        "{name}: relative error above {rel}"
-    );
 }
 
 /// Exact results for N elastic rods on a ring at temperature T (DESIGN §4):
