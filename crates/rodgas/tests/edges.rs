@@ -8,27 +8,16 @@
 //! standard error and a relative bound; each says where its expected value
 //! comes from.
 
-use rodgas::observe::{Observer, Thermo};
 use rodgas::queue::{EventQueue, HeapQueue, SortedVecQueue};
 use rodgas::results::Observable;
 use rodgas::theory::{dynamics::msd_ornstein_uhlenbeck, pressure};
 use rodgas::{run, Bath, Controls, Engine, EngineError, Estimate, Params, State};
 
-#[path = "common/close.rs"]
-mod close;
-use close::assert_close;
+#[path = "common/physics.rs"]
+mod physics;
+use physics::{assert_close, scalars};
 
-/// The thermodynamic scalars of a run (Thermo only).
-fn scalars(p: &Params, c: &Controls) -> (run::RunOutcome, impl Fn(Observable) -> Estimate) {
-    let layout = run::layout(p, c).unwrap();
-    let mut thermo = Thermo::new(&layout);
-    let out = run::run(p, c, &mut [&mut thermo as &mut dyn Observer], |_| true).unwrap();
-    let o = out.clone();
-    (out, move |k: Observable| {
-        o.get(k).unwrap_or_else(|| panic!("no {k}"))
-    })
-}
-
+/// Controls with a fixed or automatic step, the default 32 blocks.
 fn controls(dt: Option<f64>, warmup: f64, time: f64, seed: u64) -> Controls {
     Controls {
         dt,
@@ -627,7 +616,11 @@ fn one_rod_tiny_friction_is_exact_ou() {
 
 /// One rod at gamma = 1e6 with gamma tau = 1000: each step draws a fresh
 /// Maxwellian velocity (e^{-gamma tau} = 0): m <v^2> = T_b, successive
-/// velocities uncorrelated, each step's displacement v_k/gamma.
+/// velocities uncorrelated, each step's displacement v_k/gamma. (The
+/// velocity process is exact for any gamma tau; the displacement is not:
+/// the scheme moves a rod by v_k phi(tau), variance T_b/(m gamma^2) per
+/// step, where the OU process diffuses 2 T_b tau/(m gamma). Hence the
+/// automatic tau <= 0.002/gamma, tested next.)
 #[test]
 fn one_rod_huge_friction_redraws_the_velocity() {
     let (gamma, dt) = (1e6, 1e-3);
@@ -656,6 +649,45 @@ fn one_rod_huge_friction_redraws_the_velocity() {
     let c = Estimate::of_samples(&vv);
     eprintln!("<v_k v_k+1> = {} ± {}", c.mean, c.stderr);
     assert!(c.z(0.0).abs() < 6.0 && c.mean.abs() < 0.03);
+}
+
+/// One rod at gamma = 1e6 with the automatic bath step (tau = 0.002/gamma =
+/// 2e-9): the MSD is the exact OU one (Uhlenbeck & Ornstein, Phys. Rev.
+/// 36, 823 (1930)) at gamma t = 1 and 10, over 400 rods (one per seed).
+#[test]
+fn one_rod_huge_friction_automatic_step_diffuses() {
+    let gamma = 1e6;
+    let p = Params {
+        n: 1,
+        length: 10.0,
+        gamma,
+        ..Params::default()
+    };
+    let dt = controls(None, 0.0, 1.0, 0).resolved_dt(&p);
+    assert!((dt * gamma - 0.002).abs() < 1e-15);
+    let lags = [500usize, 5000];
+    let mut dx2 = vec![Vec::new(); lags.len()];
+    for seed in 0..400 {
+        let mut e = Engine::new(&p, &controls(None, 0.0, 1.0, 2000 + seed)).unwrap();
+        let x0 = e.state().x[0];
+        let mut done = 0;
+        for (k, &lag) in lags.iter().enumerate() {
+            while done < lag {
+                e.step().unwrap();
+                done += 1;
+            }
+            dx2[k].push((e.state().x[0] - x0).powi(2));
+        }
+    }
+    for (k, &lag) in lags.iter().enumerate() {
+        let t = lag as f64 * dt;
+        assert_close(
+            &format!("MSD(gamma t = {})", gamma * t),
+            Estimate::of_samples(&dx2[k]),
+            msd_ornstein_uhlenbeck(t, 1.0, 1.0, gamma),
+            0.3,
+        );
+    }
 }
 
 /// Many rods (rho sigma = 0.98) at gamma tau = 1000 (gamma = 1e3 and 1e6): the rods stop

@@ -3,20 +3,13 @@
 //! check is a z-score against the block-averaged standard error plus a
 //! relative bound.
 
-use rodgas::observe::{Observer, ObserverConfig, Thermo};
+use rodgas::observe::ObserverConfig;
 use rodgas::results::Observable;
 use rodgas::{run, BathKind, Controls, Estimate, Params};
 
-#[path = "common/close.rs"]
-mod close;
-use close::assert_close;
-
-fn scalars(p: &Params, c: &Controls) -> impl Fn(Observable) -> Estimate {
-    let layout = run::layout(p, c).unwrap();
-    let mut thermo = Thermo::new(&layout);
-    let out = run::run(p, c, &mut [&mut thermo as &mut dyn Observer], |_| true).unwrap();
-    move |o: Observable| out.get(o).unwrap_or_else(|| panic!("no {o}"))
-}
+#[path = "common/physics.rs"]
+mod physics;
+use physics::{assert_close, scalars};
 
 /// Exact results for N elastic rods on a ring at temperature T (DESIGN §4):
 /// P = T (1/L + (N-1)/(L - N sigma)) from the configurational integral
@@ -25,7 +18,7 @@ fn scalars(p: &Params, c: &Controls) -> impl Fn(Observable) -> Estimate {
 /// of one gap, (N-1)/F, times the mean approach speed of two Maxwellians
 /// sqrt(T/(pi m))); kurtosis 3; energy fluctuation 2/N.
 fn check_equilibrium(p: &Params, c: &Controls, rel: f64) {
-    let s = scalars(p, c);
+    let (_, s) = scalars(p, c);
     let (n, t) = (p.n as f64, p.bath_temperature);
     let f = p.free_length();
     assert_close("temperature", s(Observable::Temperature), t, rel);
@@ -123,7 +116,7 @@ fn free_mode_is_exact_ou() {
         seed: 14,
         ..Controls::default()
     };
-    let s = scalars(&p, &c);
+    let (_, s) = scalars(&p, &c);
     assert_close("temperature", s(Observable::Temperature), 1.0, 0.01);
     assert_close("kurtosis", s(Observable::Kurtosis), 3.0, 0.01);
     assert_close(
