@@ -2,7 +2,8 @@
 //! people, and the readable table of a run on stdout. The run folder itself
 //! (summary.json, NAME.csv, NAME.npy) is written by `rodgas::results`.
 
-use rodgas::results::Summary;
+use rodgas::results::{ObservableEntry, Summary};
+use rodgas::stats::blocking::LONG_ENOUGH;
 use rodgas::Params;
 use std::fmt::Write as _;
 
@@ -109,7 +110,46 @@ pub fn render(summary: &Summary) -> String {
     );
     for (name, o) in summary.observables.iter() {
         let (m, e) = fmt_estimate(o.mean, o.stderr);
-        let _ = writeln!(s, "{name:w$}  {m:>14} ± {e:<12}  {}", o.unit);
+        let mark = if o.is_unreliable() { "  *" } else { "" };
+        let _ = writeln!(s, "{name:w$}  {m:>14} ± {e:<12}  {}{mark}", o.unit);
+    }
+    if let Some(w) = unreliable_warning(summary) {
+        let _ = writeln!(s, "\n{w}");
     }
     s
+}
+
+/// One line naming the observables (marked `*` in the table) whose default
+/// blocks are shorter than [`LONG_ENOUGH`] correlation times, and the run
+/// length that would make them long enough; `None` when there are none.
+pub fn unreliable_warning(summary: &Summary) -> Option<String> {
+    let bad: Vec<(&str, &ObservableEntry)> = summary
+        .observables
+        .iter()
+        .filter(|(_, o)| o.is_unreliable())
+        .collect();
+    if bad.is_empty() {
+        return None;
+    }
+    let r = &summary.run.info;
+    let tau = bad
+        .iter()
+        .filter_map(|(_, o)| o.correlation_time)
+        .fold(0.0f64, f64::max);
+    // Blocks of LONG_ENOUGH tau each; a tau at the run length is a lower bound.
+    let at_bound = tau >= 0.999 * r.production_time;
+    let need = LONG_ENOUGH * tau * r.blocks as f64;
+    Some(format!(
+        "warning: blocks of {} are shorter than {} correlation times (up to {}{}) for {} \
+         observable(s) marked *: {}; their stderr comes from longer blocks or the blocking fit \
+         and may still be too small: run longer (--time {}{} or more)",
+        fmt_short(r.production_time / r.blocks as f64),
+        LONG_ENOUGH,
+        if at_bound { "at least " } else { "" },
+        fmt_human(tau),
+        bad.len(),
+        bad.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", "),
+        if at_bound { "well over " } else { "" },
+        fmt_human(need),
+    ))
 }

@@ -42,6 +42,10 @@ impl Layout {
     pub fn production_time(&self) -> f64 {
         self.production_steps() as f64 * self.dt
     }
+    /// The blocks and their sub-blocks ([`crate::stats::blocking`]).
+    pub fn grid(&self) -> crate::stats::Grid {
+        crate::stats::Grid::new(self.blocks, self.steps_per_block, self.dt)
+    }
     /// Block of a production step.
     #[inline]
     pub fn block_of(&self, production_step: u64) -> usize {

@@ -5,11 +5,26 @@
 //! the mean of the B block values; ratios and other non-linear functions of
 //! means get a delete-one-block jackknife error (Efron & Stein 1981; see
 //! Flyvbjerg & Petersen, J. Chem. Phys. 91, 461 (1989) for block averaging).
-//! Blocks much longer than the correlation time make the error honest.
+//! Blocks much longer than the correlation time make the error honest;
+//! [`blocking`] checks that from finer sub-blocks and gives the error from
+//! longer blocks where they are not ([`BlockAverager::mean_checked`],
+//! [`BlockAverager::jackknife_checked`]).
 
 use serde::{Deserialize, Serialize};
 
+pub mod blocking;
 pub mod fit;
+
+pub use blocking::{Check, Grid};
+
+/// An estimate with the blocking analysis of its error: `value.stderr` is
+/// the error to report (the default blocks' one where they are reliable).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Checked {
+    pub value: Estimate,
+    /// `None` where the levels could not be fitted (too few blocks).
+    pub check: Option<Check>,
+}
 
 /// A mean and its standard error, in the units of the quantity.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -43,21 +58,29 @@ impl Estimate {
     }
 }
 
-/// Block means of several time series sampled together.
+/// Block means of several time series sampled together, and the same sums
+/// over the sub-blocks of [`Grid`] for the blocking analysis.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BlockAverager {
     width: usize,
     sums: Vec<f64>,
     count: Vec<u64>,
+    grid: Grid,
+    fine_sums: Vec<f64>,
+    fine_count: Vec<u64>,
 }
 
 impl BlockAverager {
-    /// `width` series, `n_blocks` blocks.
-    pub fn new(width: usize, n_blocks: usize) -> Self {
+    /// `width` series on the blocks of `grid`.
+    pub fn new(width: usize, grid: Grid) -> Self {
+        let (n, fine) = (grid.blocks, grid.fine_blocks());
         Self {
             width,
-            sums: vec![0.0; width * n_blocks],
-            count: vec![0; n_blocks],
+            sums: vec![0.0; width * n],
+            count: vec![0; n],
+            grid,
+            fine_sums: vec![0.0; width * fine],
+            fine_count: vec![0; fine],
         }
     }
 
@@ -65,15 +88,23 @@ impl BlockAverager {
         self.count.len()
     }
 
-    /// Add one sample of every series to block `block`.
+    /// Add one sample of every series, taken at production step `step`,
+    /// to block `block`.
     #[inline]
-    pub fn push(&mut self, block: usize, values: &[f64]) {
+    pub fn push(&mut self, block: usize, step: u64, values: &[f64]) {
         debug_assert_eq!(values.len(), self.width);
-        let row = &mut self.sums[block * self.width..(block + 1) * self.width];
+        let w = self.width;
+        let row = &mut self.sums[block * w..(block + 1) * w];
         for (s, v) in row.iter_mut().zip(values) {
             *s += v;
         }
         self.count[block] += 1;
+        let fine = self.grid.fine_of(block, step);
+        let row = &mut self.fine_sums[fine * w..(fine + 1) * w];
+        for (s, v) in row.iter_mut().zip(values) {
+            *s += v;
+        }
+        self.fine_count[fine] += 1;
     }
 
     /// Means of every series in each non-empty block.
@@ -100,6 +131,60 @@ impl BlockAverager {
     /// A function of the series means, with a delete-one-block jackknife error.
     pub fn jackknife(&self, f: impl Fn(&[f64]) -> f64) -> Estimate {
         jackknife(&self.block_means(), f)
+    }
+
+    /// The blocking levels of f of the series means, finest first
+    /// ([`blocking::levels`]).
+    pub fn levels(&self, f: &impl Fn(&[f64]) -> f64) -> Vec<blocking::Level> {
+        let w = self.width;
+        let rows: Vec<Vec<f64>> = self
+            .fine_count
+            .iter()
+            .enumerate()
+            .map(|(k, &c)| {
+                self.fine_sums[k * w..(k + 1) * w]
+                    .iter()
+                    .map(|s| if c > 0 { s / c as f64 } else { 0.0 })
+                    .collect()
+            })
+            .collect();
+        blocking::levels(&rows, &self.fine_count, self.grid.sub_block_time, f)
+    }
+
+    /// `reported` (f over the default blocks) checked by the blocking
+    /// analysis of f.
+    fn checked(&self, reported: Estimate, f: impl Fn(&[f64]) -> f64) -> Checked {
+        let mut levels = self.levels(&f);
+        let at = self.grid.block_level();
+        // The time covered: every sub-block up to the last with samples.
+        let covered = self
+            .fine_count
+            .iter()
+            .rposition(|&c| c > 0)
+            .map_or(0, |k| k + 1);
+        let total = covered as f64 * self.grid.sub_block_time;
+        if let Some(l) = levels.get_mut(at) {
+            l.stderr = reported.stderr;
+        }
+        let check = blocking::check(&levels, at, total);
+        let stderr = match check {
+            Some(c) if !c.reliable => c.stderr,
+            _ => reported.stderr,
+        };
+        Checked {
+            value: Estimate::new(reported.mean, stderr),
+            check,
+        }
+    }
+
+    /// [`Self::mean`] with its error checked ([`blocking`]).
+    pub fn mean_checked(&self, j: usize) -> Checked {
+        self.checked(self.mean(j), |m| m[j])
+    }
+
+    /// [`Self::jackknife`] with its error checked ([`blocking`]).
+    pub fn jackknife_checked(&self, f: impl Fn(&[f64]) -> f64) -> Checked {
+        self.checked(self.jackknife(&f), f)
     }
 }
 
@@ -507,9 +592,9 @@ mod tests {
 
     #[test]
     fn block_mean_of_constant_series_has_zero_error() {
-        let mut b = BlockAverager::new(2, 4);
+        let mut b = BlockAverager::new(2, Grid::new(4, 10, 1.0));
         for i in 0..40 {
-            b.push(i / 10, &[2.0, i as f64]);
+            b.push(i / 10, i as u64, &[2.0, i as f64]);
         }
         assert_eq!(b.mean(0), Estimate::new(2.0, 0.0));
         // block means 4.5, 14.5, 24.5, 34.5: mean 19.5, sd 12.91, se 6.455

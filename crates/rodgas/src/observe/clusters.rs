@@ -85,7 +85,7 @@ impl Clusters {
             sort,
             sizes: vec![Vec::new(); layout.blocks],
             configurations: vec![0; layout.blocks],
-            scalars: BlockAverager::new(4, layout.blocks),
+            scalars: BlockAverager::new(4, layout.grid()),
             rods: 0,
             gaps: Vec::new(),
             found: Vec::new(),
@@ -99,7 +99,9 @@ impl Clusters {
     }
 
     /// Add one configuration given by its gaps (as in [`cluster_sizes`]).
-    pub fn add_gaps(&mut self, block: usize, gaps: &[f64]) {
+    /// `step` is the production step (it places the configuration in a
+    /// sub-block for the blocking analysis).
+    pub fn add_gaps(&mut self, block: usize, step: u64, gaps: &[f64]) {
         let mut found = std::mem::take(&mut self.found);
         cluster_sizes(gaps, self.threshold, &mut found);
         let n = gaps.len();
@@ -119,6 +121,7 @@ impl Clusters {
         let joined = gaps.iter().filter(|&&g| g < self.threshold).count();
         self.scalars.push(
             block,
+            step,
             &[
                 found.len() as f64,
                 sum_sq / n as f64,
@@ -170,20 +173,20 @@ impl Observer for Clusters {
         } else {
             gaps.extend((0..n).map(|i| state.gap(i)));
         }
-        self.add_gaps(step.block, &gaps);
+        self.add_gaps(step.block, step.step, &gaps);
         self.gaps = gaps;
     }
 
     fn report(&self, _p: &Params, _layout: &Layout) -> Report {
         let n = self.rods as f64;
         let mut r = Report::default();
-        r.push(
+        r.push_checked(
             Observable::MeanClusterSize,
-            self.scalars.jackknife(|m| n / m[0]),
+            self.scalars.jackknife_checked(|m| n / m[0]),
         );
-        r.push(Observable::ClusterSizeRodMean, self.scalars.mean(1));
-        r.push(Observable::LargestClusterSize, self.scalars.mean(2));
-        r.push(Observable::JoinedFraction, self.scalars.mean(3));
+        r.push_checked(Observable::ClusterSizeRodMean, self.scalars.mean_checked(1));
+        r.push_checked(Observable::LargestClusterSize, self.scalars.mean_checked(2));
+        r.push_checked(Observable::JoinedFraction, self.scalars.mean_checked(3));
         let max_size = self.sizes.iter().map(Vec::len).max().unwrap_or(0);
         let rows = self.block_rows(max_size);
         let mut fraction = Vec::with_capacity(max_size);

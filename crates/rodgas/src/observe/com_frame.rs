@@ -65,7 +65,7 @@ impl ComFrame {
     pub fn new(layout: &Layout, max_speed: f64, bins: usize, every: u64) -> Self {
         assert!(max_speed > 0.0 && bins > 0 && every > 0);
         Self {
-            blocks: BlockAverager::new(WIDTH, layout.blocks),
+            blocks: BlockAverager::new(WIDTH, layout.grid()),
             hist: BlockedHistogram::new(-max_speed, max_speed, bins, layout.blocks),
             max_speed,
             every,
@@ -93,6 +93,7 @@ impl Observer for ComFrame {
         let e = 0.5 * state.mass * s2;
         self.blocks.push(
             step.block,
+            step.step,
             &[
                 s2 / n,
                 s4 / n,
@@ -114,29 +115,29 @@ impl Observer for ComFrame {
         let coll = p.sigma / p.length;
         let b = &self.blocks;
         let mut r = Report::default();
-        r.push(
+        r.push_checked(
             Observable::TemperatureComFrame,
-            b.jackknife(|m| mass * m[C2]),
+            b.jackknife_checked(|m| mass * m[C2]),
         );
-        r.push(
+        r.push_checked(
             Observable::CentreOfMassTemperature,
-            b.jackknife(|m| n * mass * m[V2]),
+            b.jackknife_checked(|m| n * mass * m[V2]),
         );
-        r.push(
+        r.push_checked(
             Observable::PressureComFrame,
-            b.jackknife(|m| rho * mass * m[C2] + coll * m[IMPULSE_RATE]),
+            b.jackknife_checked(|m| rho * mass * m[C2] + coll * m[IMPULSE_RATE]),
         );
-        r.push(
+        r.push_checked(
             Observable::PressureKineticComFrame,
-            b.jackknife(|m| rho * mass * m[C2]),
+            b.jackknife_checked(|m| rho * mass * m[C2]),
         );
-        r.push(
+        r.push_checked(
             Observable::KurtosisComFrame,
-            b.jackknife(|m| m[C4] / (m[C2] * m[C2])),
+            b.jackknife_checked(|m| m[C4] / (m[C2] * m[C2])),
         );
-        r.push(
+        r.push_checked(
             Observable::EnergyFluctuationComFrame,
-            b.jackknife(|m| (m[E2] - m[E] * m[E]) / (m[E] * m[E])),
+            b.jackknife_checked(|m| (m[E2] - m[E] * m[E]) / (m[E] * m[E])),
         );
         let d = self.hist.finish();
         let var = b.mean(C2).mean;

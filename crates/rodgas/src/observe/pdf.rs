@@ -49,7 +49,7 @@ impl VelocityPdf {
         assert!(max_speed > 0.0 && bins > 0 && every > 0);
         Self {
             hist: BlockedHistogram::new(-max_speed, max_speed, bins, layout.blocks),
-            moments: BlockAverager::new(5, layout.blocks),
+            moments: BlockAverager::new(5, layout.grid()),
             max_speed,
             every,
         }
@@ -83,6 +83,7 @@ impl Observer for VelocityPdf {
         let n = state.n() as f64;
         self.moments.push(
             step.block,
+            step.step,
             &[s[0] / n, s[1] / n, s[2] / n, s[3] / n, outside as f64 / n],
         );
     }
@@ -96,9 +97,12 @@ impl Observer for VelocityPdf {
             Observable::VelocityMoment4,
         ];
         for (k, o) in moments.into_iter().enumerate() {
-            r.push(o, self.moments.mean(k));
+            r.push_checked(o, self.moments.mean_checked(k));
         }
-        r.push(Observable::VelocityPdfOutsideFraction, self.moments.mean(4));
+        r.push_checked(
+            Observable::VelocityPdfOutsideFraction,
+            self.moments.mean_checked(4),
+        );
         let d = self.hist.finish();
         let mean = self.moments.mean(0).mean;
         let var = self.moments.mean(1).mean - mean * mean;
@@ -148,7 +152,7 @@ impl SpacingPdf {
         assert!(hi > lo && bins > 0 && every > 0);
         Self {
             hist: BlockedHistogram::new(lo, hi, bins, layout.blocks),
-            outside: BlockAverager::new(1, layout.blocks),
+            outside: BlockAverager::new(1, layout.grid()),
             lo,
             hi,
             every,
@@ -192,12 +196,16 @@ impl Observer for SpacingPdf {
                 outside += self.add(b, state.spacing(i));
             }
         }
-        self.outside.push(b, &[outside as f64 / n as f64]);
+        self.outside
+            .push(b, step.step, &[outside as f64 / n as f64]);
     }
 
     fn report(&self, _p: &Params, _layout: &Layout) -> Report {
         let mut r = Report::default();
-        r.push(Observable::SpacingPdfOutsideFraction, self.outside.mean(0));
+        r.push_checked(
+            Observable::SpacingPdfOutsideFraction,
+            self.outside.mean_checked(0),
+        );
         let d = self.hist.finish();
         r.push_table(Table::new(
             TableKind::SpacingPdf,

@@ -5,7 +5,7 @@ use super::{Layout, Observer, StepInfo};
 use crate::params::Params;
 use crate::results::{Observable, Report};
 use crate::state::State;
-use crate::stats::{BlockAverager, Estimate};
+use crate::stats::{BlockAverager, Check, Checked, Estimate};
 
 // Series sampled once per bath step.
 const T_TIME: usize = 0; // kinetic_integral / (N dt) = time average of m v^2 over the step
@@ -32,7 +32,7 @@ pub struct Thermo {
 impl Thermo {
     pub fn new(layout: &Layout) -> Self {
         Self {
-            blocks: BlockAverager::new(WIDTH, layout.blocks),
+            blocks: BlockAverager::new(WIDTH, layout.grid()),
             row: [0.0; WIDTH],
         }
     }
@@ -77,7 +77,7 @@ impl Observer for Thermo {
             step.n_fast_collisions as f64 / (n * step.dt),
             step.impulse_sum / step.dt,
         ];
-        self.blocks.push(step.block, &self.row);
+        self.blocks.push(step.block, step.step, &self.row);
     }
 
     fn report(&self, p: &Params, _layout: &Layout) -> Report {
@@ -86,40 +86,50 @@ impl Observer for Thermo {
         let b = &self.blocks;
         let mut r = Report::default();
         let mass = p.mass;
-        r.push(Observable::Temperature, b.jackknife(|m| mass * m[V2]));
-        r.push(
+        r.push_checked(
+            Observable::Temperature,
+            b.jackknife_checked(|m| mass * m[V2]),
+        );
+        r.push_checked(
             Observable::Pressure,
-            b.jackknife(|m| rho * mass * m[V2] + coll * m[IMPULSE_RATE]),
+            b.jackknife_checked(|m| rho * mass * m[V2] + coll * m[IMPULSE_RATE]),
         );
-        r.push(
+        r.push_checked(
             Observable::PressureKinetic,
-            b.jackknife(|m| rho * mass * m[V2]),
+            b.jackknife_checked(|m| rho * mass * m[V2]),
         );
-        r.push(
+        r.push_checked(
             Observable::PressureCollisional,
-            b.jackknife(|m| coll * m[IMPULSE_RATE]),
+            b.jackknife_checked(|m| coll * m[IMPULSE_RATE]),
         );
         // Each collision counted once: M_c/(N t_obs).
-        let rate = b.mean(RATE);
-        r.push(Observable::CollisionRate, rate);
+        let rate = b.mean_checked(RATE);
+        r.push_checked(Observable::CollisionRate, rate);
         // Each collision counted for both rods: 2 M_c/(N t_obs), the rate
         // at which one rod collides (doubling is exact in floating point).
-        r.push(
+        let (v, check) = (rate.value, rate.check);
+        r.push_checked(
             Observable::RodCollisionRate,
-            Estimate::new(2.0 * rate.mean, 2.0 * rate.stderr),
+            Checked {
+                value: Estimate::new(2.0 * v.mean, 2.0 * v.stderr),
+                check: check.map(|c| Check {
+                    stderr: 2.0 * c.stderr,
+                    ..c
+                }),
+            },
         );
-        r.push(Observable::CollisionRateFast, b.mean(FAST_RATE));
-        r.push(
+        r.push_checked(Observable::CollisionRateFast, b.mean_checked(FAST_RATE));
+        r.push_checked(
             Observable::Kurtosis,
-            b.jackknife(|m| m[V4] / (m[V2] * m[V2])),
+            b.jackknife_checked(|m| m[V4] / (m[V2] * m[V2])),
         );
-        r.push(
+        r.push_checked(
             Observable::EnergyFluctuation,
-            b.jackknife(|m| (m[E2] - m[E] * m[E]) / (m[E] * m[E])),
+            b.jackknife_checked(|m| (m[E2] - m[E] * m[E]) / (m[E] * m[E])),
         );
         // Diagnostic: time average of m v^2 along the in-step trajectory
         // (below `temperature` by O(gamma dt) T_b: noise arrives at step ends).
-        r.push(Observable::TemperatureInStepAverage, b.mean(T_TIME));
+        r.push_checked(Observable::TemperatureInStepAverage, b.mean_checked(T_TIME));
         r
     }
 }

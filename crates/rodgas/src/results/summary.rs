@@ -10,7 +10,7 @@ use crate::engine::Counters;
 use crate::observe::ObserverConfig;
 use crate::params::{Controls, Params};
 use crate::run::{RunInfo, RunOutcome};
-use crate::stats::Estimate;
+use crate::stats::{Check, Estimate};
 use serde::de::{MapAccess, Visitor};
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
@@ -103,6 +103,20 @@ pub struct ObservableEntry {
     pub unit: String,
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub meaning: String,
+    /// Whether the default blocks are long enough for this estimate's
+    /// correlation time (absent: not checked; see
+    /// [`crate::stats::blocking`]). Where false, `stderr` comes from longer
+    /// blocks or the fit of the blocking levels.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reliable: Option<bool>,
+    /// Number of blocks `stderr` comes from (absent where it comes from the
+    /// fit, or the error was not checked).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error_blocks: Option<usize>,
+    /// Integrated autocorrelation time of the estimate from the blocking
+    /// fit \[time\] (absent: not checked).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub correlation_time: Option<f64>,
 }
 
 impl ObservableEntry {
@@ -112,7 +126,26 @@ impl ObservableEntry {
             stderr: value.stderr,
             unit: observable.unit().to_string(),
             meaning: observable.meaning().to_string(),
+            reliable: None,
+            error_blocks: None,
+            correlation_time: None,
         }
+    }
+
+    /// An entry with the blocking analysis of its error, if any.
+    pub fn checked(observable: Observable, value: Estimate, check: Option<Check>) -> Self {
+        let mut e = Self::new(observable, value);
+        if let Some(c) = check {
+            e.reliable = Some(c.reliable);
+            e.error_blocks = c.error_blocks;
+            e.correlation_time = c.correlation_time.is_finite().then_some(c.correlation_time);
+        }
+        e
+    }
+
+    /// Whether the error was checked and found unreliable.
+    pub fn is_unreliable(&self) -> bool {
+        self.reliable == Some(false)
     }
 
     pub fn estimate(&self) -> Estimate {
@@ -264,7 +297,7 @@ impl RunFolder {
             for s in report.scalars {
                 observables.push(
                     s.observable.name(),
-                    ObservableEntry::new(s.observable, s.value),
+                    ObservableEntry::checked(s.observable, s.value, s.check),
                 );
             }
             for t in report.tables {
@@ -317,6 +350,9 @@ mod tests {
             stderr: f64::NAN,
             unit: "1".into(),
             meaning: String::new(),
+            reliable: None,
+            error_blocks: None,
+            correlation_time: None,
         };
         let j = serde_json::to_string(&o).unwrap();
         assert_eq!(j, r#"{"mean":1.0,"stderr":null,"unit":"1"}"#);

@@ -2,7 +2,7 @@
 //! run, typed by [`TableKind`] and [`Observable`].
 
 use super::observables::{Observable, TableKind};
-use crate::stats::Estimate;
+use crate::stats::{Check, Checked, Estimate};
 
 /// One column of a table: name, unit and values.
 #[derive(Debug, Clone, PartialEq)]
@@ -79,6 +79,8 @@ impl Table {
 pub struct Scalar {
     pub observable: Observable,
     pub value: Estimate,
+    /// The blocking analysis of its error, where there is one.
+    pub check: Option<Check>,
 }
 
 /// What an observer reports: scalars with standard errors and tables.
@@ -91,7 +93,28 @@ pub struct Report {
 impl Report {
     /// Add a scalar (its unit is [`Observable::unit`]).
     pub fn push(&mut self, observable: Observable, value: Estimate) {
-        self.scalars.push(Scalar { observable, value });
+        self.scalars.push(Scalar {
+            observable,
+            value,
+            check: None,
+        });
+    }
+
+    /// Add a scalar with the blocking analysis of its error.
+    pub fn push_checked(&mut self, observable: Observable, value: Checked) {
+        self.scalars.push(Scalar {
+            observable,
+            value: value.value,
+            check: value.check,
+        });
+    }
+
+    /// The scalars whose default blocks are too short for their
+    /// correlation time ([`crate::stats::blocking`]).
+    pub fn unreliable(&self) -> impl Iterator<Item = &Scalar> {
+        self.scalars
+            .iter()
+            .filter(|s| s.check.is_some_and(|c| !c.reliable))
     }
 
     /// Add a table.

@@ -1,0 +1,189 @@
+//! Coverage of the checked error bars (rodgas::stats::blocking): over many
+//! seeds of short runs, the fraction of |z| > 2 of T_g against its exact
+//! value. Exact values: elastic rods (r = 1) in a Kramers bath have the
+//! Maxwell distribution at T_b for any N (the bath's fixed point; paper
+//! Sec. II), so T_g = m <v^2> = T_b in the lab frame, snapshots after
+//! every bath step (where the piecewise-exact OU scheme samples the exact
+//! velocity process, see observe::thermo).
+
+use rodgas::observe::{Layout, Observer, StepInfo, Thermo};
+use rodgas::results::{Observable, Report};
+use rodgas::state::State;
+use rodgas::stats::{BlockAverager, Checked, Estimate};
+use rodgas::{run, Controls, Params};
+
+/// m (1/N) sum v^2 after every bath step, block-averaged as Thermo does.
+struct Tg {
+    blocks: BlockAverager,
+}
+
+impl Observer for Tg {
+    fn name(&self) -> &str {
+        "tg"
+    }
+    fn observe(&mut self, s: &State, step: &StepInfo) {
+        let v2 = s.v.iter().map(|v| v * v).sum::<f64>() / s.n() as f64;
+        self.blocks.push(step.block, step.step, &[s.mass * v2]);
+    }
+    fn report(&self, _: &Params, _: &Layout) -> Report {
+        Report::default()
+    }
+    fn save(&self) -> Vec<u8> {
+        Vec::new()
+    }
+    fn restore(&mut self, _: &[u8]) -> Result<(), rodgas::observe::RestoreError> {
+        Ok(())
+    }
+}
+
+struct One {
+    old: Estimate,
+    new: Checked,
+}
+
+fn one_run(p: &Params, c: &Controls) -> One {
+    let lay = run::layout(p, c).unwrap();
+    let mut thermo = Thermo::new(&lay);
+    let mut tg = Tg {
+        blocks: BlockAverager::new(1, lay.grid()),
+    };
+    let out = run::run(p, c, &mut [&mut thermo, &mut tg], |_| true).unwrap();
+    let new = tg.blocks.jackknife_checked(|m| m[0]);
+    // Thermo reports the same estimate through the same path.
+    // (summed in another order: equal to rounding).
+    let t = out.get(Observable::Temperature).unwrap();
+    assert!(
+        (t.mean - new.value.mean).abs() <= 1e-12 * t.mean,
+        "{t:?} {new:?}"
+    );
+    assert!(
+        (t.stderr - new.value.stderr).abs() <= 1e-9 * t.stderr,
+        "{t:?} {new:?}"
+    );
+    One {
+        old: tg.blocks.jackknife(|m| m[0]),
+        new,
+    }
+}
+
+struct Tally {
+    runs: usize,
+    old: usize,
+    new: usize,
+    unreliable: usize,
+    new_reliable: usize,
+    reliable: usize,
+}
+
+fn tally(p: &Params, c: &Controls, seeds: std::ops::Range<u64>) -> Tally {
+    let mut t = Tally {
+        runs: 0,
+        old: 0,
+        new: 0,
+        unreliable: 0,
+        new_reliable: 0,
+        reliable: 0,
+    };
+    for seed in seeds {
+        let c = Controls { seed, ..c.clone() };
+        let r = one_run(p, &c);
+        let exact = p.bath_temperature;
+        t.runs += 1;
+        t.old += (r.old.z(exact).abs() > 2.0) as usize;
+        let miss = (r.new.value.z(exact).abs() > 2.0) as usize;
+        t.new += miss;
+        if r.new.check.is_some_and(|k| k.reliable) {
+            t.reliable += 1;
+            t.new_reliable += miss;
+        } else {
+            t.unreliable += 1;
+        }
+    }
+    t
+}
+
+fn show(what: &str, t: &Tally) {
+    let f = |k: usize, n: usize| {
+        let p = k as f64 / n.max(1) as f64;
+        format!(
+            "{p:.4} +- {:.4} ({k}/{n})",
+            (p * (1.0 - p) / n.max(1) as f64).sqrt()
+        )
+    };
+    eprintln!(
+        "{what}: old {}, new {}, unreliable {}/{}, new among reliable {}",
+        f(t.old, t.runs),
+        f(t.new, t.runs),
+        t.unreliable,
+        t.runs,
+        f(t.new_reliable, t.reliable)
+    );
+}
+
+fn env(name: &str, default: f64) -> f64 {
+    std::env::var(name)
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
+
+#[test]
+#[ignore]
+fn measure() {
+    let mut p = Params::default();
+    p.n = env("N", 1.0) as usize;
+    p.length = env("L", 10.0);
+    p.restitution = 1.0;
+    let c = Controls {
+        time: env("T", 50.0),
+        warmup: 5.0,
+        ..Controls::default()
+    };
+    let seeds = env("SEEDS", 1000.0) as u64;
+    let t0 = std::time::Instant::now();
+    let t = tally(&p, &c, 1..seeds + 1);
+    show(&format!("N {} L {} T {}", p.n, p.length, c.time), &t);
+    eprintln!("{:.1} s", t0.elapsed().as_secs_f64());
+}
+
+/// A Gaussian AR(1) series with correlation e^{-t/tau} sampled every dt,
+/// mean `mean`, standard deviation `sd`, on the grid of 32 blocks.
+fn gauss_run(seed: u64, steps: u64, dt: f64, tau: f64, sd: f64) -> (Estimate, Checked) {
+    use rand::{rngs::StdRng, SeedableRng};
+    use rand_distr::{Distribution, StandardNormal};
+    let mut rng = StdRng::seed_from_u64(seed);
+    let rho = (-dt / tau).exp();
+    let s = (1.0 - rho * rho).sqrt();
+    let blocks = 32usize;
+    let spb = steps / blocks as u64;
+    let grid = rodgas::stats::Grid::new(blocks, spb, dt);
+    let mut b = BlockAverager::new(1, grid);
+    let mut x: f64 = StandardNormal.sample(&mut rng);
+    for k in 0..spb * blocks as u64 {
+        let e: f64 = StandardNormal.sample(&mut rng);
+        x = rho * x + s * e;
+        b.push(((k / spb) as usize).min(blocks - 1), k, &[1.0 + sd * x]);
+    }
+    (b.jackknife(|m| m[0]), b.jackknife_checked(|m| m[0]))
+}
+
+#[test]
+#[ignore]
+fn measure_gauss() {
+    let seeds = env("SEEDS", 1000.0) as u64;
+    let steps = env("STEPS", 4992.0) as u64;
+    let (mut old, mut new, mut rel, mut rel_miss, mut unrel) = (0, 0, 0, 0, 0);
+    for seed in 1..=seeds {
+        let (o, n) = gauss_run(seed, steps, 0.01, 2.5, 0.1);
+        old += (o.z(1.0).abs() > 2.0) as usize;
+        let miss = (n.value.z(1.0).abs() > 2.0) as usize;
+        new += miss;
+        if n.check.is_some_and(|c| c.reliable) {
+            rel += 1;
+            rel_miss += miss;
+        } else {
+            unrel += 1;
+        }
+    }
+    eprintln!("gauss steps {steps}: old {:.4} new {:.4} (binomial sd {:.4}) unreliable {unrel} reliable misses {rel_miss}/{rel}", old as f64 / seeds as f64, new as f64 / seeds as f64, (0.05 * 0.95 / seeds as f64).sqrt());
+}
