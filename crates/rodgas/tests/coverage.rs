@@ -1,10 +1,18 @@
 //! Coverage of the checked error bars (rodgas::stats::blocking): over many
 //! seeds of short runs, the fraction of |z| > 2 of T_g against its exact
-//! value. Exact values: elastic rods (r = 1) in a Kramers bath have the
-//! Maxwell distribution at T_b for any N (the bath's fixed point; paper
-//! Sec. II), so T_g = m <v^2> = T_b in the lab frame, snapshots after
-//! every bath step (where the piecewise-exact OU scheme samples the exact
-//! velocity process, see observe::thermo).
+//! value, which for honest error bars is P(|Z| > 2) = 4.55%, within the
+//! binomial error sqrt(p (1 - p)/seeds) of the fraction (the bands below
+//! are 3 of them). Exact values: elastic rods (r = 1) in a Kramers bath
+//! have the Maxwell distribution at T_b for any N (the bath's fixed point;
+//! paper Sec. II; equal masses swap velocities in a collision, so the
+//! speeds are those of N independent Ornstein-Uhlenbeck processes), hence
+//! T_g = m <v^2> = T_b in the lab frame, snapshots after every bath step
+//! (where the piecewise-exact OU scheme samples the exact velocity process,
+//! see observe::thermo). The correlation time of v^2 is 1/(2 gamma) = 2.5
+//! (gamma = 0.2), so 50 time units hold about ten effective samples.
+//!
+//! `cargo test --release -p rodgas --test coverage -- --ignored --nocapture`
+//! runs the measurements with other lengths (env N, L, T, SEEDS, STEPS).
 
 use rodgas::observe::{Layout, Observer, StepInfo, Thermo};
 use rodgas::results::{Observable, Report};
@@ -144,6 +152,107 @@ fn measure() {
     let t = tally(&p, &c, 1..seeds + 1);
     show(&format!("N {} L {} T {}", p.n, p.length, c.time), &t);
     eprintln!("{:.1} s", t0.elapsed().as_secs_f64());
+}
+
+/// Two-sided P(|Z| > 2) of the standard normal.
+const P2: f64 = 0.045_500_263_896_358_41;
+
+/// |fraction - P2| within 3 binomial errors of `runs` seeds.
+fn within_band(misses: usize, runs: usize) -> bool {
+    let f = misses as f64 / runs as f64;
+    (f - P2).abs() <= 3.0 * (P2 * (1.0 - P2) / runs as f64).sqrt()
+}
+
+fn paper_point_elastic() -> Params {
+    Params {
+        n: 200,
+        length: 200.0,
+        restitution: 1.0,
+        ..Params::default()
+    }
+}
+
+/// The paper's point (sigma = gamma = 0.2, T_b = 1, rho = 1), elastic,
+/// N = 200, 50 time units, 400 seeds (about 12 s). Measured: the checked
+/// error 23/400 = 5.75% +- 1.2%, the 32-block error 126/400 = 31.5%.
+#[test]
+fn paper_point_short_runs_cover_at_two_sigma() {
+    let c = Controls {
+        time: 50.0,
+        warmup: 5.0,
+        ..Controls::default()
+    };
+    let t = tally(&paper_point_elastic(), &c, 1..401);
+    show("paper point, N = 200, r = 1, 50 time units", &t);
+    assert!(
+        within_band(t.new, t.runs),
+        "checked errors: {}/{}",
+        t.new,
+        t.runs
+    );
+    assert!(
+        !within_band(t.old, t.runs) && t.old > t.new,
+        "32-block errors: {}/{}",
+        t.old,
+        t.runs
+    );
+    // Ten effective samples: no run's 32 blocks are long enough.
+    assert_eq!(t.unreliable, t.runs);
+}
+
+/// One rod, 50 time units, 1000 seeds (about 6 s). T_g = m v^2 of one rod
+/// is a chi-square of one degree of freedom per sample, and its error
+/// scales with its mean: a run whose mean is low also has a small error.
+/// With ten effective samples even the exact relative error misses 10% of
+/// the time, so 5% is out of reach for any error estimated from the run.
+/// Measured: 32-block error 396/1000 = 39.6%, checked error 166/1000 =
+/// 16.6% +- 1.2%, every run flagged unreliable. The test asserts the flag
+/// on every run, the 32-block error outside the 5% band, and the checked
+/// one below 20% (above the exact-relative-error floor).
+#[test]
+fn single_rod_runs_of_fifty_time_units_are_flagged() {
+    let p = Params {
+        n: 1,
+        length: 10.0,
+        restitution: 1.0,
+        ..Params::default()
+    };
+    let c = Controls {
+        time: 50.0,
+        warmup: 5.0,
+        ..Controls::default()
+    };
+    let t = tally(&p, &c, 1..1001);
+    show("one rod, 50 time units", &t);
+    assert_eq!(t.unreliable, t.runs);
+    assert!(
+        !within_band(t.old, t.runs),
+        "32-block errors: {}/{}",
+        t.old,
+        t.runs
+    );
+    assert!(
+        (t.new as f64) < 0.2 * t.runs as f64,
+        "checked errors: {}/{}",
+        t.new,
+        t.runs
+    );
+}
+
+/// Gaussian series (the large-N limit of T_g: mean 1, tau = 2.5, dt =
+/// 0.01), 4992 samples = 50 time units, 1000 seeds. Measured: checked
+/// 58/1000 = 5.8% +- 0.7%; 32-block 333/1000 = 33%.
+#[test]
+fn gaussian_series_of_ten_effective_samples_cover_at_two_sigma() {
+    let (mut old, mut new) = (0, 0);
+    for seed in 1..=1000 {
+        let (o, n) = gauss_run(seed, 4992, 0.01, 2.5, 0.1);
+        old += (o.z(1.0).abs() > 2.0) as usize;
+        new += (n.value.z(1.0).abs() > 2.0) as usize;
+    }
+    eprintln!("gaussian, 50 time units: old {old}/1000, new {new}/1000");
+    assert!(within_band(new, 1000), "checked errors: {new}/1000");
+    assert!(!within_band(old, 1000), "32-block errors: {old}/1000");
 }
 
 /// A Gaussian AR(1) series with correlation e^{-t/tau} sampled every dt,

@@ -117,6 +117,11 @@ pub struct ObservableEntry {
     /// fit \[time\] (absent: not checked).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub correlation_time: Option<f64>,
+    /// Degrees of freedom of `stderr` (absent: not checked). Where
+    /// `reliable` is false, `stderr` already includes the Student-t factor
+    /// of these degrees of freedom.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error_dof: Option<f64>,
 }
 
 impl ObservableEntry {
@@ -129,6 +134,7 @@ impl ObservableEntry {
             reliable: None,
             error_blocks: None,
             correlation_time: None,
+            error_dof: None,
         }
     }
 
@@ -139,6 +145,7 @@ impl ObservableEntry {
             e.reliable = Some(c.reliable);
             e.error_blocks = c.error_blocks;
             e.correlation_time = c.correlation_time.is_finite().then_some(c.correlation_time);
+            e.error_dof = c.dof.is_finite().then_some(c.dof);
         }
         e
     }
@@ -353,6 +360,7 @@ mod tests {
             reliable: None,
             error_blocks: None,
             correlation_time: None,
+            error_dof: None,
         };
         let j = serde_json::to_string(&o).unwrap();
         assert_eq!(j, r#"{"mean":1.0,"stderr":null,"unit":"1"}"#);

@@ -38,26 +38,43 @@
 //! happens to agree with its neighbours.
 //!
 //! - The default blocks are **reliable** when they are at least
-//!   [`LONG_ENOUGH`] = 10 correlation times long: then the reported error
-//!   is the plain B-block one (unchanged, bit for bit), low by at most
-//!   about 5% (the variance by tau/b).
-//! - Otherwise the error comes from the first coarser level that is long
-//!   enough and still has [`MIN_ERROR_BLOCKS`] blocks (`error_blocks` its
-//!   number of blocks), or, where none is, from the fit itself: sqrt V(T)
-//!   (`error_blocks` absent). With tau fitted at the top of its range (a
-//!   series shorter than its correlation time) that value is a lower bound.
+//!   [`LONG_ENOUGH`] = 20 correlation times long, taking for tau the upper
+//!   end of its one-sigma range (the largest tau whose chi2 is within 1 of
+//!   the best): then the reported error is the plain B-block one
+//!   (unchanged, bit for bit), its variance low by about tau/b <= 5%.
+//! - Otherwise (`reliable: false`) the error comes from the first coarser
+//!   level that is as long and still has [`MIN_ERROR_BLOCKS`] blocks
+//!   (`error_blocks` its number of blocks, n - 1 degrees of freedom), or,
+//!   where none is, from the fit itself: sqrt V(T) (`error_blocks` absent),
+//!   with T/(2 tau) - 1 degrees of freedom (the effective samples less
+//!   one). With few degrees of freedom z = (mean - truth)/error follows
+//!   Student's t rather than the normal law (P(|t_9| > 2) = 7.7%), so
+//!   this error is multiplied by t_nu/2 ([`student_factor`]; t_nu the
+//!   value with P(|t_nu| > t_nu) = P(|Z| > 2)): +-2 errors stay a 95.4%
+//!   interval. The degrees of freedom are written as `error_dof`.
+//! - With tau fitted at the top of its range (a series not longer than its
+//!   correlation time) there is no plateau and the error is a rough lower
+//!   bound (1 degree of freedom).
 //!
-//! Measured (coverage over seeds of |z| > 2 against the exact mean, in
-//! `tests/coverage.rs`): Gaussian series of 50 time units with tau = 2.5
-//! (ten effective samples), 32 blocks: 33% with the B-block error, 16%
-//! with a fixed 8-block error or overlapping batch means, 5.5% with this
-//! rule. The single rod's T_g = m <v^2> is skewed (a chi-square of about
-//! ten degrees of freedom at 50 time units) and its error scales with its
-//! mean: there no error estimated from the run reaches 5% (10% even with
-//! the exact relative error), and the rule flags it unreliable.
+//! Measured (`tests/coverage.rs`: fraction of |z| > 2 against the exact
+//! mean over seeds, 1000 seeds of 4992 samples, dt = 0.01, tau = 2.5):
+//! for a Gaussian series of 50 time units (ten effective samples) 33% with
+//! the 32-block error, 16% with a fixed 8-block error, with overlapping
+//! batch means or with Sokal's windowed tau, 7.8% with the fit without the
+//! Student factor, 5.8% with it; over 200 time units 11.5% and 4.4%. The
+//! single rod's T_g = m <v^2> is a chi-square of one degree of freedom per
+//! sample, skewed, with an error that scales with its mean: at 50 time
+//! units no error estimated from the run reaches 5% there (10% even with
+//! the exact relative error; 40% for the 32-block error, 17% for this
+//! rule), and the rule flags every such run unreliable. A run whose blocks
+//! are just long enough is flagged reliable more often when its noise
+//! happens to be small, so among those flagged reliable at that length the
+//! fraction is higher than overall.
 //!
-//! Tables (S(k), histogram bins, correlation functions) keep their plain
-//! block or group errors; only the scalars are checked.
+//! Tables (S(k), histogram bins, correlation functions) and the scalars
+//! computed from them keep their plain block or group errors; only the
+//! block-averaged scalars of thermo, com_frame, velocity_pdf, spacing_pdf
+//! and clusters are checked.
 
 use serde::{Deserialize, Serialize};
 
@@ -334,7 +351,10 @@ pub struct Check {
     /// Degrees of freedom of `stderr`: blocks - 1, or from the fit
     /// T/(2 tau) - 1 (the effective samples less one), at least 1.
     pub dof: f64,
-    /// Index of the first level whose blocks are long enough.
+    /// Index of the first level at least [`LONG_ENOUGH`] fitted
+    /// correlation times long (`None` when tau is at its bound). Decisions
+    /// use the one-sigma upper end of tau, so the level the error comes
+    /// from may be coarser.
     pub plateau: Option<usize>,
 }
 
@@ -354,7 +374,9 @@ pub fn student_factor(dof: f64) -> f64 {
 pub fn check(levels: &[Level], block_level: usize, total: f64) -> Option<Check> {
     let fit = fit(levels, total)?;
     let long = |l: &Level| !fit.at_bound && l.length >= LONG_ENOUGH * fit.tau_high;
-    let plateau = levels.iter().position(long);
+    let plateau = levels
+        .iter()
+        .position(|l| !fit.at_bound && l.length >= LONG_ENOUGH * fit.tau);
     let default = levels.get(block_level)?;
     if long(default) {
         return Some(Check {
