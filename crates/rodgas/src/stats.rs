@@ -166,7 +166,16 @@ impl BlockAverager {
         if let Some(l) = levels.get_mut(at) {
             l.stderr = reported.stderr;
         }
-        let check = blocking::check(&levels, at, total);
+        // Blocks too short make the default error low: the checked error is
+        // never below it (a fit that happens to come out lower is noise).
+        let check = blocking::check(&levels, at, total).map(|c| Check {
+            stderr: if c.reliable {
+                c.stderr
+            } else {
+                c.stderr.max(reported.stderr)
+            },
+            ..c
+        });
         let stderr = match check {
             Some(c) if !c.reliable => c.stderr,
             _ => reported.stderr,

@@ -51,7 +51,10 @@
 //!   Student's t rather than the normal law (P(|t_9| > 2) = 7.7%), so
 //!   this error is multiplied by t_nu/2 ([`student_factor`]; t_nu the
 //!   value with P(|t_nu| > t_nu) = P(|Z| > 2)): +-2 errors stay a 95.4%
-//!   interval. The degrees of freedom are written as `error_dof`.
+//!   interval. The degrees of freedom are written as `error_dof`. The
+//!   error reported is never below the default blocks' one
+//!   ([`super::BlockAverager::mean_checked`]): blocks too short make that
+//!   one low, and a fit that comes out lower is noise.
 //! - With tau fitted at the top of its range (a series not longer than its
 //!   correlation time) there is no plateau and the error is a rough lower
 //!   bound (1 degree of freedom).
