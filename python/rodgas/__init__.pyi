@@ -57,7 +57,17 @@ class Observable:
     stderr: float
     unit: str
     meaning: str
-    def __init__(self, mean: float, stderr: float, unit: str, meaning: str = "") -> None: ...
+    reliable: Optional[bool]
+    correlation_time: Optional[float]
+    def __init__(
+        self,
+        mean: float,
+        stderr: float,
+        unit: str,
+        meaning: str = "",
+        reliable: Optional[bool] = None,
+        correlation_time: Optional[float] = None,
+    ) -> None: ...
 
 class Result:
     summary: Dict[str, Any]

@@ -29,23 +29,33 @@ def _fmt_estimate(mean: Optional[float], stderr: Optional[float]) -> str:
 class Observable:
     """A scalar observable: block-averaged ``mean``, its standard error
     ``stderr`` and its ``unit`` (NaN where summary.json holds null), and
-    what it is (``meaning``). Two are equal when their numbers are (NaN
-    equal to NaN) and their unit and meaning too."""
+    what it is (``meaning``). ``reliable`` is False where the run's blocks
+    are shorter than 20 correlation times of this estimate (then ``stderr``
+    comes from longer blocks or the blocking fit: run longer), True where
+    they are long enough, None where the error was not checked (tables'
+    scalars); ``correlation_time`` is the fitted integrated autocorrelation
+    time [time] (None: not checked). Two are equal when their numbers are
+    (NaN equal to NaN) and their unit and meaning too."""
 
     mean: float
     stderr: float
     unit: str
     meaning: str = ""
+    reliable: Optional[bool] = None
+    correlation_time: Optional[float] = None
 
     @classmethod
     def _of(cls, entry: Dict[str, Any]) -> "Observable":
         nan = float("nan")
         mean, stderr = entry.get("mean"), entry.get("stderr")
+        tau = entry.get("correlation_time")
         return cls(
             nan if mean is None else float(mean),
             nan if stderr is None else float(stderr),
             entry.get("unit", ""),
             entry.get("meaning", ""),
+            entry.get("reliable"),
+            None if tau is None else float(tau),
         )
 
     def __eq__(self, other: object) -> bool:
@@ -62,7 +72,8 @@ class Observable:
         return hash((self.unit, self.meaning))
 
     def __repr__(self) -> str:
-        return f"<{_fmt_estimate(self.mean, self.stderr)} {self.unit}>"
+        flag = " (unreliable)" if self.reliable is False else ""
+        return f"<{_fmt_estimate(self.mean, self.stderr)} {self.unit}{flag}>"
 
 
 class Result:
@@ -151,7 +162,10 @@ class Result:
         ]
         w = max([8] + [len(k) for k in self.observables])
         for name, o in self.observables.items():
-            lines.append(f"  {name:<{w}}  {_fmt_estimate(o.mean, o.stderr):>28}  {o.unit}")
+            mark = "  *" if o.reliable is False else ""
+            lines.append(f"  {name:<{w}}  {_fmt_estimate(o.mean, o.stderr):>28}  {o.unit}{mark}")
+        if any(o.reliable is False for o in self.observables.values()):
+            lines.append("  * blocks shorter than 20 correlation times: error from longer blocks; run longer")
         if self.tables:
             shapes = ", ".join(
                 f"{t} ({len(next(iter(cols.values()))) if cols else 0} x {len(cols)})"

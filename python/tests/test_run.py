@@ -172,7 +172,11 @@ def test_simulation_loop_reproduces_run():
     blocks = v2.reshape(res.run["blocks"], -1).mean(axis=1)
     t = res.observables["temperature"]
     assert blocks.mean() == pytest.approx(t.mean, rel=1e-12)
-    assert blocks.std(ddof=1) / np.sqrt(len(blocks)) == pytest.approx(t.stderr, rel=1e-8)
+    # 8 blocks of 12.5 time units are too few and too short for the blocking
+    # check (rodgas::stats::blocking): the reported error is the checked
+    # one, never below the plain 8-block error.
+    plain = blocks.std(ddof=1) / np.sqrt(len(blocks))
+    assert t.reliable is False and t.stderr >= plain * (1 - 1e-8)
 
 
 RUN_ERRORS = [
@@ -261,3 +265,16 @@ def test_curves_are_the_library_closed_forms(result):
     assert np.sum((p[1:] + p[:-1]) / 2 * np.diff(dx)) == pytest.approx(1, abs=1e-6)
     with pytest.raises(ValueError, match="curve has no closed form `nope`"):
         rodgas.curve("nope", [1.0])
+
+
+def test_reliable_flags_blocks_shorter_than_the_correlation_time():
+    # One rod, 50 time units: blocks of 1.6 against a v^2 correlation time of
+    # 1/(2 gamma) = 2.5 (summary.json "reliable": false, as the CLI flags it).
+    short = rodgas.run(n=1, length=10, time=50, seed=2, observers="none")
+    t = short.observables["temperature"]
+    assert t.reliable is False and t.correlation_time > 0
+    assert t.stderr == short.summary["observables"]["temperature"]["stderr"]
+    assert "(unreliable)" in repr(t) and "*" in repr(short)
+    # 8000 time units: blocks of 250, reliable.
+    long = rodgas.run(n=1, length=10, time=8000, seed=3, observers="none")
+    assert long.observables["temperature"].reliable is True
