@@ -138,10 +138,12 @@ fn env(name: &str, default: f64) -> f64 {
 #[test]
 #[ignore]
 fn measure() {
-    let mut p = Params::default();
-    p.n = env("N", 1.0) as usize;
-    p.length = env("L", 10.0);
-    p.restitution = 1.0;
+    let p = Params {
+        n: env("N", 1.0) as usize,
+        length: env("L", 10.0),
+        restitution: 1.0,
+        ..Params::default()
+    };
     let c = Controls {
         time: env("T", 50.0),
         warmup: 5.0,
