@@ -9,12 +9,16 @@ use anyhow::{anyhow, Result};
 use rodgas::results::{Observable, Table, TableKind};
 use rodgas::run::RunInfo;
 use rodgas::{Estimate, Params};
-use std::collections::HashMap;
+use std::cell::RefCell;
+use std::collections::{BTreeSet, HashMap};
 
 /// The finished points, by name.
 pub struct Data {
     points: HashMap<String, PointResult>,
     pub preset: Preset,
+    /// (point, observable) of every scalar read whose error the blocking
+    /// analysis flagged (`reliable: false`).
+    flagged: RefCell<BTreeSet<(String, &'static str)>>,
 }
 
 /// One point of a sweep: its parameters and one observable.
@@ -51,7 +55,18 @@ impl Data {
             .into_iter()
             .map(|r| (specs[r.index].name.clone(), r))
             .collect();
-        Self { points, preset }
+        Self {
+            points,
+            preset,
+            flagged: RefCell::default(),
+        }
+    }
+
+    /// The (point, observable) pairs read so far through [`Data::obs`]
+    /// whose errors are flagged unreliable (blocks shorter than 20
+    /// correlation times: the error is the blocking analysis's).
+    pub fn flagged(&self) -> Vec<(String, &'static str)> {
+        self.flagged.borrow().iter().cloned().collect()
     }
 
     pub fn point(&self, name: &str) -> Result<&PointResult> {
@@ -62,10 +77,18 @@ impl Data {
 
     /// An observable of a point, as (mean, standard error).
     pub fn obs(&self, name: &str, key: Observable) -> Result<Estimate> {
-        self.point(name)?
+        let entry = self
+            .point(name)?
             .summary
-            .get(key)
-            .ok_or_else(|| anyhow!("point {name} has no observable {key}"))
+            .observables
+            .get(key.name())
+            .ok_or_else(|| anyhow!("point {name} has no observable {key}"))?;
+        if entry.is_unreliable() {
+            self.flagged
+                .borrow_mut()
+                .insert((name.to_string(), key.name()));
+        }
+        Ok(entry.estimate())
     }
 
     /// The observer settings a point ran with.

@@ -31,6 +31,7 @@ use catalog::FIGURES;
 use clap::Args;
 use plan::{Group, Preset};
 use rodgas_plot::{CheckKind, ReportMeta};
+use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -189,6 +190,17 @@ pub fn reproduce(args: &ReproduceArgs, stop: &AtomicBool) -> Result<Outcome> {
         checks.extend(c);
     }
     rodgas_plot::write_checks_json(&out.join("checks.json"), &checks)?;
+    let flagged = data.flagged();
+    let flagged_line = (!flagged.is_empty()).then(|| {
+        let points: BTreeSet<&str> = flagged.iter().map(|f| f.0.as_str()).collect();
+        format!(
+            "{} of the scalars the checks read ({} points) have blocks shorter than 20 correlation \
+             times (summary.json \"reliable\": false): their errors, and the checks' z, use the \
+             blocking analysis's longer-block errors; a longer preset gives plain block errors",
+            flagged.len(),
+            points.len()
+        )
+    });
     let wall = t0.elapsed().as_secs_f64();
     let (pass, fail) = (
         checks.iter().filter(|c| c.pass).count(),
@@ -216,7 +228,11 @@ pub fn reproduce(args: &ReproduceArgs, stop: &AtomicBool) -> Result<Outcome> {
             ("Figs. 1-3".into(), format!("L = {}, N = {:?}, production time {}", paper::DENSITY_L, preset.density_n, preset.density_time)),
             ("Figs. 4, 6-13".into(), format!("N = L = {}, production time {}", preset.large_n, preset.large_time)),
             ("Fig. 5".into(), format!("ρ = 1, N = {:?}, production time {}", preset.size_n, preset.size_time)),
-            ("error bars".into(), format!("one standard error from {} blocks", preset.blocks)),
+            ("error bars".into(), format!(
+                "one standard error from {} blocks{}",
+                preset.blocks,
+                flagged_line.as_ref().map_or(String::new(), |l| format!("; {l}"))
+            )),
         ],
     };
     rodgas_plot::write_index_html(&out, &rendered, &checks, &meta)?;
@@ -226,6 +242,9 @@ pub fn reproduce(args: &ReproduceArgs, stop: &AtomicBool) -> Result<Outcome> {
         out.display()
     );
     println!("checks: {pass} passed, {fail} failed ({exact_fail} of the exact ones); wall time {wall:.0} s");
+    if let Some(l) = &flagged_line {
+        println!("warning: {l}");
+    }
     for c in checks.iter().filter(|c| !c.pass) {
         println!(
             "  FAIL [{}] {}: {:.5} ± {:.5} vs {:.5} (z = {:.2}) {}",
