@@ -126,7 +126,9 @@ def test_repr_shows_the_state_point_and_every_scalar(result):
     for name in result.observables:
         assert f"\n  {name} " in text
     assert "±" in text and "tables: velocity_pdf (" in text
-    assert repr(result.observables["temperature"]).endswith("energy (k_B = 1)>")
+    t = result.observables["temperature"]
+    flag = " (unreliable)" if t.reliable is False else ""
+    assert repr(t).endswith(f"energy (k_B = 1){flag}>")
 
 
 def test_elastic_exact_checks():
