@@ -554,7 +554,22 @@ fn velocity_pdf_matches_direct_counts() {
         ][p];
         let got = scalar(&r, name);
         assert!((got.mean - want.mean).abs() < 1e-12, "{name}");
-        assert!((got.stderr - want.stderr).abs() < 1e-12, "{name}");
+        // The block error, or where the blocking analysis flags the blocks
+        // as too short (rodgas::stats::blocking) its checked error, never
+        // below the block error.
+        let check = r
+            .scalars
+            .iter()
+            .find(|s| s.observable == name)
+            .unwrap()
+            .check;
+        match check {
+            Some(c) if !c.reliable => {
+                assert_eq!(got.stderr, c.stderr, "{name}");
+                assert!(got.stderr >= want.stderr - 1e-12, "{name}");
+            }
+            _ => assert!((got.stderr - want.stderr).abs() < 1e-12, "{name}"),
+        }
     }
     // The Gaussian column: bin averages of N(<v>, <v^2> - <v>^2), which sum
     // to the probability mass inside the range.
