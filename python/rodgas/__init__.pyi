@@ -46,6 +46,7 @@ class RunArgs(EngineArgs, total=False):
     warmup: float
     time: float
     blocks: int
+    max_steps: int
     observers: Observers
     no_observers: bool
 

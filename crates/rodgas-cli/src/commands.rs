@@ -3,6 +3,7 @@
 
 use crate::output::{fmt_estimate, fmt_human, render, state_point_line};
 use crate::point::PointSpec;
+use crate::preflight;
 use crate::resume::{parse_duration, Drive};
 use crate::settings::{sweepable_keys, ControlArgs, PhysicsArgs, Settings, Value};
 use crate::sweep::{self, point_seed, Manifest, RunOptions, Shard, POINTS, SWEEP_CSV};
@@ -184,9 +185,11 @@ pub fn run(args: &RunArgs, stop: &AtomicBool) -> Result<Outcome> {
     if every.is_some() && args.out.is_none() {
         bail!("checkpoint-every needs --out DIR: checkpoints are written into the run folder");
     }
+    // Refuse an absurd run before anything is allocated or written.
+    let plan = preflight::plan(&spec.params, &spec.controls, &spec.observers)?;
     // Fail fast: the output folder must be writable before the run starts.
     let staging = args.out.as_deref().map(Staging::new).transpose()?;
-    crate::point::validate_observers(&spec.observers)?;
+    preflight::print(&preflight::notes(&plan, spec.params.n));
     let runner = Runner::new(&spec.params, &spec.controls, &spec.observers)?;
     finish_run(runner, args.out.as_deref(), every, 0.0, staging, stop)
 }
@@ -199,12 +202,19 @@ pub fn resume(args: &ResumeArgs, stop: &AtomicBool) -> Result<Outcome> {
         None => saved_every,
     };
     let staging = Staging::new(&args.dir)?;
+    let total = runner.layout().total_steps();
     eprintln!(
-        "resuming {} at bath step {} of {}",
+        "resuming {} at bath step {} of {total}",
         args.dir.display(),
         runner.steps_done(),
-        runner.layout().warmup_steps + runner.layout().production_steps()
     );
+    let mut plan = preflight::plan(runner.params(), runner.controls(), runner.observer_config())?;
+    let left = (total - runner.steps_done().min(total)) as f64 / total.max(1) as f64;
+    plan.cost.seconds *= left;
+    plan.cost.rod_steps *= left;
+    plan.cost.collisions *= left;
+    plan.cost.steps = total - runner.steps_done().min(total);
+    preflight::print(&preflight::notes(&plan, runner.params().n));
     finish_run(runner, Some(&args.dir), every, wall, Some(staging), stop)
 }
 
@@ -373,6 +383,8 @@ pub fn sweep(args: &SweepArgs, stop: &AtomicBool) -> Result<Outcome> {
         args.at_fixed_density,
         &ObserverConfig::scalars_only(),
     )?;
+    // Every point is checked (steps, memory) before any folder is made.
+    let plans = preflight::plan_points(&points)?;
     let master_seed = match settings.single("seed")? {
         Some(Value::Count(s)) => s,
         _ => rodgas::Controls::default().seed,
@@ -396,15 +408,14 @@ pub fn sweep(args: &SweepArgs, stop: &AtomicBool) -> Result<Outcome> {
     if Manifest::read(&out).ok().as_ref() != Some(&manifest) {
         manifest.write(&out)?;
     }
-    let selected: Vec<PointSpec> = points
+    let (selected, selected_plans): (Vec<PointSpec>, Vec<preflight::Plan>) = points
         .iter()
+        .zip(plans)
         .enumerate()
-        .filter(|(k, _)| match shard {
-            None => true,
-            Some(s) => s.contains(*k),
-        })
-        .map(|(_, p)| p.clone())
-        .collect();
+        .filter(|(k, _)| shard.is_none_or(|s| s.contains(*k)))
+        .map(|(_, (p, plan))| (p.clone(), plan))
+        .unzip();
+    preflight::print(&preflight::sweep_notes(&selected, &selected_plans));
     let opts = RunOptions {
         threads: args.threads,
         reuse: !args.rerun,

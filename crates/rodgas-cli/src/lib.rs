@@ -9,6 +9,7 @@
 //! - [`settings`]: raw flags and TOML -> validated `Params`/`Controls`/`ObserverConfig`;
 //! - [`point`]: run one state point into a [`rodgas::results::RunFolder`]
 //!   (summary.json and its tables, written and read by `rodgas::results`);
+//! - [`preflight`]: before a run starts: the step limit, memory, estimated duration, warnings;
 //! - [`output`]: numbers and the run's table for people (stdout);
 //! - [`sweep`]: [`sweep::run_points`] (parallel, reusable, resumable) and sweep.csv;
 //! - [`commands`]: the subcommands and their clap definitions.
@@ -16,6 +17,7 @@
 pub mod commands;
 pub mod output;
 pub mod point;
+pub mod preflight;
 pub mod progress;
 pub mod reproduce;
 pub mod resume;

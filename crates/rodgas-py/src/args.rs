@@ -28,7 +28,7 @@ pub enum Scope {
 }
 
 /// Run controls that only the run loop uses (not a `Simulation`).
-pub const RUN_ONLY: [&str; 3] = ["warmup", "time", "blocks"];
+pub const RUN_ONLY: [&str; 4] = ["warmup", "time", "blocks", "max_steps"];
 
 /// The keyword of a table entry: its flag in snake_case.
 pub fn keyword(spec: &ParamSpec) -> String {

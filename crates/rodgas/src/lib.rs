@@ -43,6 +43,7 @@
 //! ```
 
 pub mod bath;
+pub mod budget;
 pub mod checkpoint;
 pub mod engine;
 pub mod kinematics;

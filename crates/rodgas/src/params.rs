@@ -244,11 +244,34 @@ pub struct Controls {
     pub time: f64,
     /// Master seed: the run is a pure function of (params, controls).
     pub seed: u64,
-    /// Number of blocks for block-averaged standard errors (>= 4).
+    /// Number of blocks for block-averaged standard errors (4 to
+    /// [`MAX_BLOCKS`]).
     pub blocks: usize,
     /// Collapse guard.
     pub guard: Guard,
+    /// Most bath steps (warm-up + production) a run may take: a run that
+    /// needs more is refused before it starts ([`crate::run::layout`]).
+    #[serde(default = "default_max_steps")]
+    pub max_steps: u64,
 }
+
+/// Default of [`Controls::max_steps`]: 1e10 bath steps, 300 times the
+/// longest run of the reproduce presets and 3 times the longest in the test
+/// suite, and hours to days of work (about 1e8 bath steps per second for a
+/// single rod, 1.7e8/N for N rods).
+pub const DEFAULT_MAX_STEPS: u64 = 10_000_000_000;
+
+fn default_max_steps() -> u64 {
+    DEFAULT_MAX_STEPS
+}
+
+/// Most blocks of the block-averaged errors (every observer keeps its
+/// accumulators per block).
+pub const MAX_BLOCKS: usize = 100_000;
+
+/// Most bath steps of a warm-up or a production run whatever `max_steps`
+/// (step counts stay exact in f64 below it).
+pub const MAX_STEPS_CAP: f64 = 1e15;
 
 impl Default for Controls {
     fn default() -> Self {
@@ -259,6 +282,7 @@ impl Default for Controls {
             seed: 1,
             blocks: 32,
             guard: Guard::default(),
+            max_steps: DEFAULT_MAX_STEPS,
         }
     }
 }
@@ -281,6 +305,12 @@ impl Controls {
                 format!("must be >= 4, got {}", self.blocks),
             ));
         }
+        if self.blocks > MAX_BLOCKS {
+            return Err(ParamError::new(
+                "blocks",
+                format!("must be <= {MAX_BLOCKS}, got {}", self.blocks),
+            ));
+        }
         if let Some(tc) = self.guard.tc {
             non_negative("guard.tc", tc)?;
         }
@@ -290,32 +320,37 @@ impl Controls {
                 "must be >= 1, got 0",
             ));
         }
+        if self.max_steps == 0 {
+            return Err(ParamError::new("max_steps", "must be >= 1, got 0"));
+        }
         let dt = self.resolved_dt(params);
-        if self.warmup / dt > 1e15 {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(ParamError::new(
+                "dt",
+                format!("(automatic) must be a finite number > 0, got {dt} at this state point: give --dt"),
+            ));
+        }
+        // Written so that NaN and infinite ratios are refused too.
+        let warmup_steps = self.warmup / dt;
+        if !(warmup_steps <= MAX_STEPS_CAP) {
             return Err(ParamError::new(
                 "warmup",
-                format!(
-                    "must be at most 1e15 bath steps, got warmup/dt = {:e}",
-                    self.warmup / dt
-                ),
+                format!("must be at most {MAX_STEPS_CAP:e} bath steps, got warmup/dt = {warmup_steps:e}"),
             ));
         }
-        if self.time / dt > 1e15 {
+        let steps = self.time / dt;
+        if !(steps <= MAX_STEPS_CAP) {
             return Err(ParamError::new(
                 "time",
-                format!(
-                    "must be at most 1e15 bath steps, got time/dt = {:e}",
-                    self.time / dt
-                ),
+                format!("must be at most {MAX_STEPS_CAP:e} bath steps, got time/dt = {steps:e}"),
             ));
         }
-        if self.blocks as f64 > (self.time / dt).floor() {
+        if self.blocks as f64 > steps.floor() {
             return Err(ParamError::new(
                 "time",
                 format!(
                     "must cover at least one bath step per block ({} blocks), got time/dt = {}",
-                    self.blocks,
-                    self.time / dt
+                    self.blocks, steps
                 ),
             ));
         }

@@ -38,6 +38,10 @@ impl Layout {
     pub fn production_steps(&self) -> u64 {
         self.blocks as u64 * self.steps_per_block
     }
+    /// Bath steps of the whole run, warm-up included.
+    pub fn total_steps(&self) -> u64 {
+        self.warmup_steps.saturating_add(self.production_steps())
+    }
     /// Observed time t_obs \[time\].
     pub fn production_time(&self) -> f64 {
         self.production_steps() as f64 * self.dt
@@ -54,18 +58,21 @@ impl Layout {
 }
 
 /// The time layout of a run from its parameters: warm-up steps, blocks and
-/// steps per block (production is rounded to whole blocks).
+/// steps per block (production is rounded to whole blocks). A run of more
+/// than `c.max_steps` bath steps is refused ([`crate::budget::check_steps`]).
 pub fn layout(p: &Params, c: &Controls) -> Result<Layout, ParamError> {
     p.validate()?;
     c.validate(p)?;
     let dt = c.resolved_dt(p);
     let production = (c.time / dt).round().max(c.blocks as f64) as u64;
-    Ok(Layout {
+    let lay = Layout {
         dt,
         warmup_steps: (c.warmup / dt).round() as u64,
         blocks: c.blocks,
         steps_per_block: production / c.blocks as u64,
-    })
+    };
+    crate::budget::check_steps(&lay, c.max_steps)?;
+    Ok(lay)
 }
 
 /// How far a run has got.
@@ -103,6 +110,10 @@ pub struct RunInfo {
     /// steps before it), if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
+    /// What about the settings deserves a warning ([`crate::budget::warnings`]:
+    /// a bath step far above the mean collision time).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 /// The outcome of a run: run info, engine counters and each observer's report.
@@ -221,6 +232,7 @@ fn outcome(
             production_steps_done: produced,
             version: env!("CARGO_PKG_VERSION").to_string(),
             error,
+            warnings: crate::budget::warnings(p, lay),
         },
         counters,
         reports,
@@ -284,6 +296,7 @@ impl Runner {
     pub fn new(p: &Params, c: &Controls, cfg: &ObserverConfig) -> Result<Self, EngineError> {
         cfg.validate()?;
         let layout = layout(p, c)?;
+        crate::budget::check_memory(p, &layout, cfg, None)?;
         Ok(Self {
             params: p.clone(),
             controls: c.clone(),

@@ -91,12 +91,6 @@ pub fn reproduce(args: &ReproduceArgs, stop: &AtomicBool) -> Result<Outcome> {
     if args.render_only {
         return render_only(&out, &figs);
     }
-    std::fs::create_dir_all(&out).map_err(|e| {
-        anyhow::anyhow!(
-            "out must be a writable directory: cannot create {}: {e}",
-            out.display()
-        )
-    })?;
     let t0 = Instant::now();
     let readers = |g: Group| catalog::readers(&figs, g);
     let label = |figures: Vec<u32>, what: &str| {
@@ -140,6 +134,16 @@ pub fn reproduce(args: &ReproduceArgs, stop: &AtomicBool) -> Result<Outcome> {
             plan::kicks_points(&preset, args.seed),
         ));
     }
+    // Every point is checked (steps, memory) before any folder is made.
+    for (_, points) in &groups {
+        crate::preflight::plan_points(points)?;
+    }
+    std::fs::create_dir_all(&out).map_err(|e| {
+        anyhow::anyhow!(
+            "out must be a writable directory: cannot create {}: {e}",
+            out.display()
+        )
+    })?;
     let opts = RunOptions {
         threads: args.threads,
         reuse: !args.rerun,

@@ -565,6 +565,21 @@ pub const PARAMETERS: &[ParamSpec] = &[
         },
     },
     ParamSpec {
+        key: "max_steps",
+        flag: "max-steps",
+        value_name: "STEPS",
+        kind: ParamKind::Count,
+        unit: "",
+        help: "Most bath steps (warm-up + production) a run may take; a run needing more is refused before it starts",
+        sweepable: false,
+        automatic: "",
+        replaces: None,
+        field: Field::Controls {
+            get: |c| Some(Count(c.max_steps)),
+            set: |c, v| put(&mut c.max_steps, v.count()),
+        },
+    },
+    ParamSpec {
         key: "guard.tc",
         flag: "guard-tc",
         value_name: "TC",

@@ -1,0 +1,94 @@
+//! Before a run starts, and before any folder is made: its layout (a run
+//! of more than `--max-steps` bath steps is refused), its memory (refused
+//! when it cannot fit), its estimated duration (printed when long) and the
+//! warnings its settings deserve ([`rodgas::budget`]). `run` checks its
+//! one point; `sweep` and `reproduce` check every point before the first
+//! starts.
+
+use crate::point::PointSpec;
+use anyhow::{Context, Result};
+use rodgas::budget::{self, RunCost};
+use rodgas::observe::ObserverConfig;
+use rodgas::run::Layout;
+use rodgas::{Controls, Params};
+
+/// A run longer than this (estimated) prints its step count and duration
+/// before it starts \[s\].
+pub const LONG_RUN_S: f64 = 10.0;
+
+/// What is known of a run before it starts.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    pub layout: Layout,
+    pub cost: RunCost,
+    pub warnings: Vec<String>,
+}
+
+/// Lay out a run and check its steps and memory.
+pub fn plan(p: &Params, c: &Controls, cfg: &ObserverConfig) -> Result<Plan> {
+    crate::point::validate_observers(cfg)?;
+    let layout = rodgas::run::layout(p, c)?;
+    budget::check_memory(p, &layout, cfg, None)?;
+    Ok(Plan {
+        cost: budget::duration(p, &layout, cfg),
+        warnings: budget::warnings(p, &layout),
+        layout,
+    })
+}
+
+/// The plans of every point, the first refusal named by its point.
+pub fn plan_points(points: &[PointSpec]) -> Result<Vec<Plan>> {
+    points
+        .iter()
+        .map(|s| {
+            plan(&s.params, &s.controls, &s.observers).with_context(|| format!("point {}", s.name))
+        })
+        .collect()
+}
+
+/// The lines to print on stderr before a run: its warnings, and its cost
+/// when it is long.
+pub fn notes(plan: &Plan, n: usize) -> Vec<String> {
+    let mut out: Vec<String> = plan
+        .warnings
+        .iter()
+        .map(|w| format!("warning: {w}"))
+        .collect();
+    if plan.cost.seconds >= LONG_RUN_S {
+        out.push(plan.cost.line(n));
+    }
+    out
+}
+
+/// The lines to print before a sweep: every point's warnings, then the
+/// total cost when it is long.
+pub fn sweep_notes(points: &[PointSpec], plans: &[Plan]) -> Vec<String> {
+    let mut out = Vec::new();
+    for (s, pl) in points.iter().zip(plans) {
+        out.extend(
+            pl.warnings
+                .iter()
+                .map(|w| format!("warning: point {}: {w}", s.name)),
+        );
+    }
+    let seconds: f64 = plans.iter().map(|p| p.cost.seconds).sum();
+    if seconds >= LONG_RUN_S {
+        let steps: f64 = plans.iter().map(|p| p.cost.steps as f64).sum();
+        let rod_steps: f64 = plans.iter().map(|p| p.cost.rod_steps).sum();
+        out.push(format!(
+            "{} points: {} bath steps, {} rod-steps in all, about {} of one core (a rough estimate from the benchmark rates; points run in parallel)",
+            points.len(),
+            budget::sci(steps),
+            budget::sci(rod_steps),
+            budget::seconds_text(seconds)
+        ));
+    }
+    out
+}
+
+/// Print `lines` on stderr.
+pub fn print(lines: &[String]) {
+    for l in lines {
+        eprintln!("{l}");
+    }
+}

@@ -1,0 +1,477 @@
+//! What a run will cost, known before it starts, and what about its
+//! settings deserves a warning.
+//!
+//! - [`check_steps`]: a run of more bath steps (warm-up + production) than
+//!   [`Controls::max_steps`](crate::Controls::max_steps) is refused
+//!   ([`crate::run::layout`] calls it);
+//! - [`memory`] / [`check_memory`]: the bytes the state, the engine and the
+//!   enabled observers will hold, against the memory the machine has
+//!   ([`available_memory`]: `MemAvailable` of `/proc/meminfo`, else
+//!   [`FALLBACK_MEMORY`]); [`crate::run::Runner::new`] calls it, so nothing
+//!   is allocated for a run that cannot fit;
+//! - [`duration`]: a rough wall-clock estimate from the benchmark rates
+//!   (BENCHMARKS.md), with the expected number of collisions;
+//! - [`warnings`]: a bath step far above the mean collision time.
+//!
+//! Everything is computed in f64 from the settings, so absurd sizes give
+//! absurd (infinite) estimates and a refusal, never an overflow.
+
+use crate::bath::Bath;
+use crate::observe::{ObserverConfig, Scales, StructureFactor};
+use crate::params::{ParamError, Params};
+use crate::run::Layout;
+use crate::theory;
+
+/// Refuse a run of more than `max_steps` bath steps, naming the count and
+/// the flag that raises the limit.
+pub fn check_steps(lay: &Layout, max_steps: u64) -> Result<(), ParamError> {
+    let total = lay.total_steps();
+    if total <= max_steps {
+        return Ok(());
+    }
+    Err(ParamError::new(
+        "max_steps",
+        format!(
+            "is {}, but this run needs {} bath steps (warm-up {} + production {} at dt = {:.3e}): refused before it starts; raise the limit with --max-steps (config key max_steps) if you mean it",
+            sci(max_steps as f64),
+            sci(total as f64),
+            sci(lay.warmup_steps as f64),
+            sci(lay.production_steps() as f64),
+            lay.dt
+        ),
+    ))
+}
+
+/// A count for people: exact below 10^6, else 2 significant digits (1.4e12).
+pub fn sci(x: f64) -> String {
+    if x.is_finite() && x.abs() < 1e6 {
+        format!("{x}")
+    } else {
+        let s = format!("{x:.1e}");
+        s.replace(".0e", "e")
+    }
+}
+
+/// Bytes for people: 512 B, 3.2 MB, 1.5 GB, 2.0e3 TB (powers of 1000).
+pub fn bytes_text(b: f64) -> String {
+    if !b.is_finite() {
+        return format!("{b} B");
+    }
+    let units = ["B", "kB", "MB", "GB", "TB"];
+    let mut x = b;
+    let mut u = 0;
+    while x >= 1000.0 && u + 1 < units.len() {
+        x /= 1000.0;
+        u += 1;
+    }
+    if u == 0 {
+        format!("{x:.0} B")
+    } else if x < 1e4 {
+        format!("{x:.1} {}", units[u])
+    } else {
+        format!("{x:.1e} {}", units[u])
+    }
+}
+
+/// Bytes per rod of the state and the engine: positions and velocities,
+/// last collision times, pair versions, candidates, order and ghost
+/// scratch (measured: 30 resident bytes per rod at N = 1e5 with the
+/// scalars only; the rest allowed for the scratch a dense step touches).
+pub const ENGINE_BYTES_PER_ROD: f64 = 64.0;
+/// Bytes the process holds whatever N (code, thread pool, buffers).
+pub const BASE_BYTES: f64 = 8e6;
+/// Memory assumed available when `/proc/meminfo` cannot be read.
+pub const FALLBACK_MEMORY: f64 = 64e9;
+
+/// One part of a run's memory: the setting that sizes it and its bytes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MemoryTerm {
+    /// The parameter that sizes it (`n`, `blocks`, `observers.msd_base`, ...).
+    pub parameter: &'static str,
+    /// What holds it.
+    pub what: &'static str,
+    pub bytes: f64,
+}
+
+/// Levels of a multiple-tau correlator of base `base` over `samples`
+/// samples: the fewest whose longest lag (m-1) m^(L-1) covers samples - 1.
+fn correlator_levels(samples: f64, base: f64) -> f64 {
+    if samples <= base {
+        return 1.0;
+    }
+    1.0 + ((samples - 1.0) / (base - 1.0)).log(base).ceil().max(0.0)
+}
+
+/// The memory of a run with observers `cfg`, term by term \[bytes\]
+/// (estimates: the exact sizes depend on sampling defaults, and the terms
+/// err on the large side).
+pub fn memory(p: &Params, lay: &Layout, cfg: &ObserverConfig) -> Vec<MemoryTerm> {
+    let n = p.n as f64;
+    let blocks = lay.blocks as f64;
+    let production = lay.production_steps() as f64;
+    let sc = Scales::of(p);
+    let mut t = vec![
+        MemoryTerm {
+            parameter: "n",
+            what: "state and engine",
+            bytes: BASE_BYTES + ENGINE_BYTES_PER_ROD * n,
+        },
+        MemoryTerm {
+            parameter: "blocks",
+            what: "scalar block sums",
+            bytes: 64.0 * 8.0 * blocks,
+        },
+    ];
+    let mut add = |parameter, what, bytes: f64| {
+        t.push(MemoryTerm {
+            parameter,
+            what,
+            bytes,
+        })
+    };
+    let hist = |bins: usize| 8.0 * bins as f64 * (blocks + 2.0);
+    if cfg.velocity_pdf {
+        add(
+            "observers.velocity_pdf_bins",
+            "velocity_pdf",
+            hist(cfg.velocity_pdf_bins),
+        );
+    }
+    if cfg.spacing_pdf {
+        add(
+            "observers.spacing_pdf_bins",
+            "spacing_pdf",
+            hist(cfg.spacing_pdf_bins),
+        );
+        add("n", "spacing_pdf", 8.0 * n);
+    }
+    if cfg.collision_time_pdf {
+        add(
+            "observers.collision_time_pdf_bins",
+            "collision_time_pdf",
+            hist(cfg.collision_time_pdf_bins),
+        );
+        add("n", "collision_time_pdf", 8.0 * n);
+    }
+    if cfg.com_frame {
+        add(
+            "observers.velocity_pdf_bins",
+            "com_frame",
+            hist(cfg.velocity_pdf_bins),
+        );
+        add("n", "com_frame", 8.0 * n);
+    }
+    if cfg.structure_factor {
+        let modes = cfg
+            .structure_factor_modes
+            .map(|m| m as f64)
+            .unwrap_or_else(|| {
+                StructureFactor::default_modes(p, cfg.structure_factor_max_modes) as f64
+            });
+        // Three rows of streamed block means, the NUFFT grid and its output.
+        let name = if cfg.structure_factor_modes.is_some() {
+            "observers.structure_factor_modes"
+        } else {
+            "observers.structure_factor_max_modes"
+        };
+        add(name, "structure_factor", 128.0 * modes);
+    }
+    if cfg.velocity_structure {
+        add("n", "velocity_structure", 64.0 * n);
+    }
+    let base = cfg.msd_base as f64;
+    let samples = (production / cfg.msd_every.max(1) as f64).max(1.0);
+    let levels = correlator_levels(samples, base);
+    let rows = levels * (base - 1.0);
+    if cfg.msd {
+        add("n", "msd", 8.0 * n * rows);
+        add("observers.msd_base", "msd", 16.0 * rows * blocks);
+    }
+    if cfg.vacf {
+        add("n", "vacf", 8.0 * n * rows);
+        add("observers.msd_base", "vacf", 16.0 * (rows + 1.0) * blocks);
+    }
+    if cfg.intermediate_scattering {
+        let modes = cfg.intermediate_scattering_modes as f64;
+        let base = 16.0;
+        let every = cfg
+            .intermediate_scattering_every
+            .map(|e| e as f64)
+            .unwrap_or_else(|| (0.25 * sc.mean_free_time / lay.dt).round().max(1.0));
+        let levels = correlator_levels((production / every).max(1.0), base);
+        let rows = 1.0 + levels * (base - 1.0);
+        add(
+            "observers.intermediate_scattering_modes",
+            "intermediate_scattering",
+            8.0 * modes * rows * (2.0 + blocks) + 64.0 * modes,
+        );
+    }
+    if cfg.pair_correlation && p.n >= 2 {
+        let lo = if p.collisions { p.sigma } else { 0.0 };
+        let hi = cfg.pair_correlation_range * p.length;
+        let width = cfg.pair_correlation_bin_width * sc.mean_free_path;
+        let bins = ((hi - lo) / width).round().clamp(1.0, 1e6);
+        add(
+            "observers.pair_correlation_bin_width",
+            "pair_correlation",
+            8.0 * bins * blocks,
+        );
+        add("n", "pair_correlation", 8.0 * n);
+    }
+    if cfg.clusters {
+        add("n", "clusters", 24.0 * n);
+    }
+    if cfg.trajectory_frames > 0 {
+        let rods = cfg.trajectory_rods.map_or(n, |r| (r as f64).min(n));
+        add(
+            "observers.trajectory_frames",
+            "trajectory",
+            cfg.trajectory_frames as f64 * (16.0 * rods + 8.0),
+        );
+    }
+    t
+}
+
+/// `MemAvailable` of `/proc/meminfo` \[bytes\], if it can be read.
+pub fn available_memory() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024.0)
+}
+
+/// Refuse a run whose estimated memory exceeds `available` bytes
+/// ([`available_memory`], else [`FALLBACK_MEMORY`], when `None`), naming the
+/// setting of the largest part.
+pub fn check_memory(
+    p: &Params,
+    lay: &Layout,
+    cfg: &ObserverConfig,
+    available: Option<f64>,
+) -> Result<(), ParamError> {
+    let terms = memory(p, lay, cfg);
+    let need: f64 = terms.iter().map(|t| t.bytes).sum();
+    let (have, source) = match available.or_else(available_memory) {
+        Some(b) => (b, "available (MemAvailable in /proc/meminfo)"),
+        None => (
+            FALLBACK_MEMORY,
+            "assumed available (/proc/meminfo unreadable)",
+        ),
+    };
+    if need <= have {
+        return Ok(());
+    }
+    // The parameter whose terms together weigh most.
+    let mut by_param: Vec<(&str, f64)> = Vec::new();
+    for t in &terms {
+        match by_param.iter_mut().find(|(k, _)| *k == t.parameter) {
+            Some(e) => e.1 += t.bytes,
+            None => by_param.push((t.parameter, t.bytes)),
+        }
+    }
+    let (param, bytes) =
+        by_param.into_iter().fold(
+            ("n", f64::NEG_INFINITY),
+            |a, b| if b.1 > a.1 { b } else { a },
+        );
+    let value = match param {
+        "n" => format!(" = {}", p.n),
+        "blocks" => format!(" = {}", lay.blocks),
+        _ => String::new(),
+    };
+    let flag = match param {
+        "n" => "lower --n or switch observers off (--observers none)".to_string(),
+        "blocks" => "lower --blocks".to_string(),
+        other => format!("lower {other} in the [observers] table"),
+    };
+    let per_rod = if param == "n" {
+        format!(" ({:.0} bytes per rod)", bytes / p.n as f64)
+    } else {
+        String::new()
+    };
+    Err(ParamError::new(
+        param,
+        format!(
+            "{value} needs about {}{per_rod} of the run's {}, more than the {} {source}: {flag}",
+            bytes_text(bytes),
+            bytes_text(need),
+            bytes_text(have)
+        )
+        .trim_start()
+        .to_string(),
+    ))
+}
+
+/// Cost of one bath step whatever N \[s\] (measured: a single free rod,
+/// 5.5e5 steps in 0.07 s).
+pub const SECONDS_PER_STEP: f64 = 1.3e-7;
+/// Cost of one rod-step \[s\]: the paper point N = L = 1000, r = 0.6, with
+/// the scalar observables, 1.74e8 rod-steps/s (BENCHMARKS.md).
+pub const SECONDS_PER_ROD_STEP: f64 = 1.0 / 1.74e8;
+/// Cost of one collision in the event loop (r < 1, or recorded
+/// collisions) \[s\]: 1.36e7 collisions/s (BENCHMARKS.md, elastic MD on the
+/// event loop).
+pub const SECONDS_PER_COLLISION: f64 = 1.0 / 1.36e7;
+/// Cost of one elastic collision by ghost ordering \[s\]: 3.2e7/s
+/// (BENCHMARKS.md).
+pub const SECONDS_PER_GHOST_COLLISION: f64 = 1.0 / 3.2e7;
+/// Cost of every observer on, over the scalars only (BENCHMARKS.md: 1.25
+/// at the paper point).
+pub const OBSERVER_COST: f64 = 1.25;
+
+/// A rough estimate of a run's work and wall-clock time on one core of the
+/// benchmark machine (BENCHMARKS.md).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunCost {
+    /// Bath steps, warm-up included.
+    pub steps: u64,
+    /// Bath steps times rods.
+    pub rod_steps: f64,
+    /// Expected collisions: N t sqrt(T_g/(pi m))/lambda, the exact elastic
+    /// rate at the temperature of paper Eq. (Tg) (`theory::granular_temperature`).
+    pub collisions: f64,
+    /// Estimated wall-clock time \[s\].
+    pub seconds: f64,
+}
+
+/// The estimated work and duration of a run.
+pub fn duration(p: &Params, lay: &Layout, cfg: &ObserverConfig) -> RunCost {
+    let steps = lay.total_steps();
+    let n = p.n as f64;
+    let rod_steps = steps as f64 * n;
+    let collisions = if theory::collisions_active(p) {
+        let t_g = theory::granular_temperature(p);
+        let t = if t_g.is_finite() && t_g > 0.0 {
+            t_g
+        } else {
+            p.bath_temperature
+        };
+        let rate = theory::elastic_collision_rate_limit(p.mean_free_path(), t, p.mass);
+        n * steps as f64 * lay.dt * rate
+    } else {
+        0.0
+    };
+    let event_loop =
+        p.restitution < 1.0 || cfg.collision_time_pdf || Bath::of(p).redraws().is_some();
+    let per_collision = if event_loop {
+        SECONDS_PER_COLLISION
+    } else {
+        SECONDS_PER_GHOST_COLLISION
+    };
+    let observers = if *cfg == ObserverConfig::scalars_only() {
+        1.0
+    } else {
+        OBSERVER_COST
+    };
+    let seconds = (steps as f64 * SECONDS_PER_STEP + rod_steps * SECONDS_PER_ROD_STEP) * observers
+        + collisions * per_collision;
+    RunCost {
+        steps,
+        rod_steps,
+        collisions,
+        seconds,
+    }
+}
+
+/// Seconds for people: 40 s, 12 min, 3.5 h, 2.1 days.
+pub fn seconds_text(s: f64) -> String {
+    if !s.is_finite() {
+        format!("{s} s")
+    } else if s < 120.0 {
+        format!("{s:.0} s")
+    } else if s < 7200.0 {
+        format!("{:.0} min", s / 60.0)
+    } else if s < 172_800.0 {
+        format!("{:.1} h", s / 3600.0)
+    } else {
+        format!("{:.1} days", s / 86_400.0)
+    }
+}
+
+impl RunCost {
+    /// One line: "5e6 bath steps x 1000 rods = 5e9 rod-steps (+ 3e7
+    /// collisions), about 40 s (rough estimate ...)".
+    pub fn line(&self, n: usize) -> String {
+        let collisions = if self.collisions > 0.0 {
+            format!(" + {} collisions", sci(self.collisions))
+        } else {
+            String::new()
+        };
+        format!(
+            "{} bath steps x {n} rods = {} rod-steps{collisions}, about {} (a rough estimate from the benchmark rates on one core, 1.7e8 rod-steps/s and 1.4e7 collisions/s at r < 1)",
+            sci(self.steps as f64),
+            sci(self.rod_steps),
+            seconds_text(self.seconds)
+        )
+    }
+}
+
+/// A bath step above this many mean collision times gets a warning.
+pub const DT_WARN_OVER_TAU_C: f64 = 1.0;
+
+/// Warnings about a run's settings (empty when there is nothing to say):
+/// a bath step far above the mean collision time tau_c, when the bath
+/// kicks at the end of every step. DESIGN §2: tau must be small against
+/// tau_c, the ratio changes the physics (large kicks between many
+/// collisions make a different, clustered gas); tau_c = lambda
+/// sqrt(m/T_g) is paper Eq. (tauc) with T_g of Eq. (Tg).
+pub fn warnings(p: &Params, lay: &Layout) -> Vec<String> {
+    let mut out = Vec::new();
+    let bath = Bath::of(p);
+    let rate = theory::collision_rate_estimate(p);
+    if bath.kick_sd(lay.dt) > 0.0 && rate.is_finite() && rate > 0.0 {
+        let tau_c = 1.0 / rate;
+        let ratio = lay.dt / tau_c;
+        if ratio > DT_WARN_OVER_TAU_C {
+            out.push(format!(
+                "dt = {:.4} is {ratio:.3} times the mean collision time tau_c = {tau_c:.4} (paper Eq. (tauc) at T_g of Eq. (Tg)): a rod collides about {ratio:.3} times between kicks, which changes the physics (DESIGN §2: tau must be small against tau_c; the automatic dt is {} tau_c)",
+                lay.dt,
+                crate::params::DT_OVER_TAU_C
+            ));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Controls;
+
+    #[test]
+    fn texts() {
+        assert_eq!(sci(32.0), "32");
+        assert_eq!(sci(1.38e12), "1.4e12");
+        assert_eq!(sci(1e10), "1e10");
+        assert_eq!(bytes_text(512.0), "512 B");
+        assert_eq!(bytes_text(3.2e9), "3.2 GB");
+        assert_eq!(seconds_text(40.2), "40 s");
+        assert_eq!(seconds_text(3.0 * 86_400.0), "3.0 days");
+    }
+
+    #[test]
+    fn correlator_levels_match_the_msd_rule() {
+        // (m-1) m^(L-1) >= samples - 1 with the fewest L.
+        for (samples, levels) in [(1.0, 1.0), (8.0, 1.0), (9.0, 2.0), (57.0, 2.0), (58.0, 3.0)] {
+            assert_eq!(correlator_levels(samples, 8.0), levels, "{samples}");
+        }
+    }
+
+    #[test]
+    fn memory_grows_with_n_and_names_it() {
+        let p = Params {
+            n: 1000,
+            length: 1000.0,
+            ..Params::default()
+        };
+        let lay = crate::run::layout(&p, &Controls::default()).unwrap();
+        let cfg = ObserverConfig::all();
+        let small: f64 = memory(&p, &lay, &cfg).iter().map(|t| t.bytes).sum();
+        assert!(small > 1e6 && small < 1e8, "{small}");
+        check_memory(&p, &lay, &cfg, Some(1e12)).unwrap();
+        let e = check_memory(&p, &lay, &cfg, Some(1e6))
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("n = 1000 needs about"), "{e}");
+    }
+}
