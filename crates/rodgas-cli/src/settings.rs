@@ -435,6 +435,12 @@ fn overlay_observers(
                     .join(", ")
             );
         }
+        // Each value on its own first, so that a wrong one is named.
+        let mut one = serde_json::to_value(base)?;
+        one[k] = serde_json::to_value(val)?;
+        if let Err(e) = serde_json::from_value::<ObserverConfig>(one) {
+            bail!("observers {e} for observers.{k}{origin}");
+        }
         obj.insert(k.clone(), serde_json::to_value(val)?);
     }
     serde_json::from_value(v).map_err(|e| anyhow!("observers {e}{origin}"))

@@ -52,6 +52,20 @@ pub fn sci(x: f64) -> String {
     }
 }
 
+/// A number to 3 significant digits (2, 1.64, 0.00392, 3.9e-9).
+fn sig3(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-3..1e6).contains(&x.abs()) {
+        return format!("{x:.2e}");
+    }
+    let d = (2 - x.abs().log10().floor() as i32).clamp(0, 6) as usize;
+    let t = format!("{x:.d$}");
+    if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    }
+}
+
 /// Bytes for people: 512 B, 3.2 MB, 1.5 GB, 2.0e3 TB (powers of 1000).
 pub fn bytes_text(b: f64) -> String {
     if !b.is_finite() {
@@ -66,8 +80,10 @@ pub fn bytes_text(b: f64) -> String {
     }
     if u == 0 {
         format!("{x:.0} B")
-    } else if x < 1e4 {
+    } else if x < 100.0 {
         format!("{x:.1} {}", units[u])
+    } else if x < 1e4 {
+        format!("{x:.0} {}", units[u])
     } else {
         format!("{x:.1e} {}", units[u])
     }
@@ -183,12 +199,18 @@ pub fn memory(p: &Params, lay: &Layout, cfg: &ObserverConfig) -> Vec<MemoryTerm>
     let samples = (production / cfg.msd_every.max(1) as f64).max(1.0);
     let levels = correlator_levels(samples, base);
     let rows = levels * (base - 1.0);
+    // The histories are per rod; a base far above the default is what to lower.
+    let history = if cfg.msd_base > 64 {
+        "observers.msd_base"
+    } else {
+        "n"
+    };
     if cfg.msd {
-        add("n", "msd", 8.0 * n * rows);
+        add(history, "msd", 8.0 * n * rows);
         add("observers.msd_base", "msd", 16.0 * rows * blocks);
     }
     if cfg.vacf {
-        add("n", "vacf", 8.0 * n * rows);
+        add(history, "vacf", 8.0 * n * rows);
         add("observers.msd_base", "vacf", 16.0 * (rows + 1.0) * blocks);
     }
     if cfg.intermediate_scattering {
@@ -289,12 +311,16 @@ pub fn check_memory(
     } else {
         String::new()
     };
+    let of_all = if bytes < 0.9 * need {
+        format!(" of the run's {}", bytes_text(need))
+    } else {
+        String::new()
+    };
     Err(ParamError::new(
         param,
         format!(
-            "{value} needs about {}{per_rod} of the run's {}, more than the {} {source}: {flag}",
+            "{value} needs about {}{per_rod}{of_all}, more than the {} {source}: {flag}",
             bytes_text(bytes),
-            bytes_text(need),
             bytes_text(have)
         )
         .trim_start()
@@ -424,8 +450,11 @@ pub fn warnings(p: &Params, lay: &Layout) -> Vec<String> {
         let ratio = lay.dt / tau_c;
         if ratio > DT_WARN_OVER_TAU_C {
             out.push(format!(
-                "dt = {:.4} is {ratio:.3} times the mean collision time tau_c = {tau_c:.4} (paper Eq. (tauc) at T_g of Eq. (Tg)): a rod collides about {ratio:.3} times between kicks, which changes the physics (DESIGN §2: tau must be small against tau_c; the automatic dt is {} tau_c)",
-                lay.dt,
+                "dt = {} is {} times the mean collision time tau_c = {} (paper Eq. (tauc) at T_g of Eq. (Tg)): a rod collides about {} times between kicks, which changes the physics (DESIGN §2: tau must be small against tau_c; the automatic dt is {} tau_c)",
+                sig3(lay.dt),
+                sig3(ratio),
+                sig3(tau_c),
+                sig3(ratio),
                 crate::params::DT_OVER_TAU_C
             ));
         }
@@ -446,6 +475,10 @@ mod tests {
         assert_eq!(bytes_text(512.0), "512 B");
         assert_eq!(bytes_text(3.2e9), "3.2 GB");
         assert_eq!(seconds_text(40.2), "40 s");
+        assert_eq!(sig3(2.0), "2");
+        assert_eq!(sig3(1.6431), "1.64");
+        assert_eq!(sig3(0.0039201), "0.00392");
+        assert_eq!(sig3(3.92e-9), "3.92e-9");
         assert_eq!(seconds_text(3.0 * 86_400.0), "3.0 days");
     }
 

@@ -277,9 +277,14 @@ impl ParamSpec {
         if x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x < 1.8e19 {
             Ok(ParamValue::Count(x as u64))
         } else {
+            let shown = if x.abs() >= 1e16 {
+                format!("{x:e}")
+            } else {
+                format!("{x}")
+            };
             Err(ParamError::new(
                 self.key,
-                format!("must be a whole number >= 0, got {x}"),
+                format!("must be a whole number >= 0, got {shown}"),
             ))
         }
     }
