@@ -161,6 +161,23 @@ pub struct TheoryArgs {
     pub json: bool,
 }
 
+/// clap's message for a usage error on one line: the error and its tips,
+/// without the usage text and the pointer to `--help`.
+pub fn usage_error_line(rendered: &str) -> String {
+    let mut parts = rendered
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"));
+    let first = parts.next().unwrap_or("error: bad usage").to_string();
+    let tips: Vec<&str> = parts.collect();
+    if tips.is_empty() {
+        first
+    } else {
+        format!("{first} ({})", tips.join("; "))
+    }
+}
+
 /// Print to stdout; a closed pipe (`| head`) is not an error.
 pub fn print_out(s: &str) -> Result<()> {
     let mut out = std::io::stdout().lock();

@@ -4,6 +4,7 @@
 //! checkpoint (with `--out`) and the results so far, marked
 //! `"complete": false`. A second signal exits at once.
 
+use clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand;
 use clap::Parser;
 use rodgas_cli::commands::{
     self, Cli, Command, Outcome, EXIT_ERROR, EXIT_INTERRUPTED, EXIT_TERMINATED,
@@ -43,7 +44,13 @@ fn install_signal_handlers() {
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
-        Err(e) => e.exit(), // usage errors: exit 2; --help/--version: 0
+        Err(e) if !e.use_stderr() || e.kind() == DisplayHelpOnMissingArgumentOrSubcommand => {
+            e.exit() // --help, --version: 0; a bare `rodgas`: the help, 2
+        }
+        Err(e) => {
+            eprintln!("{}", commands::usage_error_line(&e.render().to_string()));
+            return ExitCode::from(EXIT_ERROR);
+        }
     };
     install_signal_handlers();
     let result = match &cli.command {
