@@ -92,3 +92,36 @@ pub fn print(lines: &[String]) {
         eprintln!("{l}");
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reproduce::plan::{self, Preset};
+
+    /// Every point of every reproduce preset passes the default step limit
+    /// with room to spare (the longest, the densest point of the paper
+    /// preset's density sweep, N = 160 on L = 40 at dt = 2e-4, has 1.0e8
+    /// steps), and its memory check.
+    #[test]
+    fn every_reproduce_point_fits_the_defaults() {
+        let mut longest = 0u64;
+        for name in ["quick", "default", "paper"] {
+            let p = Preset::named(name).unwrap();
+            let points = [
+                plan::density_points(&p, 1),
+                plan::large_points(&p, 1, true),
+                plan::size_points(&p, 1),
+                plan::kicks_points(&p, 1),
+            ]
+            .concat();
+            for pl in plan_points(&points).unwrap() {
+                longest = longest.max(pl.layout.total_steps());
+            }
+        }
+        assert!(longest > 5e7 as u64, "{longest}");
+        assert!(
+            longest * 50 < rodgas::params::DEFAULT_MAX_STEPS,
+            "{longest}"
+        );
+    }
+}

@@ -312,6 +312,48 @@ fn run_in_process(argv: Vec<String>) -> Result<(), String> {
     Ok(())
 }
 
+/// `rodgas theory` and the planning of `rodgas sweep` with the same
+/// flags (theory takes the physics ones only): no panic.
+fn theory_and_sweep_in_process(flags: Vec<String>) -> Result<(), String> {
+    let physics: Vec<String> = flags
+        .iter()
+        .skip_while(|f| !f.starts_with("--"))
+        .cloned()
+        .collect();
+    let theory = ["rodgas", "theory"]
+        .iter()
+        .map(|s| s.to_string())
+        .chain(physics);
+    if let Ok(Cli {
+        command: Command::Theory(a),
+    }) = Cli::try_parse_from(theory)
+    {
+        if let Ok(p) = Settings::gather(&a.physics, None).and_then(|s| s.params(&[])) {
+            let _ = rodgas_cli::theory_adapter::summary(&p);
+        }
+    }
+    let mut sweep: Vec<String> = ["rodgas", "sweep", "--out", "unused"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    sweep.extend(BASE.iter().map(|s| s.to_string()));
+    sweep.extend(flags);
+    if let Ok(Cli {
+        command: Command::Sweep(a),
+    }) = Cli::try_parse_from(sweep)
+    {
+        if let Ok(settings) = Settings::gather(&a.physics, Some(&a.controls)) {
+            let observers = ObserverConfig::scalars_only();
+            if let Ok((_, points)) =
+                rodgas_cli::commands::sweep_points(&settings, a.at_fixed_density, &observers)
+            {
+                let _ = rodgas_cli::preflight::plan_points(&points);
+            }
+        }
+    }
+    Ok(())
+}
+
 /// An error message must say something (main prints it on one line).
 fn one_line(msg: &str) -> Result<(), String> {
     count(1);
@@ -422,6 +464,7 @@ proptest! {
     fn arbitrary_flags_in_process(f in flags()) {
         let a = argv(&f, None);
         guarded(format!("{a:?}"), move || run_in_process(a))?;
+        guarded(format!("theory/sweep {f:?}"), move || theory_and_sweep_in_process(f))?;
     }
 
     #[test]

@@ -59,7 +59,7 @@ fn absurd_step_count_is_refused_before_anything_is_written() {
         .unwrap();
     let e = one_line_error(&o);
     assert!(
-        e.starts_with("error: max_steps is 1e10, but this run needs 1.4e12 bath steps (warm-up 1.3e11 + production 1.3e12"),
+        e.starts_with("error: max_steps is 1e10, but this run needs 1.4e12 bath steps (warm-up 1.28e11 + production 1.28e12"),
         "{e}"
     );
     assert!(e.contains("--max-steps"), "{e}");
@@ -291,7 +291,7 @@ fn absurd_observer_sizes_are_refused() {
 
 /// A long run prints its step count and estimated duration on stderr
 /// before it starts: 1e5 time units at dt = 0.0032 are 31250000 steps, with
-/// the warm-up's 156250, 3.1e7 in all, for 1000 rods.
+/// the warm-up's 156250, 3.14e7 in all, for 1000 rods.
 #[test]
 fn a_long_run_announces_its_steps_and_duration() {
     let bin = assert_cmd::cargo::cargo_bin("rodgas");
@@ -318,7 +318,7 @@ fn a_long_run_announces_its_steps_and_duration() {
     let _ = child.kill();
     let _ = child.wait();
     assert!(
-        first.starts_with("3.1e7 bath steps x 1000 rods = 3.1e10 rod-steps + "),
+        first.starts_with("3.14e7 bath steps x 1000 rods = 3.14e10 rod-steps + "),
         "{first}"
     );
     assert!(

@@ -42,13 +42,18 @@ pub fn check_steps(lay: &Layout, max_steps: u64) -> Result<(), ParamError> {
     ))
 }
 
-/// A count for people: exact below 10^6, else 2 significant digits (1.4e12).
+/// A count for people: exact below 10^6, else 3 significant digits
+/// (1.4e12, 1.05e10, 1e10).
 pub fn sci(x: f64) -> String {
     if x.is_finite() && x.abs() < 1e6 {
-        format!("{x}")
-    } else {
-        let s = format!("{x:.1e}");
-        s.replace(".0e", "e")
+        return format!("{x}");
+    }
+    let s = format!("{x:.2e}");
+    match s.split_once('e') {
+        Some((m, e)) if m.contains('.') => {
+            format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.'))
+        }
+        _ => s,
     }
 }
 
@@ -470,7 +475,9 @@ mod tests {
     #[test]
     fn texts() {
         assert_eq!(sci(32.0), "32");
-        assert_eq!(sci(1.38e12), "1.4e12");
+        assert_eq!(sci(1.38e12), "1.38e12");
+        assert_eq!(sci(1.0499e10), "1.05e10");
+        assert_eq!(sci(1.4e12), "1.4e12");
         assert_eq!(sci(1e10), "1e10");
         assert_eq!(bytes_text(512.0), "512 B");
         assert_eq!(bytes_text(3.2e9), "3.2 GB");

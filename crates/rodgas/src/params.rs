@@ -255,10 +255,12 @@ pub struct Controls {
     pub max_steps: u64,
 }
 
-/// Default of [`Controls::max_steps`]: 1e10 bath steps, 300 times the
-/// longest run of the reproduce presets and 3 times the longest in the test
-/// suite, and hours to days of work (about 1e8 bath steps per second for a
-/// single rod, 1.7e8/N for N rods).
+/// Default of [`Controls::max_steps`]: 1e10 bath steps, 100 times the
+/// longest run of the reproduce presets (1.0e8: N = 160 on L = 40 in the
+/// paper preset) and 3 times the longest in the test suite (the Ctrl-C test,
+/// 3.1e9 steps of which it runs a second), and hours to days of work
+/// (about 8e6 bath steps per second for a single rod, 1.7e8/N for N rods,
+/// on one core of the benchmark machine).
 pub const DEFAULT_MAX_STEPS: u64 = 10_000_000_000;
 
 fn default_max_steps() -> u64 {
@@ -335,14 +337,14 @@ impl Controls {
         if !(warmup_steps <= MAX_STEPS_CAP) {
             return Err(ParamError::new(
                 "warmup",
-                format!("must be at most {MAX_STEPS_CAP:e} bath steps, got warmup/dt = {warmup_steps:e}"),
+                format!("must be at most {MAX_STEPS_CAP:e} bath steps, got warmup/dt = {warmup_steps:.3e}"),
             ));
         }
         let steps = self.time / dt;
         if !(steps <= MAX_STEPS_CAP) {
             return Err(ParamError::new(
                 "time",
-                format!("must be at most {MAX_STEPS_CAP:e} bath steps, got time/dt = {steps:e}"),
+                format!("must be at most {MAX_STEPS_CAP:e} bath steps, got time/dt = {steps:.3e}"),
             ));
         }
         if self.blocks as f64 > steps.floor() {
