@@ -1,0 +1,138 @@
+//! The library refuses what cannot be run before allocating it: a run of
+//! more bath steps than `Controls::max_steps` (new or resumed), more rods
+//! than memory; and it records the warning for a bath step far above the
+//! mean collision time in the run's outcome.
+
+use rodgas::budget::{self, check_memory, memory};
+use rodgas::checkpoint::Checkpoint;
+use rodgas::engine::EngineError;
+use rodgas::observe::ObserverConfig;
+use rodgas::run::{layout, Runner};
+use rodgas::{Controls, Params};
+use std::path::Path;
+
+fn small() -> (Params, Controls) {
+    let p = Params {
+        n: 20,
+        length: 20.0,
+        ..Params::default()
+    };
+    let c = Controls {
+        warmup: 1.0,
+        time: 10.0,
+        blocks: 4,
+        ..Controls::default()
+    };
+    (p, c)
+}
+
+/// The limit is the layout's total: warm-up round(1/0.0032) = 313, production
+/// round(10/0.0032) = 3125 -> 4 x 781 = 3124; 3437 in all.
+#[test]
+fn max_steps_refuses_new_and_resumed_runs() {
+    let (p, mut c) = small();
+    let lay = layout(&p, &c).unwrap();
+    assert_eq!(lay.total_steps(), 3437);
+    c.max_steps = 3436;
+    let e = layout(&p, &c).unwrap_err().to_string();
+    assert!(
+        e.starts_with(
+            "max_steps is 3436, but this run needs 3437 bath steps (warm-up 313 + production 3124"
+        ),
+        "{e}"
+    );
+    c.max_steps = 3437;
+    let mut r = Runner::new(&p, &c, &ObserverConfig::scalars_only()).unwrap();
+    r.advance(None, |pr| pr.steps_done < 1000).unwrap();
+    // a checkpoint whose limit was lowered (by hand) is refused on resume
+    let mut ck = r.checkpoint().unwrap();
+    ck.controls.max_steps = 100;
+    let back = Checkpoint::from_bytes(&ck.to_bytes(), Path::new("mem")).unwrap();
+    let e = Runner::resume(back).err().expect("refused").to_string();
+    assert!(
+        e.contains("max_steps is 100, but this run needs 3437"),
+        "{e}"
+    );
+}
+
+/// 10^9 rods with every observer: refused by `Runner::new` before the
+/// engine allocates (which would take 64 GB and minutes).
+#[test]
+fn more_rods_than_memory_is_refused_before_allocating() {
+    let p = Params {
+        n: 1_000_000_000,
+        length: 1e9,
+        ..Params::default()
+    };
+    let c = Controls {
+        warmup: 0.0,
+        time: 1.0,
+        blocks: 4,
+        ..Controls::default()
+    };
+    let t0 = std::time::Instant::now();
+    let e = match Runner::new(&p, &c, &ObserverConfig::all()) {
+        Err(EngineError::Param(e)) => e,
+        Err(e) => panic!("{e}"),
+        Ok(_) => panic!("accepted"),
+    };
+    assert_eq!(e.parameter, "n");
+    assert!(e.rule.starts_with("= 1000000000 needs about "), "{e}");
+    assert!(t0.elapsed().as_secs_f64() < 5.0);
+    // the estimate grows linearly in N: twice the rods, twice the bytes
+    // (within the fixed parts)
+    let lay = layout(&p, &c).unwrap();
+    let total = |p: &Params| -> f64 {
+        memory(p, &lay, &ObserverConfig::all())
+            .iter()
+            .map(|t| t.bytes)
+            .sum()
+    };
+    let half = Params {
+        n: p.n / 2,
+        length: p.length / 2.0,
+        ..p.clone()
+    };
+    let ratio = total(&p) / total(&half);
+    assert!((ratio - 2.0).abs() < 0.01, "{ratio}");
+    // with plenty of memory the same check passes
+    check_memory(&p, &lay, &ObserverConfig::all(), Some(1e15)).unwrap();
+}
+
+/// The estimate at the paper point counts the layout's steps times N and
+/// the expected collisions N t sqrt(T_g/(pi m))/lambda.
+#[test]
+fn duration_counts_steps_rods_and_collisions() {
+    let p = Params {
+        n: 1000,
+        length: 1000.0,
+        ..Params::default()
+    };
+    let c = Controls::default();
+    let lay = layout(&p, &c).unwrap();
+    let d = budget::duration(&p, &lay, &ObserverConfig::scalars_only());
+    assert_eq!(d.steps, lay.total_steps());
+    assert_eq!(d.rod_steps, 1000.0 * lay.total_steps() as f64);
+    let t_g = rodgas::theory::granular_temperature(&p);
+    let t = lay.total_steps() as f64 * lay.dt;
+    let expected = 1000.0 * t * (t_g / std::f64::consts::PI).sqrt() / p.mean_free_path();
+    assert!((d.collisions / expected - 1.0).abs() < 1e-12);
+    // one core at the benchmark rates: 1.72e9 rod-steps at 1.74e8/s, the
+    // per-step cost and 5e6 collisions at 1.36e7/s: about 11 s
+    assert!(d.seconds > 9.0 && d.seconds < 14.0, "{}", d.seconds);
+}
+
+#[test]
+fn coarse_dt_warning_is_in_the_outcome() {
+    let (p, mut c) = small();
+    c.dt = Some(2.0);
+    c.time = 40.0;
+    let mut r = Runner::new(&p, &c, &ObserverConfig::scalars_only()).unwrap();
+    r.advance(None, |_| true).unwrap();
+    let w = r.outcome().run.warnings;
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(w[0].starts_with("dt = 2 is "), "{}", w[0]);
+    c.dt = None;
+    let lay = layout(&p, &c).unwrap();
+    assert!(budget::warnings(&p, &lay).is_empty());
+}
