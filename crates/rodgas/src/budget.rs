@@ -151,36 +151,42 @@ pub fn memory(p: &Params, lay: &Layout, cfg: &ObserverConfig) -> Vec<MemoryTerm>
         })
     };
     let hist = |bins: usize| 8.0 * bins as f64 * (blocks + 2.0);
-    if cfg.velocity_pdf {
-        add(
+    // Histograms: bins per block, and a value per rod for some.
+    let histograms = [
+        (
+            cfg.velocity_pdf,
             "observers.velocity_pdf_bins",
+            cfg.velocity_pdf_bins,
             "velocity_pdf",
-            hist(cfg.velocity_pdf_bins),
-        );
-    }
-    if cfg.spacing_pdf {
-        add(
+            0.0,
+        ),
+        (
+            cfg.spacing_pdf,
             "observers.spacing_pdf_bins",
+            cfg.spacing_pdf_bins,
             "spacing_pdf",
-            hist(cfg.spacing_pdf_bins),
-        );
-        add("n", "spacing_pdf", 8.0 * n);
-    }
-    if cfg.collision_time_pdf {
-        add(
+            8.0,
+        ),
+        (
+            cfg.collision_time_pdf,
             "observers.collision_time_pdf_bins",
+            cfg.collision_time_pdf_bins,
             "collision_time_pdf",
-            hist(cfg.collision_time_pdf_bins),
-        );
-        add("n", "collision_time_pdf", 8.0 * n);
-    }
-    if cfg.com_frame {
-        add(
+            8.0,
+        ),
+        (
+            cfg.com_frame,
             "observers.velocity_pdf_bins",
+            cfg.velocity_pdf_bins,
             "com_frame",
-            hist(cfg.velocity_pdf_bins),
-        );
-        add("n", "com_frame", 8.0 * n);
+            8.0,
+        ),
+    ];
+    for (on, bins_key, bins, what, per_rod) in histograms {
+        if on {
+            add(bins_key, what, hist(bins));
+            add("n", what, per_rod * n);
+        }
     }
     if cfg.structure_factor {
         let modes = cfg

@@ -332,16 +332,16 @@ impl Controls {
                 format!("(automatic) must be a finite number > 0, got {dt} at this state point: give --dt"),
             ));
         }
-        // Written so that NaN and infinite ratios are refused too.
+        // NaN and infinite ratios are refused too.
         let warmup_steps = self.warmup / dt;
-        if !(warmup_steps <= MAX_STEPS_CAP) {
+        if warmup_steps.is_nan() || warmup_steps > MAX_STEPS_CAP {
             return Err(ParamError::new(
                 "warmup",
                 format!("must be at most {MAX_STEPS_CAP:e} bath steps, got warmup/dt = {warmup_steps:.3e}"),
             ));
         }
         let steps = self.time / dt;
-        if !(steps <= MAX_STEPS_CAP) {
+        if steps.is_nan() || steps > MAX_STEPS_CAP {
             return Err(ParamError::new(
                 "time",
                 format!("must be at most {MAX_STEPS_CAP:e} bath steps, got time/dt = {steps:.3e}"),
