@@ -340,8 +340,8 @@ pub fn check_memory(
 }
 
 /// Cost of one bath step whatever N \[s\] (measured: a single free rod,
-/// 5.5e5 steps in 0.07 s).
-pub const SECONDS_PER_STEP: f64 = 1.3e-7;
+/// 1e8 steps in 6.6 s).
+pub const SECONDS_PER_STEP: f64 = 6.0e-8;
 /// Cost of one rod-step \[s\]: the paper point N = L = 1000, r = 0.6, with
 /// the scalar observables, 1.74e8 rod-steps/s (BENCHMARKS.md).
 pub const SECONDS_PER_ROD_STEP: f64 = 1.0 / 1.74e8;
@@ -352,9 +352,11 @@ pub const SECONDS_PER_COLLISION: f64 = 1.0 / 1.36e7;
 /// Cost of one elastic collision by ghost ordering \[s\]: 3.2e7/s
 /// (BENCHMARKS.md).
 pub const SECONDS_PER_GHOST_COLLISION: f64 = 1.0 / 3.2e7;
-/// Cost of every observer on, over the scalars only (BENCHMARKS.md: 1.25
-/// at the paper point).
-pub const OBSERVER_COST: f64 = 1.25;
+/// Cost of every observer on, over the scalars only: 1.95 at the paper
+/// point N = L = 1000, 1e4 time units (37.6 s against 19.3 s; BENCHMARKS.md
+/// gives 1.25 for the observers before VACF, F(k,t), g(x) and the
+/// centre-of-mass frame).
+pub const OBSERVER_COST: f64 = 1.95;
 
 /// A rough estimate of a run's work and wall-clock time on one core of the
 /// benchmark machine (BENCHMARKS.md).
@@ -364,8 +366,12 @@ pub struct RunCost {
     pub steps: u64,
     /// Bath steps times rods.
     pub rod_steps: f64,
-    /// Expected collisions: N t sqrt(T_g/(pi m))/lambda, the exact elastic
-    /// rate at the temperature of paper Eq. (Tg) (`theory::granular_temperature`).
+    /// Expected collisions: N t times the rate per rod, the exact elastic
+    /// sqrt(T_b/(pi m))/lambda at r = 1, else the paper's 1/tau_c =
+    /// sqrt(T_g/m)/lambda (Eq. (tauc), T_g of Eq. (Tg)); inelastic rods
+    /// cluster and collide more often than elastic ones at the same T_g
+    /// (measured at N = L = 1000, r = 0.6: 0.90 per rod and time against
+    /// 0.80 from Eq. (tauc); at N = 160, L = 40: 13 against 6.1).
     pub collisions: f64,
     /// Estimated wall-clock time \[s\].
     pub seconds: f64,
@@ -376,17 +382,17 @@ pub fn duration(p: &Params, lay: &Layout, cfg: &ObserverConfig) -> RunCost {
     let steps = lay.total_steps();
     let n = p.n as f64;
     let rod_steps = steps as f64 * n;
-    let collisions = if theory::collisions_active(p) {
-        let t_g = theory::granular_temperature(p);
-        let t = if t_g.is_finite() && t_g > 0.0 {
-            t_g
-        } else {
-            p.bath_temperature
-        };
-        let rate = theory::elastic_collision_rate_limit(p.mean_free_path(), t, p.mass);
+    let rate = if !theory::collisions_active(p) {
+        0.0
+    } else if p.restitution == 1.0 {
+        theory::elastic_collision_rate_limit(p.mean_free_path(), p.bath_temperature, p.mass)
+    } else {
+        theory::collision_rate_estimate(p)
+    };
+    let collisions = if rate.is_finite() {
         n * steps as f64 * lay.dt * rate
     } else {
-        0.0
+        f64::INFINITY
     };
     let event_loop =
         p.restitution < 1.0 || cfg.collision_time_pdf || Bath::of(p).redraws().is_some();

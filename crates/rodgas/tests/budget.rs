@@ -100,7 +100,7 @@ fn more_rods_than_memory_is_refused_before_allocating() {
 }
 
 /// The estimate at the paper point counts the layout's steps times N and
-/// the expected collisions N t sqrt(T_g/(pi m))/lambda.
+/// the expected collisions N t sqrt(T_g/m)/lambda (paper Eq. (tauc)).
 #[test]
 fn duration_counts_steps_rods_and_collisions() {
     let p = Params {
@@ -115,11 +115,14 @@ fn duration_counts_steps_rods_and_collisions() {
     assert_eq!(d.rod_steps, 1000.0 * lay.total_steps() as f64);
     let t_g = rodgas::theory::granular_temperature(&p);
     let t = lay.total_steps() as f64 * lay.dt;
-    let expected = 1000.0 * t * (t_g / std::f64::consts::PI).sqrt() / p.mean_free_path();
+    let expected = 1000.0 * t * t_g.sqrt() / p.mean_free_path();
     assert!((d.collisions / expected - 1.0).abs() < 1e-12);
-    // one core at the benchmark rates: 1.72e9 rod-steps at 1.74e8/s, the
-    // per-step cost and 5e6 collisions at 1.36e7/s: about 11 s
-    assert!(d.seconds > 9.0 && d.seconds < 14.0, "{}", d.seconds);
+    // one core at the benchmark rates: 1.72e9 rod-steps at 1.74e8/s (9.9 s),
+    // 1.72e6 steps at 6e-8 s and 4.4e6 collisions at 1.36e7/s: about 10.3 s
+    assert!(d.seconds > 10.0 && d.seconds < 10.6, "{}", d.seconds);
+    // every observer on: the measured factor 1.95 on the rod-steps
+    let all = budget::duration(&p, &lay, &ObserverConfig::all());
+    assert!(all.seconds > 1.9 * d.seconds && all.seconds < 2.0 * d.seconds);
 }
 
 #[test]
