@@ -70,6 +70,8 @@ impl Simulation {
     #[pyo3(signature = (**kwargs))]
     fn new(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         let spec = args::spec(kwargs, Scope::Engine, &ObserverConfig::scalars_only())?;
+        rodgas::budget::check_engine_memory(&spec.params, None)
+            .map_err(|e| engine_error(e.into()))?;
         let engine = Engine::new(&spec.params, &spec.controls).map_err(engine_error)?;
         Ok(Self {
             engine,

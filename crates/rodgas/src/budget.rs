@@ -339,6 +339,18 @@ pub fn check_memory(
     ))
 }
 
+/// [`check_memory`] for an engine alone (no run layout, no observers):
+/// a system stepped by hand (the Python `Simulation`).
+pub fn check_engine_memory(p: &Params, available: Option<f64>) -> Result<(), ParamError> {
+    let lay = Layout {
+        dt: 1.0,
+        warmup_steps: 0,
+        blocks: 1,
+        steps_per_block: 1,
+    };
+    check_memory(p, &lay, &ObserverConfig::scalars_only(), available)
+}
+
 /// Cost of one bath step whatever N \[s\] (measured: a single free rod,
 /// 1e8 steps in 6.6 s).
 pub const SECONDS_PER_STEP: f64 = 6.0e-8;

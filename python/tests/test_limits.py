@@ -1,0 +1,35 @@
+"""What a run costs is checked before it starts, from Python as from the CLI:
+the bath-step limit (max_steps), memory, and the coarse-dt warning."""
+import pytest
+
+import rodgas
+
+
+def test_absurd_step_count_is_refused():
+    # T_b = 1e14: automatic dt 3.92e-9, 1.4e12 bath steps for 500 + 5000 time units
+    with pytest.raises(ValueError, match=r"^max_steps is 1e10, but this run needs 1\.4e12 bath steps"):
+        rodgas.run(n=1, length=10, bath_temperature=1e14)
+
+
+def test_max_steps_is_a_keyword():
+    # 20 rods on L = 20: 1563 + 15624 = 17187 bath steps
+    kw = dict(n=20, length=20, time=50, warmup=5, blocks=8, observers="none")
+    with pytest.raises(ValueError, match=r"needs 17187 bath steps"):
+        rodgas.run(max_steps=17186, **kw)
+    res = rodgas.run(max_steps=17187, **kw)
+    assert res.controls["max_steps"] == 17187
+    assert res.run["warmup_steps"] + res.run["production_steps"] == 17187
+
+
+def test_too_many_rods_for_memory():
+    with pytest.raises(ValueError, match=r"^n = 2000000000 needs about"):
+        rodgas.Simulation(n=2_000_000_000, length=1e10)
+    with pytest.raises(ValueError, match=r"^n = 2000000000 needs about"):
+        rodgas.run(n=2_000_000_000, length=1e10)
+
+
+def test_coarse_dt_warning_is_in_the_result():
+    res = rodgas.run(dt=2.0, time=100, warmup=10, observers="none")
+    assert len(res.run["warnings"]) == 1
+    assert res.run["warnings"][0].startswith("dt = 2 is 1.64 times the mean collision time")
+    assert "warnings" not in rodgas.run(n=20, length=20, time=20, warmup=1, observers="none").run
