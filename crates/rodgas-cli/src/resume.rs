@@ -77,7 +77,7 @@ pub fn drive(
     loop {
         let r = runner.advance(Some(drive.stop), |p| {
             progress(p);
-            !every.is_some_and(|e| last.elapsed() >= e)
+            every.is_none_or(|e| last.elapsed() < e)
         })?;
         if r == Advance::Finished {
             break;
