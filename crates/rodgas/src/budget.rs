@@ -96,11 +96,11 @@ pub fn bytes_text(b: f64) -> String {
 
 /// Bytes per rod of the state and the engine: positions and velocities,
 /// last collision times, pair versions, candidates, order and ghost
-/// scratch (measured: 30 resident bytes per rod at N = 1e5 with the
-/// scalars only; the rest allowed for the scratch a dense step touches).
-pub const ENGINE_BYTES_PER_ROD: f64 = 64.0;
+/// scratch (measured: 36 MB peak resident at N = 1e6 with the scalars
+/// only, 8 MB at N = 1e5).
+pub const ENGINE_BYTES_PER_ROD: f64 = 32.0;
 /// Bytes the process holds whatever N (code, thread pool, buffers).
-pub const BASE_BYTES: f64 = 8e6;
+pub const BASE_BYTES: f64 = 5e6;
 /// Memory assumed available when `/proc/meminfo` cannot be read.
 pub const FALLBACK_MEMORY: f64 = 64e9;
 
@@ -125,7 +125,9 @@ fn correlator_levels(samples: f64, base: f64) -> f64 {
 
 /// The memory of a run with observers `cfg`, term by term \[bytes\]
 /// (estimates: the exact sizes depend on sampling defaults, and the terms
-/// err on the large side).
+/// err on the large side: at N = 1e5, 2 time units, every observer on, 160
+/// MB against 70 MB peak resident, as zeroed accumulators not yet touched
+/// are not resident).
 pub fn memory(p: &Params, lay: &Layout, cfg: &ObserverConfig) -> Vec<MemoryTerm> {
     let n = p.n as f64;
     let blocks = lay.blocks as f64;

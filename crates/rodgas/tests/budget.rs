@@ -56,7 +56,7 @@ fn max_steps_refuses_new_and_resumed_runs() {
 }
 
 /// 10^9 rods with every observer: refused by `Runner::new` before the
-/// engine allocates (which would take 64 GB and minutes).
+/// engine allocates (tens of GB, and minutes).
 #[test]
 fn more_rods_than_memory_is_refused_before_allocating() {
     let p = Params {
