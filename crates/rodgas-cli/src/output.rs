@@ -2,6 +2,7 @@
 //! people, and the readable table of a run on stdout. The run folder itself
 //! (summary.json, NAME.csv, NAME.npy) is written by `rodgas::results`.
 
+use rodgas::budget::sig3;
 use rodgas::results::{ObservableEntry, Summary};
 use rodgas::stats::blocking::LONG_ENOUGH;
 use rodgas::Params;
@@ -119,6 +120,15 @@ pub fn render(summary: &Summary) -> String {
     s
 }
 
+/// x rounded up to 3 significant digits (a length that is at least x).
+fn ceil3(x: f64) -> f64 {
+    if !(x.is_finite() && x > 0.0) {
+        return x;
+    }
+    let unit = 10f64.powi(x.log10().floor() as i32 - 2);
+    (x / unit).ceil() * unit
+}
+
 /// One line naming the observables (marked `*` in the table) whose default
 /// blocks are shorter than [`LONG_ENOUGH`] correlation times, and the run
 /// length that would make them long enough; `None` when there are none.
@@ -138,18 +148,19 @@ pub fn unreliable_warning(summary: &Summary) -> Option<String> {
         .fold(0.0f64, f64::max);
     // Blocks of LONG_ENOUGH tau each; a tau at the run length is a lower bound.
     let at_bound = tau >= 0.999 * r.production_time;
-    let need = LONG_ENOUGH * tau * r.blocks as f64;
+    let need = ceil3(LONG_ENOUGH * tau * r.blocks as f64);
     Some(format!(
-        "warning: blocks of {} are shorter than {} correlation times (up to {}{}) for {} \
+        "warning: blocks of {} time units are shorter than {} correlation times ({}{} time units) for {} \
          observable(s) marked *: {}; their stderr comes from longer blocks or the blocking fit \
-         and may still be too small: run longer (--time {}{} or more)",
-        fmt_short(r.production_time / r.blocks as f64),
+         (widened for its few degrees of freedom, error_dof) and may still be too small: run longer \
+         (--time {}{} or more)",
+        sig3(r.production_time / r.blocks as f64),
         LONG_ENOUGH,
-        if at_bound { "at least " } else { "" },
-        fmt_human(tau),
+        if at_bound { "at least " } else { "up to " },
+        sig3(tau),
         bad.len(),
         bad.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", "),
         if at_bound { "well over " } else { "" },
-        fmt_human(need),
+        sig3(need),
     ))
 }

@@ -58,7 +58,7 @@ pub fn sci(x: f64) -> String {
 }
 
 /// A number to 3 significant digits (2, 1.64, 0.00392, 3.9e-9).
-fn sig3(x: f64) -> String {
+pub fn sig3(x: f64) -> String {
     if x != 0.0 && x.is_finite() && !(1e-3..1e6).contains(&x.abs()) {
         return format!("{x:.2e}");
     }
@@ -466,22 +466,76 @@ impl RunCost {
 /// A bath step above this many mean collision times gets a warning.
 pub const DT_WARN_OVER_TAU_C: f64 = 1.0;
 
+/// A Kramers step with gamma tau above this gets a warning: the scheme's
+/// free-rod diffusion coefficient is then more than about 5% low (see
+/// [`scheme_diffusion_ratio`]).
+pub const GAMMA_DT_WARN: f64 = 0.1;
+
+/// A warm-up shorter than this many bath relaxation times gets a warning.
+pub const WARMUP_WARN_RELAXATION_TIMES: f64 = 5.0;
+
+/// The scheme's long-time diffusion coefficient of a free rod in the
+/// Kramers bath over the exact T_b/(m gamma), at x = gamma tau:
+/// (1 - e^{-2x})/(2x). Within a step a rod flies the deterministic
+/// v0 (1 - e^{-gamma t})/gamma (DESIGN §2) and the noise arrives at the step
+/// end, so the displacement per step is v_k phi(tau) with v_k the exact OU
+/// velocity at the step ends (correlation e^{-x} per step): summing,
+/// D = phi^2 (T_b/m) (1 + e^{-x}) / (2 tau (1 - e^{-x})), phi = (1 - e^{-x})/gamma,
+/// which is the ratio above times T_b/(m gamma). It is 1 - x + O(x^2) for
+/// small x and 1/(2x) for x >> 1 (one flight v/gamma per step).
+pub fn scheme_diffusion_ratio(x: f64) -> f64 {
+    if x < 1e-8 {
+        1.0 - x
+    } else {
+        -(-2.0 * x).exp_m1() / (2.0 * x)
+    }
+}
+
 /// Warnings about a run's settings (empty when there is nothing to say):
-/// a bath step far above the mean collision time tau_c, when the bath
-/// kicks at the end of every step. DESIGN §2: tau must be small against
-/// tau_c, the ratio changes the physics (large kicks between many
-/// collisions make a different, clustered gas); tau_c = lambda
-/// sqrt(m/T_g) is paper Eq. (tauc) with T_g of Eq. (Tg).
+/// - a bath step far above the mean collision time tau_c, when the bath
+///   kicks at the end of every step. DESIGN §2: tau must be small against
+///   tau_c, the ratio changes the physics (large kicks between many
+///   collisions make a different, clustered gas); tau_c = lambda
+///   sqrt(m/T_g) is paper Eq. (tauc) with T_g of Eq. (Tg);
+/// - a Kramers step with gamma tau not small (DESIGN §2: tau must be small
+///   against 1/gamma): velocities stay exact, but positions diffuse with
+///   [`scheme_diffusion_ratio`] of the exact coefficient;
+/// - a warm-up shorter than [`WARMUP_WARN_RELAXATION_TIMES`] bath
+///   relaxation times (1/gamma, 1/nu_A): the production may start before the
+///   gas is stationary (collisions relax it faster, the bath's rate bounds
+///   the approach to the balance from above).
 pub fn warnings(p: &Params, lay: &Layout) -> Vec<String> {
     let mut out = Vec::new();
     let bath = Bath::of(p);
+    let gamma_dt = bath.flight_friction() * lay.dt;
+    if gamma_dt > GAMMA_DT_WARN {
+        out.push(format!(
+            "gamma dt = {} is not small (the bath step must be short against 1/gamma): velocities stay exact, but within a step rods fly without noise, so positions diffuse with {} of the exact coefficient T_b/(m gamma) and the MSD, diffusion and structure are biased; the automatic dt keeps gamma dt <= {}",
+            sig3(gamma_dt),
+            sig3(scheme_diffusion_ratio(gamma_dt)),
+            crate::params::DT_GAMMA
+        ));
+    }
+    if let Some(rate) = bath.relaxation_rate() {
+        let warmup = lay.warmup_steps as f64 * lay.dt;
+        let times = warmup * rate;
+        if rate > 0.0 && times < WARMUP_WARN_RELAXATION_TIMES {
+            out.push(format!(
+                "the warm-up of {} is {} bath relaxation times (1/rate = {}): the gas may not be stationary when the production starts (the means then drift and their errors mean little); raise --warmup to {} or more",
+                sig3(warmup),
+                sig3(times),
+                sig3(1.0 / rate),
+                sig3(WARMUP_WARN_RELAXATION_TIMES / rate)
+            ));
+        }
+    }
     let rate = theory::collision_rate_estimate(p);
     if bath.kick_sd(lay.dt) > 0.0 && rate.is_finite() && rate > 0.0 {
         let tau_c = 1.0 / rate;
         let ratio = lay.dt / tau_c;
         if ratio > DT_WARN_OVER_TAU_C {
             out.push(format!(
-                "dt = {} is {} times the mean collision time tau_c = {} (paper Eq. (tauc) at T_g of Eq. (Tg)): a rod collides about {} times between kicks, which changes the physics (DESIGN §2: tau must be small against tau_c; the automatic dt is {} tau_c)",
+                "dt = {} is {} times the mean collision time tau_c = {} (paper Eq. (tauc) at T_g of Eq. (Tg)): a rod collides about {} times between kicks, which changes the physics (the bath step must be short against tau_c; the automatic dt is {} tau_c)",
                 sig3(lay.dt),
                 sig3(ratio),
                 sig3(tau_c),

@@ -133,9 +133,117 @@ fn coarse_dt_warning_is_in_the_outcome() {
     let mut r = Runner::new(&p, &c, &ObserverConfig::scalars_only()).unwrap();
     r.advance(None, |_| true).unwrap();
     let w = r.outcome().run.warnings;
-    assert_eq!(w.len(), 1, "{w:?}");
-    assert!(w[0].starts_with("dt = 2 is "), "{}", w[0]);
+    assert_eq!(
+        w.iter().filter(|w| w.starts_with("dt = 2 is ")).count(),
+        1,
+        "{w:?}"
+    );
     c.dt = None;
+    c.warmup = 30.0;
+    let lay = layout(&p, &c).unwrap();
+    assert!(budget::warnings(&p, &lay).is_empty());
+}
+
+/// gamma tau not small: the warning names the scheme's diffusion ratio
+/// (1 - e^{-2 gamma tau})/(2 gamma tau) (`budget::scheme_diffusion_ratio`),
+/// here at gamma tau = 0.4 (0.6883); at the automatic dt (gamma tau <=
+/// 0.002) and with no friction (Andersen) there is none.
+#[test]
+fn friction_step_warning_names_the_diffusion_bias() {
+    let (p, mut c) = small();
+    c.warmup = 30.0;
+    c.dt = Some(2.0);
+    let lay = layout(&p, &c).unwrap();
+    let w = budget::warnings(&p, &lay);
+    let g: Vec<_> = w
+        .iter()
+        .filter(|w| w.starts_with("gamma dt = 0.4 "))
+        .collect();
+    assert_eq!(g.len(), 1, "{w:?}");
+    assert!(g[0].contains("with 0.688 of the exact"), "{}", g[0]);
+    c.dt = Some(0.4);
+    let lay = layout(&p, &c).unwrap();
+    assert!(budget::warnings(&p, &lay)
+        .iter()
+        .all(|w| !w.starts_with("gamma dt")));
+}
+
+/// The scheme's free-rod diffusion coefficient against a direct
+/// measurement: one rod in the Kramers bath at gamma tau = 1 (explicit dt
+/// = 5, gamma = 0.2, T_b = m = 1), where the ratio is (1 - e^{-2})/2 =
+/// 0.4323 of T_b/(m gamma) = 5, i.e. D = 2.162. Displacements over K = 100
+/// steps from 4000 independent rods started with a Maxwellian velocity;
+/// <dx^2>/(2 t) with its standard error against the same sum taken over K
+/// steps exactly: dx = phi sum_k v_k with corr(v_j, v_k) = a^|j-k|, a =
+/// e^{-gamma tau}, so <dx^2> = phi^2 (T_b/m) [K (1+a)/(1-a) - 2a (1 - a^K)/(1-a)^2]
+/// (2.143, 0.85% below the long-time D: the start is ballistic).
+#[test]
+fn scheme_diffusion_ratio_matches_a_one_rod_run() {
+    use rodgas::engine::Engine;
+    use rodgas::stats::Estimate;
+    let p = Params {
+        n: 1,
+        length: 10.0,
+        ..Params::default()
+    };
+    let (dt, steps) = (5.0, 100u32);
+    let t = dt * steps as f64;
+    let d: Vec<f64> = (0..4000u64)
+        .map(|seed| {
+            let c = Controls {
+                dt: Some(dt),
+                seed: 7000 + seed,
+                ..Controls::default()
+            };
+            let mut e = Engine::new(&p, &c).unwrap();
+            let x0 = e.state().x[0];
+            for _ in 0..steps {
+                e.step().unwrap();
+            }
+            (e.state().x[0] - x0).powi(2) / (2.0 * t)
+        })
+        .collect();
+    let est = Estimate::of_samples(&d);
+    let a = (-p.gamma * dt).exp();
+    let phi = (1.0 - a) / p.gamma;
+    let k = steps as f64;
+    let sum = k * (1.0 + a) / (1.0 - a) - 2.0 * a * (1.0 - a.powf(k)) / (1.0 - a).powi(2);
+    let expected = phi * phi * p.bath_temperature / p.mass * sum / (2.0 * t);
+    // The long-time limit is the warning's ratio; the finite-K sum is 1 - 0.0085 of it.
+    let long =
+        budget::scheme_diffusion_ratio(p.gamma * dt) * p.bath_temperature / (p.mass * p.gamma);
+    assert!((expected / long - 1.0).abs() < 0.01, "{expected} vs {long}");
+    let z = est.z(expected);
+    eprintln!(
+        "D = {} +- {} (scheme ratio: {expected})",
+        est.mean, est.stderr
+    );
+    assert!(
+        z.abs() < 4.0 && (est.mean / expected - 1.0).abs() < 0.06,
+        "D = {} +- {} against {expected} (z = {z})",
+        est.mean,
+        est.stderr
+    );
+    // The exact coefficient T_b/(m gamma) = 5 is far off: the bias is real.
+    assert!(est.z(5.0).abs() > 20.0);
+}
+
+/// A warm-up shorter than 5 bath relaxation times 1/gamma is flagged, with
+/// the warm-up that would do.
+#[test]
+fn short_warmup_warning() {
+    let (p, mut c) = small();
+    c.warmup = 10.0; // 2 relaxation times at gamma = 0.2
+    let lay = layout(&p, &c).unwrap();
+    let w = budget::warnings(&p, &lay);
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].starts_with("the warm-up of 10 is 2 bath relaxation times")
+            && w[0].contains("--warmup to 25 or more"),
+        "{}",
+        w[0]
+    );
+    c.warmup = 25.0;
     let lay = layout(&p, &c).unwrap();
     assert!(budget::warnings(&p, &lay).is_empty());
 }
