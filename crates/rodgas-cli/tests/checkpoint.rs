@@ -325,8 +325,13 @@ fn a_collapse_in_production_writes_the_results_before_it_and_exits_2() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
+    // One error line, after the warning lines of the settings (no warm-up).
+    let errors: Vec<&str> = err
+        .lines()
+        .filter(|l| !l.starts_with("warning: "))
+        .collect();
     assert!(
-        err.contains("inelastic collapse") && err.lines().count() == 1,
+        errors.len() == 1 && errors[0].contains("inelastic collapse"),
         "{err}"
     );
     let s = read_json(&dir.join("summary.json"));
