@@ -32,8 +32,8 @@ def test_coarse_dt_warning_is_in_the_result():
     res = rodgas.run(dt=2.0, time=100, warmup=30, observers="none")
     # dt = 2 at gamma = 0.2 is also gamma dt = 0.4 (the second warning).
     assert len(res.run["warnings"]) == 2
-    assert res.run["warnings"][0].startswith("gamma dt = 0.4 is not small")
-    assert res.run["warnings"][1].startswith("dt = 2 is 1.64 times the mean collision time")
+    assert res.run["warnings"][0].startswith("dt = 2 is 1.64 times the mean collision time")
+    assert res.run["warnings"][1].startswith("gamma dt = 0.4 is not small")
     assert "warnings" not in rodgas.run(n=20, length=20, time=20, warmup=30, observers="none").run
     short = rodgas.run(n=20, length=20, time=20, warmup=1, observers="none").run["warnings"]
     assert len(short) == 1 and short[0].startswith("the warm-up of 1 is 0.2 bath relaxation times")

@@ -13,13 +13,13 @@ fn rodgas() -> Command {
 }
 
 /// A tiny state point: N = 20, L = 20 (lambda = 0.8, automatic dt =
-/// min(0.004 lambda, 0.002/gamma) = 0.0032), warm-up 5, production 50,
-/// 8 blocks: round(5/0.0032) = 1563 warm-up steps and round(50/0.0032) =
-/// 15625 production steps, whole blocks 8 x 1953 = 15624: 17187 in all.
+/// min(0.004 lambda, 0.002/gamma) = 0.0032), warm-up 25, production 50,
+/// 8 blocks: round(25/0.0032) = 7813 warm-up steps and round(50/0.0032) =
+/// 15625 production steps, whole blocks 8 x 1953 = 15624: 23437 in all.
 const TINY: &[&str] = &[
-    "--n", "20", "--length", "20", "--time", "50", "--warmup", "5", "--blocks", "8",
+    "--n", "20", "--length", "20", "--time", "50", "--warmup", "25", "--blocks", "8",
 ];
-const TINY_STEPS: u64 = 17187;
+const TINY_STEPS: u64 = 23437;
 
 /// stderr of a failed command: exactly one line, `error: ...`, exit 2.
 fn one_line_error(out: &std::process::Output) -> String {
@@ -83,7 +83,7 @@ fn max_steps_is_the_layouts_total() {
     let e = one_line_error(&o);
     assert!(
         e.starts_with(&format!(
-            "error: max_steps is {below}, but this run needs {TINY_STEPS} bath steps (warm-up 1563 + production 15624"
+            "error: max_steps is {below}, but this run needs {TINY_STEPS} bath steps (warm-up 7813 + production 15624"
         )),
         "{e}"
     );
@@ -98,7 +98,7 @@ fn max_steps_is_the_layouts_total() {
         .arg(&cfg)
         .output()
         .unwrap();
-    assert!(one_line_error(&o).contains("needs 17187 bath steps"));
+    assert!(one_line_error(&o).contains("needs 23437 bath steps"));
     rodgas()
         .arg("run")
         .args(TINY)
@@ -357,7 +357,7 @@ fn dt_far_above_tau_c_is_warned_and_recorded() {
             "--time",
             "100",
             "--warmup",
-            "10",
+            "30",
             "--observers",
             "none",
             "--out",
@@ -375,8 +375,13 @@ fn dt_far_above_tau_c_is_warned_and_recorded() {
     );
     let s = read_json(&out.join("summary.json"));
     let w = s["run"]["warnings"].as_array().unwrap();
-    assert_eq!(w.len(), 1);
+    // and the second: gamma dt = 0.4 is not small either
+    assert_eq!(w.len(), 2, "{w:?}");
     assert!(w[0].as_str().unwrap().contains("changes the physics"));
+    assert!(w[1]
+        .as_str()
+        .unwrap()
+        .starts_with("gamma dt = 0.4 is not small"));
     // automatic dt, and a coarse dt without a bath: no warning
     for extra in [
         &[][..],

@@ -507,6 +507,21 @@ pub fn scheme_diffusion_ratio(x: f64) -> f64 {
 pub fn warnings(p: &Params, lay: &Layout) -> Vec<String> {
     let mut out = Vec::new();
     let bath = Bath::of(p);
+    let rate = theory::collision_rate_estimate(p);
+    if bath.kick_sd(lay.dt) > 0.0 && rate.is_finite() && rate > 0.0 {
+        let tau_c = 1.0 / rate;
+        let ratio = lay.dt / tau_c;
+        if ratio > DT_WARN_OVER_TAU_C {
+            out.push(format!(
+                "dt = {} is {} times the mean collision time tau_c = {} (paper Eq. (tauc) at T_g of Eq. (Tg)): a rod collides about {} times between kicks, which changes the physics (the bath step must be short against tau_c; the automatic dt is {} tau_c)",
+                sig3(lay.dt),
+                sig3(ratio),
+                sig3(tau_c),
+                sig3(ratio),
+                crate::params::DT_OVER_TAU_C
+            ));
+        }
+    }
     let gamma_dt = bath.flight_friction() * lay.dt;
     if gamma_dt > GAMMA_DT_WARN {
         out.push(format!(
@@ -526,21 +541,6 @@ pub fn warnings(p: &Params, lay: &Layout) -> Vec<String> {
                 sig3(times),
                 sig3(1.0 / rate),
                 sig3(WARMUP_WARN_RELAXATION_TIMES / rate)
-            ));
-        }
-    }
-    let rate = theory::collision_rate_estimate(p);
-    if bath.kick_sd(lay.dt) > 0.0 && rate.is_finite() && rate > 0.0 {
-        let tau_c = 1.0 / rate;
-        let ratio = lay.dt / tau_c;
-        if ratio > DT_WARN_OVER_TAU_C {
-            out.push(format!(
-                "dt = {} is {} times the mean collision time tau_c = {} (paper Eq. (tauc) at T_g of Eq. (Tg)): a rod collides about {} times between kicks, which changes the physics (the bath step must be short against tau_c; the automatic dt is {} tau_c)",
-                sig3(lay.dt),
-                sig3(ratio),
-                sig3(tau_c),
-                sig3(ratio),
-                crate::params::DT_OVER_TAU_C
             ));
         }
     }
