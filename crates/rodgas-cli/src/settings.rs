@@ -54,8 +54,8 @@ pub struct ControlArgs {
     #[command(flatten)]
     pub flags: TableFlags<true>,
     /// Observers: all, none, or a comma list (velocity_pdf, spacing_pdf,
-    /// collision_time_pdf, structure_factor, velocity_structure, msd,
-    /// pair_correlation, clusters). The
+    /// collision_time_pdf, structure_factor, velocity_structure, msd, vacf,
+    /// intermediate_scattering, com_frame, pair_correlation, clusters). The
     /// thermodynamic scalars are always measured. Their settings are keys of
     /// the [observers] table of --config (bins, ranges, sampling in bath
     /// steps; sampling defaults from the mean free time tau_c: snapshots
@@ -588,6 +588,21 @@ fn parse_range(spec: &ParamSpec, t: &str, origin: &str) -> Result<Vec<Value>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `run --help` names every observer `--observers` accepts.
+    #[test]
+    fn observers_help_lists_every_observer() {
+        use clap::CommandFactory;
+        let mut cmd = crate::commands::Cli::command();
+        let help = cmd
+            .find_subcommand_mut("run")
+            .unwrap()
+            .render_long_help()
+            .to_string();
+        for name in rodgas::observe::ObserverConfig::switch_names() {
+            assert!(help.contains(name.as_str()), "--help lacks {name}");
+        }
+    }
 
     fn text(key: &'static str, t: &str) -> Settings {
         let mut s = Settings::default();
