@@ -11,6 +11,9 @@ use rodgas::run::{layout, Runner};
 use rodgas::{Controls, Params};
 use std::path::Path;
 
+#[path = "common/physics.rs"]
+mod physics;
+
 fn small() -> (Params, Controls) {
     let p = Params {
         n: 20,
@@ -179,7 +182,6 @@ fn friction_step_warning_names_the_diffusion_bias() {
 /// (2.143, 0.85% below the long-time D: the start is ballistic).
 #[test]
 fn scheme_diffusion_ratio_matches_a_one_rod_run() {
-    use rodgas::engine::Engine;
     use rodgas::stats::Estimate;
     let p = Params {
         n: 1,
@@ -188,21 +190,17 @@ fn scheme_diffusion_ratio_matches_a_one_rod_run() {
     };
     let (dt, steps) = (5.0, 100u32);
     let t = dt * steps as f64;
-    let d: Vec<f64> = (0..4000u64)
-        .map(|seed| {
-            let c = Controls {
-                dt: Some(dt),
-                seed: 7000 + seed,
-                ..Controls::default()
-            };
-            let mut e = Engine::new(&p, &c).unwrap();
-            let x0 = e.state().x[0];
-            for _ in 0..steps {
-                e.step().unwrap();
-            }
-            (e.state().x[0] - x0).powi(2) / (2.0 * t)
-        })
-        .collect();
+    let (dx2, _) = physics::one_rod_displacements(
+        &p,
+        |seed| Controls {
+            dt: Some(dt),
+            seed: 7000 + seed,
+            ..Controls::default()
+        },
+        0..4000,
+        &[steps as usize],
+    );
+    let d: Vec<f64> = dx2[0].iter().map(|dx2| dx2 / (2.0 * t)).collect();
     let est = Estimate::of_samples(&d);
     let a = (-p.gamma * dt).exp();
     let phi = (1.0 - a) / p.gamma;

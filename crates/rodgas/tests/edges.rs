@@ -15,7 +15,7 @@ use rodgas::{run, Bath, Controls, Engine, EngineError, Estimate, Params, State};
 
 #[path = "common/physics.rs"]
 mod physics;
-use physics::{assert_close, scalars};
+use physics::{assert_close, one_rod_displacements, scalars};
 
 /// Controls with a fixed or automatic step, the default 32 blocks.
 fn controls(dt: Option<f64>, warmup: f64, time: f64, seed: u64) -> Controls {
@@ -73,24 +73,14 @@ fn one_rod_msd_is_ornstein_uhlenbeck() {
         ..Params::default()
     };
     let lags = [5usize, 50, 500, 4000];
-    let seeds = 2000;
-    let mut dx2 = vec![Vec::with_capacity(seeds); lags.len()];
-    let mut v2 = Vec::with_capacity(seeds);
-    for seed in 0..seeds as u64 {
-        let mut e = Engine::new(&p, &controls(Some(dt), 0.0, 100.0, 100 + seed)).unwrap();
-        let x0 = e.state().x[0];
-        let mut done = 0;
-        for (k, &lag) in lags.iter().enumerate() {
-            while done < lag {
-                e.step().unwrap();
-                done += 1;
-            }
-            dx2[k].push((e.state().x[0] - x0).powi(2));
-        }
-        let v = e.state().v[0];
-        assert!(v.is_finite());
-        v2.push(mass * v * v);
-    }
+    let (dx2, v_end) = one_rod_displacements(
+        &p,
+        |seed| controls(Some(dt), 0.0, 100.0, 100 + seed),
+        0..2000,
+        &lags,
+    );
+    assert!(v_end.iter().all(|v| v.is_finite()));
+    let v2: Vec<f64> = v_end.iter().map(|v| mass * v * v).collect();
     for (k, &lag) in lags.iter().enumerate() {
         let t = lag as f64 * dt;
         assert_close(
@@ -666,19 +656,12 @@ fn one_rod_huge_friction_automatic_step_diffuses() {
     let dt = controls(None, 0.0, 1.0, 0).resolved_dt(&p);
     assert!((dt * gamma - 0.002).abs() < 1e-15);
     let lags = [500usize, 5000];
-    let mut dx2 = vec![Vec::new(); lags.len()];
-    for seed in 0..400 {
-        let mut e = Engine::new(&p, &controls(None, 0.0, 1.0, 2000 + seed)).unwrap();
-        let x0 = e.state().x[0];
-        let mut done = 0;
-        for (k, &lag) in lags.iter().enumerate() {
-            while done < lag {
-                e.step().unwrap();
-                done += 1;
-            }
-            dx2[k].push((e.state().x[0] - x0).powi(2));
-        }
-    }
+    let (dx2, _) = one_rod_displacements(
+        &p,
+        |seed| controls(None, 0.0, 1.0, 2000 + seed),
+        0..400,
+        &lags,
+    );
     for (k, &lag) in lags.iter().enumerate() {
         let t = lag as f64 * dt;
         assert_close(

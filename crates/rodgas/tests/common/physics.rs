@@ -1,6 +1,11 @@
-//! What the physics tests (`tests/elastic.rs`, `tests/edges.rs`) share:
-//! the thermodynamic scalars of a run and the statistical check.
+//! What the physics tests (`tests/elastic.rs`, `tests/edges.rs`,
+//! `tests/budget.rs`) share: the thermodynamic scalars of a run, one-rod
+//! displacements over many seeds, and the statistical check.
 
+// Each test file that includes this module uses a part of it.
+#![allow(dead_code)]
+
+use rodgas::engine::Engine;
 use rodgas::observe::{Observer, Thermo};
 use rodgas::results::Observable;
 use rodgas::run::{self, RunOutcome};
@@ -15,6 +20,35 @@ pub fn scalars(p: &Params, c: &Controls) -> (RunOutcome, impl Fn(Observable) -> 
     (out, move |k: Observable| {
         o.get(k).unwrap_or_else(|| panic!("no {k}"))
     })
+}
+
+/// Independent rods (N = 1 in `p`), one per seed, each an engine built with
+/// `controls(seed)` (a Maxwellian start) and stepped on: the squared
+/// displacement of every rod at each of `lags` (bath steps, increasing),
+/// and the rods' velocities after the last lag.
+pub fn one_rod_displacements(
+    p: &Params,
+    controls: impl Fn(u64) -> Controls,
+    seeds: std::ops::Range<u64>,
+    lags: &[usize],
+) -> (Vec<Vec<f64>>, Vec<f64>) {
+    let count = seeds.end.saturating_sub(seeds.start) as usize;
+    let mut dx2 = vec![Vec::with_capacity(count); lags.len()];
+    let mut v_end = Vec::with_capacity(count);
+    for seed in seeds {
+        let mut e = Engine::new(p, &controls(seed)).unwrap();
+        let x0 = e.state().x[0];
+        let mut done = 0;
+        for (k, &lag) in lags.iter().enumerate() {
+            while done < lag {
+                e.step().unwrap();
+                done += 1;
+            }
+            dx2[k].push((e.state().x[0] - x0).powi(2));
+        }
+        v_end.push(e.state().v[0]);
+    }
+    (dx2, v_end)
 }
 
 /// |value - expected| < 6 stderr and < `rel` relative (HOOMD's
