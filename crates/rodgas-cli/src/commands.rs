@@ -190,10 +190,11 @@ pub fn print_out(s: &str) -> Result<()> {
 /// `rodgas run`.
 pub fn run(args: &RunArgs, stop: &AtomicBool) -> Result<Outcome> {
     let settings = Settings::gather(&args.physics, Some(&args.controls))?;
-    let mut spec = settings.resolve(&[], &ObserverConfig::default())?;
+    let mut observers = ObserverConfig::default();
     if let Some(frames) = args.trajectory {
-        spec.observers.trajectory_frames = frames;
+        observers.set("trajectory_frames", frames.into())?;
     }
+    let spec = settings.resolve(&[], &observers)?;
     let every = args
         .checkpoint_every
         .as_deref()
@@ -203,11 +204,11 @@ pub fn run(args: &RunArgs, stop: &AtomicBool) -> Result<Outcome> {
         bail!("checkpoint-every needs --out DIR: checkpoints are written into the run folder");
     }
     // Refuse an absurd run before anything is allocated or written.
-    let plan = preflight::plan(&spec.params, &spec.controls, &spec.observers)?;
+    let plan = preflight::plan(&spec)?;
     // Fail fast: the output folder must be writable before the run starts.
     let staging = args.out.as_deref().map(Staging::new).transpose()?;
-    preflight::print(&preflight::notes(&plan, spec.params.n));
-    let runner = Runner::new(&spec.params, &spec.controls, &spec.observers)?;
+    preflight::print(&preflight::notes(&plan, spec.params().n));
+    let runner = Runner::from_plan(&spec)?;
     finish_run(runner, args.out.as_deref(), every, 0.0, staging, stop)
 }
 
@@ -225,7 +226,7 @@ pub fn resume(args: &ResumeArgs, stop: &AtomicBool) -> Result<Outcome> {
         args.dir.display(),
         runner.steps_done(),
     );
-    let mut plan = preflight::plan(runner.params(), runner.controls(), runner.observer_config())?;
+    let mut plan = preflight::plan(runner.plan())?;
     let left = (total - runner.steps_done().min(total)) as f64 / total.max(1) as f64;
     plan.cost.seconds *= left;
     plan.cost.rod_steps *= left;
@@ -371,13 +372,13 @@ pub fn sweep_points(
         let spec = settings
             .resolve(&overrides, default_observers)
             .with_context(|| format!("point {k} ({key}={v})"))?;
-        let mut controls = spec.controls;
+        let mut controls = spec.controls().clone();
         controls.seed = point_seed(controls.seed, k as u64);
         points.push(PointSpec {
             name: format!("{k:0width$}_{key}={v}"),
-            params: spec.params,
+            params: spec.params().clone(),
             controls,
-            observers: spec.observers,
+            observers: spec.observers().clone(),
         });
     }
     Ok((key.to_string(), points))

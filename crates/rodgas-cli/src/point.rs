@@ -5,15 +5,8 @@ use anyhow::Result;
 use rodgas::observe::ObserverConfig;
 use rodgas::results::RunFolder;
 use rodgas::run::Progress;
-use rodgas::{Controls, Params};
+use rodgas::{Controls, Params, Plan};
 use serde::{Deserialize, Serialize};
-use std::time::Instant;
-
-/// Check the observer settings (histogram bins, ranges, ...); the message
-/// names the setting as `observers.<name>`.
-pub fn validate_observers(cfg: &ObserverConfig) -> Result<()> {
-    cfg.validate().map_err(|e| anyhow::anyhow!("observers.{e}"))
-}
 
 /// A state point to run: its folder name (under the sweep's point folder),
 /// its physics, its run controls (including the seed actually used) and its
@@ -27,20 +20,17 @@ pub struct PointSpec {
     pub observers: ObserverConfig,
 }
 
-/// Run one state point. `progress` is called every few thousand steps and
-/// returns whether to go on (false: stop, the outcome is marked incomplete).
-pub fn simulate(
-    params: &Params,
-    controls: &Controls,
-    observers: &ObserverConfig,
-    progress: impl FnMut(Progress) -> bool,
-) -> Result<RunFolder> {
-    rodgas::run::layout(params, controls)?;
-    validate_observers(observers)?;
-    let t0 = Instant::now();
-    let outcome = rodgas::run::run_configured(params, controls, observers, progress)?;
-    let wall = t0.elapsed().as_secs_f64();
-    Ok(RunFolder::from_outcome(
-        params, controls, observers, outcome, wall,
-    ))
+impl PointSpec {
+    /// The plan of this point (validated here).
+    pub fn plan(&self) -> Result<Plan> {
+        Ok(Plan::new(&self.params, &self.controls, &self.observers)?)
+    }
+}
+
+/// Run one planned state point into its run folder
+/// ([`rodgas::results::run_to_folder`]). `progress` is called every few
+/// thousand steps and returns whether to go on (false: stop, the outcome is
+/// marked incomplete).
+pub fn simulate(plan: &Plan, progress: impl FnMut(Progress) -> bool) -> Result<RunFolder> {
+    Ok(rodgas::results::run_to_folder(plan, progress)?)
 }

@@ -8,9 +8,7 @@
 use crate::point::PointSpec;
 use anyhow::{Context, Result};
 use rodgas::budget::{self, RunCost};
-use rodgas::observe::ObserverConfig;
 use rodgas::run::Layout;
-use rodgas::{Controls, Params};
 
 /// A run longer than this (estimated) prints its step count and duration
 /// before it starts \[s\].
@@ -24,15 +22,13 @@ pub struct Plan {
     pub warnings: Vec<String>,
 }
 
-/// Lay out a run and check its steps and memory.
-pub fn plan(p: &Params, c: &Controls, cfg: &ObserverConfig) -> Result<Plan> {
-    crate::point::validate_observers(cfg)?;
-    let layout = rodgas::run::layout(p, c)?;
-    budget::check_memory(p, &layout, cfg, None)?;
+/// Check a planned run's memory, and say what it will cost and deserve.
+pub fn plan(run: &rodgas::Plan) -> Result<Plan> {
+    run.check_memory(None)?;
     Ok(Plan {
-        cost: budget::duration(p, &layout, cfg),
-        warnings: budget::warnings(p, &layout),
-        layout,
+        cost: run.cost(),
+        warnings: run.warnings(),
+        layout: *run.layout(),
     })
 }
 
@@ -41,7 +37,9 @@ pub fn plan_points(points: &[PointSpec]) -> Result<Vec<Plan>> {
     points
         .iter()
         .map(|s| {
-            plan(&s.params, &s.controls, &s.observers).with_context(|| format!("point {}", s.name))
+            s.plan()
+                .and_then(|p| plan(&p))
+                .with_context(|| format!("point {}", s.name))
         })
         .collect()
 }

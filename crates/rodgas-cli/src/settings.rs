@@ -175,13 +175,9 @@ struct Raw {
     origin: String,
 }
 
-/// A validated single state point with its run controls and observers.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Spec {
-    pub params: Params,
-    pub controls: Controls,
-    pub observers: ObserverConfig,
-}
+/// A validated single state point with its run controls and observers:
+/// the library's plan of the run ([`rodgas::Plan`], validated once).
+pub type Spec = rodgas::Plan;
 
 /// Settings gathered from a config file and the flags, not yet checked.
 #[derive(Debug, Clone, Default)]
@@ -343,14 +339,10 @@ impl Settings {
         overrides: &[(&str, Value)],
         default_observers: &ObserverConfig,
     ) -> Result<Spec> {
-        let params = self.params(overrides)?;
-        let controls = Controls::from_values(&self.given(overrides, Section::Controls)?, &params)?;
+        let params = Params::with_values(&self.given(overrides, Section::Physics)?)?;
+        let controls = Controls::with_values(&self.given(overrides, Section::Controls)?, &params)?;
         let observers = self.observers(default_observers)?;
-        Ok(Spec {
-            params,
-            controls,
-            observers,
-        })
+        Ok(rodgas::Plan::new(&params, &controls, &observers)?)
     }
 
     /// The single values of one section's keys, `overrides` replacing them.
@@ -387,7 +379,6 @@ impl Settings {
         if let Some(list) = &self.observers_flag {
             cfg = switch_observers(&cfg, list)?;
         }
-        crate::point::validate_observers(&cfg)?;
         Ok(cfg)
     }
 }
@@ -672,7 +663,10 @@ mod tests {
             let is_default = spec.default_value().is_some() && spec.kind != ParamKind::Bool;
             assert_eq!(a == defaults, is_default, "{}: default or not", spec.key);
             if spec.section() == Section::Physics {
-                assert_eq!(from_flags("theory", &args).params(&[]).unwrap(), a.params);
+                assert_eq!(
+                    &from_flags("theory", &args).params(&[]).unwrap(),
+                    a.params()
+                );
             }
         }
     }
@@ -704,11 +698,12 @@ mod tests {
         let all = ObserverConfig::all();
         let t: toml::Table = toml::from_str("msd_every = 4\nmsd_origin_every = 50\n").unwrap();
         let c = overlay_observers(&all, &t, "").unwrap();
-        assert_eq!((c.msd_every, c.msd_origin_every), (4, Some(50)));
-        assert_eq!(c.snapshot_every, None);
+        let msd = c.options::<rodgas::observe::msd::MsdOptions>();
+        assert_eq!((msd.msd_every, msd.msd_origin_every), (4, Some(50)));
+        assert_eq!(c.value("snapshot_every"), Some(&serde_json::Value::Null));
         let t: toml::Table = toml::from_str("msd_origin_every = 0\n").unwrap();
         let c = overlay_observers(&all, &t, "").unwrap();
-        let e = crate::point::validate_observers(&c)
+        let e = rodgas::Plan::new(&Params::default(), &Controls::default(), &c)
             .unwrap_err()
             .to_string();
         assert!(

@@ -15,7 +15,7 @@
 //! OUT/points/<k>_<key>=<value>/  summary.json, NAME.csv, NAME.npy per point
 //! ```
 
-use crate::point::{validate_observers, PointSpec};
+use crate::point::PointSpec;
 use crate::progress::Bar;
 use crate::resume::{matching_checkpoint, Drive};
 use anyhow::{anyhow, bail, Context, Result};
@@ -172,13 +172,7 @@ pub fn run_points_checkpointed(
                     }
                     (r, wall)
                 }
-                None => {
-                    validate_observers(&spec.observers)?;
-                    (
-                        Runner::new(&spec.params, &spec.controls, &spec.observers)?,
-                        0.0,
-                    )
-                }
+                None => (Runner::from_plan(&spec.plan()?)?, 0.0),
             };
             let mut last = runner.steps_done();
             bar.inc(last);

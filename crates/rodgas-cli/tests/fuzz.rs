@@ -17,7 +17,6 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError};
 use rodgas::observe::ObserverConfig;
 use rodgas::params::{ParamKind, PARAMETERS};
-use rodgas::results::RunFolder;
 use rodgas_cli::commands::{Cli, Command};
 use rodgas_cli::settings::Settings;
 use std::path::Path;
@@ -276,33 +275,29 @@ fn run_in_process(argv: Vec<String>) -> Result<(), String> {
         Ok(s) => s,
         Err(e) => return one_line(&format!("{e:#}")),
     };
-    let mut spec = match settings.resolve(&[], &ObserverConfig::default()) {
+    let mut observers = ObserverConfig::default();
+    if let Some(frames) = a.trajectory {
+        if let Err(e) = observers.set("trajectory_frames", frames.into()) {
+            return one_line(&e.to_string());
+        }
+    }
+    let spec = match settings.resolve(&[], &observers) {
         Ok(s) => s,
         Err(e) => return one_line(&format!("{e:#}")),
     };
-    if let Some(frames) = a.trajectory {
-        spec.observers.trajectory_frames = frames;
-    }
-    let plan = match rodgas_cli::preflight::plan(&spec.params, &spec.controls, &spec.observers) {
+    let plan = match rodgas_cli::preflight::plan(&spec) {
         Ok(p) => p,
         Err(e) => return one_line(&format!("{e:#}")),
     };
-    let _ = rodgas_cli::preflight::notes(&plan, spec.params.n);
+    let _ = rodgas_cli::preflight::notes(&plan, spec.params().n);
     if plan.cost.rod_steps > 4e6 || plan.cost.collisions > 1e6 {
         count(2);
         return Ok(());
     }
-    let outcome = match rodgas::run::run_configured(
-        &spec.params,
-        &spec.controls,
-        &spec.observers,
-        |_| true,
-    ) {
-        Ok(o) => o,
+    let folder = match rodgas::results::run_to_folder(&spec, |_| true) {
+        Ok(f) => f,
         Err(e) => return one_line(&e.to_string()),
     };
-    let folder =
-        RunFolder::from_outcome(&spec.params, &spec.controls, &spec.observers, outcome, 0.0);
     let _ = rodgas_cli::output::render(&folder.summary);
     let dir = tempfile::tempdir().map_err(|e| e.to_string())?;
     if let Err(e) = rodgas::results::write(&dir.path().join("out"), &folder) {

@@ -16,83 +16,15 @@
 //! Everything is computed in f64 from the settings, so absurd sizes give
 //! absurd (infinite) estimates and a refusal, never an overflow.
 
-use crate::bath::Bath;
-use crate::observe::{ObserverConfig, Scales, StructureFactor};
+use crate::layout::Layout;
+use crate::observe::{self, ObserverConfig};
 use crate::params::{ParamError, Params};
-use crate::run::Layout;
+use crate::plan::Plan;
 use crate::theory;
 
-/// Refuse a run of more than `max_steps` bath steps, naming the count and
-/// the flag that raises the limit.
-pub fn check_steps(lay: &Layout, max_steps: u64) -> Result<(), ParamError> {
-    let total = lay.total_steps();
-    if total <= max_steps {
-        return Ok(());
-    }
-    Err(ParamError::new(
-        "max_steps",
-        format!(
-            "is {}, but this run needs {} bath steps (warm-up {} + production {} at dt = {:.3e}): refused before it starts; raise the limit with --max-steps (config key max_steps) if you mean it",
-            sci(max_steps as f64),
-            sci(total as f64),
-            sci(lay.warmup_steps as f64),
-            sci(lay.production_steps() as f64),
-            lay.dt
-        ),
-    ))
-}
-
-/// A count for people: exact below 10^6, else 3 significant digits
-/// (1.4e12, 1.05e10, 1e10).
-pub fn sci(x: f64) -> String {
-    if x.is_finite() && x.abs() < 1e6 {
-        return format!("{x}");
-    }
-    let s = format!("{x:.2e}");
-    match s.split_once('e') {
-        Some((m, e)) if m.contains('.') => {
-            format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.'))
-        }
-        _ => s,
-    }
-}
-
-/// A number to 3 significant digits (2, 1.64, 0.00392, 3.9e-9).
-pub fn sig3(x: f64) -> String {
-    if x != 0.0 && x.is_finite() && !(1e-3..1e6).contains(&x.abs()) {
-        return format!("{x:.2e}");
-    }
-    let d = (2 - x.abs().log10().floor() as i32).clamp(0, 6) as usize;
-    let t = format!("{x:.d$}");
-    if t.contains('.') {
-        t.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        t
-    }
-}
-
-/// Bytes for people: 512 B, 3.2 MB, 1.5 GB, 2.0e3 TB (powers of 1000).
-pub fn bytes_text(b: f64) -> String {
-    if !b.is_finite() {
-        return format!("{b} B");
-    }
-    let units = ["B", "kB", "MB", "GB", "TB"];
-    let mut x = b;
-    let mut u = 0;
-    while x >= 1000.0 && u + 1 < units.len() {
-        x /= 1000.0;
-        u += 1;
-    }
-    if u == 0 {
-        format!("{x:.0} B")
-    } else if x < 100.0 {
-        format!("{x:.1} {}", units[u])
-    } else if x < 1e4 {
-        format!("{x:.0} {}", units[u])
-    } else {
-        format!("{x:.1e} {}", units[u])
-    }
-}
+pub use crate::fmt::{bytes_text, sci, seconds_text, sig3};
+pub use crate::observe::MemoryTerm;
+pub use crate::plan::check_steps;
 
 /// Bytes per rod of the state and the engine: positions and velocities,
 /// last collision times, pair versions, candidates, order and ghost
@@ -104,166 +36,25 @@ pub const BASE_BYTES: f64 = 5e6;
 /// Memory assumed available when `/proc/meminfo` cannot be read.
 pub const FALLBACK_MEMORY: f64 = 64e9;
 
-/// One part of a run's memory: the setting that sizes it and its bytes.
-#[derive(Debug, Clone, PartialEq)]
-pub struct MemoryTerm {
-    /// The parameter that sizes it (`n`, `blocks`, `observers.msd_base`, ...).
-    pub parameter: &'static str,
-    /// What holds it.
-    pub what: &'static str,
-    pub bytes: f64,
-}
-
-/// Levels of a multiple-tau correlator of base `base` over `samples`
-/// samples: the fewest whose longest lag (m-1) m^(L-1) covers samples - 1.
-fn correlator_levels(samples: f64, base: f64) -> f64 {
-    if samples <= base {
-        return 1.0;
-    }
-    1.0 + ((samples - 1.0) / (base - 1.0)).log(base).ceil().max(0.0)
-}
-
-/// The memory of a run with observers `cfg`, term by term \[bytes\]
-/// (estimates: the exact sizes depend on sampling defaults, and the terms
-/// err on the large side: at N = 1e5, 2 time units, every observer on, 160
-/// MB against 70 MB peak resident, as zeroed accumulators not yet touched
-/// are not resident).
-pub fn memory(p: &Params, lay: &Layout, cfg: &ObserverConfig) -> Vec<MemoryTerm> {
-    let n = p.n as f64;
-    let blocks = lay.blocks as f64;
-    let production = lay.production_steps() as f64;
-    let sc = Scales::of(p);
-    let mut t = vec![
-        MemoryTerm {
-            parameter: "n",
-            what: "state and engine",
-            bytes: BASE_BYTES + ENGINE_BYTES_PER_ROD * n,
-        },
-        MemoryTerm {
-            parameter: "blocks",
-            what: "scalar block sums",
-            bytes: 64.0 * 8.0 * blocks,
-        },
-    ];
-    let mut add = |parameter, what, bytes: f64| {
-        t.push(MemoryTerm {
-            parameter,
-            what,
-            bytes,
-        })
-    };
-    let hist = |bins: usize| 8.0 * bins as f64 * (blocks + 2.0);
-    // Histograms: bins per block, and a value per rod for some.
-    let histograms = [
-        (
-            cfg.velocity_pdf,
-            "observers.velocity_pdf_bins",
-            cfg.velocity_pdf_bins,
-            "velocity_pdf",
-            0.0,
-        ),
-        (
-            cfg.spacing_pdf,
-            "observers.spacing_pdf_bins",
-            cfg.spacing_pdf_bins,
-            "spacing_pdf",
-            8.0,
-        ),
-        (
-            cfg.collision_time_pdf,
-            "observers.collision_time_pdf_bins",
-            cfg.collision_time_pdf_bins,
-            "collision_time_pdf",
-            8.0,
-        ),
-        (
-            cfg.com_frame,
-            "observers.velocity_pdf_bins",
-            cfg.velocity_pdf_bins,
-            "com_frame",
-            8.0,
-        ),
-    ];
-    for (on, bins_key, bins, what, per_rod) in histograms {
-        if on {
-            add(bins_key, what, hist(bins));
-            add("n", what, per_rod * n);
-        }
-    }
-    if cfg.structure_factor {
-        let modes = cfg
-            .structure_factor_modes
-            .map(|m| m as f64)
-            .unwrap_or_else(|| {
-                StructureFactor::default_modes(p, cfg.structure_factor_max_modes) as f64
-            });
-        // Three rows of streamed block means, the NUFFT grid and its output.
-        let name = if cfg.structure_factor_modes.is_some() {
-            "observers.structure_factor_modes"
-        } else {
-            "observers.structure_factor_max_modes"
-        };
-        add(name, "structure_factor", 128.0 * modes);
-    }
-    if cfg.velocity_structure {
-        add("n", "velocity_structure", 64.0 * n);
-    }
-    let base = cfg.msd_base as f64;
-    let samples = (production / cfg.msd_every.max(1) as f64).max(1.0);
-    let levels = correlator_levels(samples, base);
-    let rows = levels * (base - 1.0);
-    // The histories are per rod; a base far above the default is what to lower.
-    let history = if cfg.msd_base > 64 {
-        "observers.msd_base"
-    } else {
-        "n"
-    };
-    if cfg.msd {
-        add(history, "msd", 8.0 * n * rows);
-        add("observers.msd_base", "msd", 16.0 * rows * blocks);
-    }
-    if cfg.vacf {
-        add(history, "vacf", 8.0 * n * rows);
-        add("observers.msd_base", "vacf", 16.0 * (rows + 1.0) * blocks);
-    }
-    if cfg.intermediate_scattering {
-        let modes = cfg.intermediate_scattering_modes as f64;
-        let base = 16.0;
-        let every = cfg
-            .intermediate_scattering_every
-            .map(|e| e as f64)
-            .unwrap_or_else(|| (0.25 * sc.mean_free_time / lay.dt).round().max(1.0));
-        let levels = correlator_levels((production / every).max(1.0), base);
-        let rows = 1.0 + levels * (base - 1.0);
-        add(
-            "observers.intermediate_scattering_modes",
-            "intermediate_scattering",
-            8.0 * modes * rows * (2.0 + blocks) + 64.0 * modes,
-        );
-    }
-    if cfg.pair_correlation && p.n >= 2 {
-        let lo = if p.collisions { p.sigma } else { 0.0 };
-        let hi = cfg.pair_correlation_range * p.length;
-        let width = cfg.pair_correlation_bin_width * sc.mean_free_path;
-        let bins = ((hi - lo) / width).round().clamp(1.0, 1e6);
-        add(
-            "observers.pair_correlation_bin_width",
-            "pair_correlation",
-            8.0 * bins * blocks,
-        );
-        add("n", "pair_correlation", 8.0 * n);
-    }
-    if cfg.clusters {
-        add("n", "clusters", 24.0 * n);
-    }
-    if cfg.trajectory_frames > 0 {
-        let rods = cfg.trajectory_rods.map_or(n, |r| (r as f64).min(n));
-        add(
-            "observers.trajectory_frames",
-            "trajectory",
-            cfg.trajectory_frames as f64 * (16.0 * rods + 8.0),
-        );
-    }
+/// The memory of a planned run, term by term \[bytes\]: the state and
+/// the engine, then each observer switched on, as it describes itself
+/// ([`crate::observe::Describe::memory`]). Estimates: the exact sizes depend
+/// on sampling defaults, and the terms err on the large side (at N = 1e5, 2
+/// time units, every observer on, 160 MB against 70 MB peak resident, as
+/// zeroed accumulators not yet touched are not resident).
+pub fn memory(plan: &Plan) -> Vec<MemoryTerm> {
+    let n = plan.params().n as f64;
+    let mut t = vec![MemoryTerm::new(
+        "n",
+        "state and engine",
+        BASE_BYTES + ENGINE_BYTES_PER_ROD * n,
+    )];
+    t.extend(observe::memory(
+        plan.params(),
+        plan.model(),
+        plan.layout(),
+        plan.observers(),
+    ));
     t
 }
 
@@ -278,13 +69,9 @@ pub fn available_memory() -> Option<f64> {
 /// Refuse a run whose estimated memory exceeds `available` bytes
 /// ([`available_memory`], else [`FALLBACK_MEMORY`], when `None`), naming the
 /// setting of the largest part.
-pub fn check_memory(
-    p: &Params,
-    lay: &Layout,
-    cfg: &ObserverConfig,
-    available: Option<f64>,
-) -> Result<(), ParamError> {
-    let terms = memory(p, lay, cfg);
+pub fn check_memory(plan: &Plan, available: Option<f64>) -> Result<(), ParamError> {
+    let (p, lay) = (plan.params(), plan.layout());
+    let terms = memory(plan);
     let need: f64 = terms.iter().map(|t| t.bytes).sum();
     let (have, source) = match available.or_else(available_memory) {
         Some(b) => (b, "available (MemAvailable in /proc/meminfo)"),
@@ -344,13 +131,17 @@ pub fn check_memory(
 /// [`check_memory`] for an engine alone (no run layout, no observers):
 /// a system stepped by hand (the Python `Simulation`).
 pub fn check_engine_memory(p: &Params, available: Option<f64>) -> Result<(), ParamError> {
-    let lay = Layout {
-        dt: 1.0,
-        warmup_steps: 0,
-        blocks: 1,
-        steps_per_block: 1,
+    let c = crate::params::Controls {
+        dt: Some(1.0),
+        warmup: 0.0,
+        time: 4.0,
+        blocks: 4,
+        ..crate::params::Controls::default()
     };
-    check_memory(p, &lay, &ObserverConfig::scalars_only(), available)
+    check_memory(
+        &Plan::new(p, &c, &ObserverConfig::scalars_only())?,
+        available,
+    )
 }
 
 /// Cost of one bath step whatever N \[s\] (measured: a single free rod,
@@ -392,7 +183,8 @@ pub struct RunCost {
 }
 
 /// The estimated work and duration of a run.
-pub fn duration(p: &Params, lay: &Layout, cfg: &ObserverConfig) -> RunCost {
+pub fn duration(plan: &Plan) -> RunCost {
+    let (p, lay, cfg) = (plan.params(), plan.layout(), plan.observers());
     let steps = lay.total_steps();
     let n = p.n as f64;
     let rod_steps = steps as f64 * n;
@@ -408,8 +200,9 @@ pub fn duration(p: &Params, lay: &Layout, cfg: &ObserverConfig) -> RunCost {
     } else {
         f64::INFINITY
     };
-    let event_loop =
-        p.restitution < 1.0 || cfg.collision_time_pdf || Bath::of(p).redraws().is_some();
+    // The engine orders elastic segments as ghosts where that is exact and
+    // no observer records the collisions (`engine/dispatch.rs`).
+    let event_loop = !plan.model().ghost_ordering_exact() || observe::records_collisions(cfg);
     let per_collision = if event_loop {
         SECONDS_PER_COLLISION
     } else {
@@ -427,21 +220,6 @@ pub fn duration(p: &Params, lay: &Layout, cfg: &ObserverConfig) -> RunCost {
         rod_steps,
         collisions,
         seconds,
-    }
-}
-
-/// Seconds for people: 40 s, 12 min, 3.5 h, 2.1 days.
-pub fn seconds_text(s: f64) -> String {
-    if !s.is_finite() {
-        format!("{s} s")
-    } else if s < 120.0 {
-        format!("{s:.0} s")
-    } else if s < 7200.0 {
-        format!("{:.0} min", s / 60.0)
-    } else if s < 172_800.0 {
-        format!("{:.1} h", s / 3600.0)
-    } else {
-        format!("{:.1} days", s / 86_400.0)
     }
 }
 
@@ -506,7 +284,7 @@ pub fn scheme_diffusion_ratio(x: f64) -> f64 {
 ///   the approach to the balance from above).
 pub fn warnings(p: &Params, lay: &Layout) -> Vec<String> {
     let mut out = Vec::new();
-    let bath = Bath::of(p);
+    let bath = p.bath();
     let rate = theory::collision_rate_estimate(p);
     if bath.kick_sd(lay.dt) > 0.0 && rate.is_finite() && rate > 0.0 {
         let tau_c = 1.0 / rate;
@@ -547,6 +325,31 @@ pub fn warnings(p: &Params, lay: &Layout) -> Vec<String> {
     out
 }
 
+/// What a planned run needs, costs and deserves, asked of the plan.
+impl Plan {
+    /// The memory the run will hold, term by term \[bytes\] ([`memory`]).
+    pub fn memory(&self) -> Vec<MemoryTerm> {
+        memory(self)
+    }
+
+    /// Refuse a run whose memory exceeds `available` bytes (the machine's
+    /// `MemAvailable` when `None`), naming the setting of its largest part
+    /// ([`check_memory`]).
+    pub fn check_memory(&self, available: Option<f64>) -> Result<(), ParamError> {
+        check_memory(self, available)
+    }
+
+    /// A rough estimate of the run's work and wall-clock time ([`duration`]).
+    pub fn cost(&self) -> RunCost {
+        duration(self)
+    }
+
+    /// What about the settings deserves a warning ([`warnings`]).
+    pub fn warnings(&self) -> Vec<String> {
+        warnings(self.params(), self.layout())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -573,7 +376,11 @@ mod tests {
     fn correlator_levels_match_the_msd_rule() {
         // (m-1) m^(L-1) >= samples - 1 with the fewest L.
         for (samples, levels) in [(1.0, 1.0), (8.0, 1.0), (9.0, 2.0), (57.0, 2.0), (58.0, 3.0)] {
-            assert_eq!(correlator_levels(samples, 8.0), levels, "{samples}");
+            assert_eq!(
+                crate::observe::correlator_levels(samples, 8.0),
+                levels,
+                "{samples}"
+            );
         }
     }
 
@@ -584,14 +391,11 @@ mod tests {
             length: 1000.0,
             ..Params::default()
         };
-        let lay = crate::run::layout(&p, &Controls::default()).unwrap();
-        let cfg = ObserverConfig::all();
-        let small: f64 = memory(&p, &lay, &cfg).iter().map(|t| t.bytes).sum();
+        let plan = Plan::new(&p, &Controls::default(), &ObserverConfig::all()).unwrap();
+        let small: f64 = memory(&plan).iter().map(|t| t.bytes).sum();
         assert!(small > 1e6 && small < 1e8, "{small}");
-        check_memory(&p, &lay, &cfg, Some(1e12)).unwrap();
-        let e = check_memory(&p, &lay, &cfg, Some(1e6))
-            .unwrap_err()
-            .to_string();
+        check_memory(&plan, Some(1e12)).unwrap();
+        let e = check_memory(&plan, Some(1e6)).unwrap_err().to_string();
         assert!(e.starts_with("n = 1000 needs about"), "{e}");
     }
 }

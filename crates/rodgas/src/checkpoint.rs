@@ -181,7 +181,7 @@ impl Checkpoint {
 
 /// Write a checkpoint file atomically (temporary sibling, fsync, rename).
 pub fn write(path: &Path, ck: &Checkpoint) -> Result<(), CheckpointError> {
-    crate::results::write_atomic(path, &ck.to_bytes()).map_err(|source| CheckpointError::Write {
+    crate::atomic::write_atomic(path, &ck.to_bytes()).map_err(|source| CheckpointError::Write {
         path: path.to_path_buf(),
         source,
     })

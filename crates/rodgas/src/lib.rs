@@ -42,24 +42,36 @@
 //! std::fs::remove_dir_all(&dir).unwrap();
 //! ```
 
-pub mod bath;
+// The modules from the top layer down (ARCHITECTURE.md, "Layers"; the
+// test `tests/layers.rs` holds every `use crate::` to this order).
+pub mod atomic;
 pub mod budget;
 pub mod checkpoint;
 pub mod engine;
+pub mod fmt;
 pub mod kinematics;
+pub mod layout;
+pub mod model;
 pub mod noise;
 pub mod observables;
 pub mod observe;
 pub mod params;
+pub mod plan;
 pub mod queue;
+pub mod report;
 pub mod results;
+pub mod rules;
 pub mod run;
 pub mod state;
 pub mod stats;
 pub mod theory;
 
-pub use bath::Bath;
+/// The bath, one piece of the model ([`model::bath`]).
+pub use model::bath;
+
 pub use engine::{Collision, Counters, Engine, EngineError, EngineSnapshot};
+pub use model::{Bath, Model};
 pub use params::{BathKind, Controls, Guard, ParamError, Params};
+pub use plan::Plan;
 pub use state::State;
 pub use stats::Estimate;

@@ -13,59 +13,22 @@ pub use table::{
     param, sweepable_keys, Field, ParamKind, ParamSpec, ParamValue, Section, PARAMETERS,
 };
 
-use crate::bath::Bath;
+pub use crate::model::BathKind;
+pub use crate::rules::ParamError;
+
+use crate::model::{Bath, Boundary, CollisionLaw, Model, Restitution, Rods};
+use crate::rules::{finite, non_negative, positive};
 use serde::{Deserialize, Serialize};
-use thiserror::Error;
+use std::sync::atomic::{AtomicU64, Ordering};
 
-/// A parameter that breaks a rule. The message names the parameter and the rule.
-#[derive(Debug, Clone, Error, PartialEq)]
-#[error("{parameter} {rule}")]
-pub struct ParamError {
-    /// Name of the offending parameter, as spelled on the command line / in TOML.
-    pub parameter: String,
-    /// The rule it breaks, including the value it had.
-    pub rule: String,
-}
+/// How many times [`Params::validate`] has run in this process (a test
+/// counts that a run validates its parameters once: [`crate::plan::Plan`]).
+static VALIDATIONS: AtomicU64 = AtomicU64::new(0);
 
-impl ParamError {
-    pub fn new(parameter: impl Into<String>, rule: impl Into<String>) -> Self {
-        Self {
-            parameter: parameter.into(),
-            rule: rule.into(),
-        }
-    }
-}
-
-/// The stochastic bath acting on every rod.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum BathKind {
-    /// Kramers (Langevin) bath of the paper: m dv/dt = -m gamma v + xi,
-    /// `<xi xi> = 2 gamma m T_b delta`. Integrated as piecewise-exact
-    /// Ornstein-Uhlenbeck: friction flights, Gaussian kick at each bath step.
-    #[default]
-    Kramers,
-    /// Andersen thermostat: each rod's velocity is redrawn from the
-    /// Maxwellian at T_b at Poisson times of rate `andersen_rate` per rod;
-    /// free flights (no friction) in between.
-    Andersen,
-    /// White-noise kicks without friction (Williams & MacKintosh, PRE 1996,
-    /// the gamma -> 0 limit with gamma T_b fixed): dv = sqrt(2 gamma T_b/m) dW.
-    Kicks,
-}
-
-impl BathKind {
-    /// Every bath, in the order they are listed to users.
-    pub const ALL: [BathKind; 3] = [BathKind::Kramers, BathKind::Andersen, BathKind::Kicks];
-
-    /// The name used in flags, config files and summary.json.
-    pub fn name(self) -> &'static str {
-        match self {
-            BathKind::Kramers => "kramers",
-            BathKind::Andersen => "andersen",
-            BathKind::Kicks => "kicks",
-        }
-    }
+/// The count of [`Params::validate`] calls so far in this process.
+#[doc(hidden)]
+pub fn validation_count() -> u64 {
+    VALIDATIONS.load(Ordering::Relaxed)
 }
 
 /// The physical state point.
@@ -121,38 +84,10 @@ impl Default for Params {
     }
 }
 
-fn finite(name: &str, x: f64) -> Result<(), ParamError> {
-    if x.is_finite() {
-        Ok(())
-    } else {
-        Err(ParamError::new(
-            name,
-            format!("must be a finite number, got {x}"),
-        ))
-    }
-}
-
-fn positive(name: &str, x: f64) -> Result<(), ParamError> {
-    finite(name, x)?;
-    if x > 0.0 {
-        Ok(())
-    } else {
-        Err(ParamError::new(name, format!("must be > 0, got {x}")))
-    }
-}
-
-pub(crate) fn non_negative(name: &str, x: f64) -> Result<(), ParamError> {
-    finite(name, x)?;
-    if x >= 0.0 {
-        Ok(())
-    } else {
-        Err(ParamError::new(name, format!("must be >= 0, got {x}")))
-    }
-}
-
 impl Params {
     /// Check every rule; the first broken one is returned.
     pub fn validate(&self) -> Result<(), ParamError> {
+        VALIDATIONS.fetch_add(1, Ordering::Relaxed);
         if self.n == 0 {
             return Err(ParamError::new("n", "must be >= 1, got 0"));
         }
@@ -202,6 +137,60 @@ impl Params {
     pub fn mean_free_path(&self) -> f64 {
         self.free_length() / self.n as f64
     }
+
+    /// The model of this state point: its rods, collision law, boundary,
+    /// field and bath ([`Model::of`]).
+    pub fn model(&self) -> Model {
+        Model::of(self)
+    }
+
+    /// The bath of this state point ([`Bath::of`]).
+    pub fn bath(&self) -> Bath {
+        Bath::of(self)
+    }
+}
+
+impl Model {
+    /// The model of state point `p`, assembled in this one place: N rods of
+    /// mass m and length sigma, the constant restitution r (with the TC
+    /// guard's default contact time; a run's [`Controls`] may set another,
+    /// [`Controls::resolved_tc`]), a ring of circumference L, no field, and
+    /// the bath of [`Bath::of`].
+    pub fn of(p: &Params) -> Self {
+        let mut m = Self {
+            rods: Rods::one_kind(p.n, p.mass, p.sigma),
+            law: CollisionLaw::new(Restitution::Constant(p.restitution)),
+            boundary: Boundary::Ring { length: p.length },
+            field: crate::model::Field::None,
+            bath: Bath::of(p),
+            collisions: p.collisions,
+        };
+        m.law = m.law.with_guard(default_tc(&m));
+        m
+    }
+}
+
+impl Bath {
+    /// The bath of state point `p`.
+    pub fn of(p: &Params) -> Self {
+        Bath::new(
+            p.bath,
+            p.gamma,
+            p.andersen_rate,
+            p.bath_temperature,
+            p.mass,
+            p.momentum_conserving,
+        )
+    }
+}
+
+/// The guard's default contact time: [`TC_OVER_TAU_C`] times the mean free
+/// time lambda sqrt(m/T) at the bath's temperature scale \[time\].
+fn default_tc(m: &Model) -> f64 {
+    // lambda of hard rods, even for free rods (on which the guard never
+    // acts; only its value in the summary depends on it).
+    let lambda = (m.boundary.length() - m.rods.total_length()) / m.rods.count() as f64;
+    TC_OVER_TAU_C * lambda * (m.rods.mass(0) / m.bath.temperature_scale()).sqrt()
 }
 
 /// The inelastic-collapse guard: the TC model of Luding & McNamara
@@ -377,13 +366,8 @@ impl Controls {
         } else {
             p.length / p.n as f64
         };
-        let t_ref = if p.bath_temperature > 0.0 {
-            p.bath_temperature
-        } else {
-            1.0
-        };
-        let tau_c = lambda * (p.mass / t_ref).sqrt();
         let bath = Bath::of(p);
+        let tau_c = lambda * (p.mass / bath.temperature_scale()).sqrt();
         if !bath.is_active() {
             return tau_c;
         }
@@ -397,14 +381,7 @@ impl Controls {
 
     /// The guard's contact time t_c \[time\] actually used.
     pub fn resolved_tc(&self, p: &Params) -> f64 {
-        self.guard.tc.unwrap_or_else(|| {
-            let t_ref = if p.bath_temperature > 0.0 {
-                p.bath_temperature
-            } else {
-                1.0
-            };
-            TC_OVER_TAU_C * p.mean_free_path() * (p.mass / t_ref).sqrt()
-        })
+        self.guard.tc.unwrap_or_else(|| Model::of(p).law.guard_tc())
     }
 }
 

@@ -13,49 +13,16 @@
 
 use crate::checkpoint::{Checkpoint, CheckpointError};
 use crate::engine::{Counters, Engine, EngineError};
+use crate::observables::{Observable, TableKind};
 use crate::observe::{Observer, ObserverConfig, StepInfo};
 use crate::params::{Controls, ParamError, Params};
-use crate::results::{Observable, Report, Table, TableKind};
+use crate::plan::{check_steps, Plan};
+use crate::report::{Report, Table};
 use crate::stats::Estimate;
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// How the production run is laid out in time; fixed before it starts so
-/// observers can size their accumulators.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Layout {
-    /// Bath step tau \[time\].
-    pub dt: f64,
-    /// Warm-up steps (not observed).
-    pub warmup_steps: u64,
-    /// Number of blocks for error bars.
-    pub blocks: usize,
-    /// Steps per block; production = blocks * steps_per_block steps.
-    pub steps_per_block: u64,
-}
-
-impl Layout {
-    pub fn production_steps(&self) -> u64 {
-        self.blocks as u64 * self.steps_per_block
-    }
-    /// Bath steps of the whole run, warm-up included.
-    pub fn total_steps(&self) -> u64 {
-        self.warmup_steps.saturating_add(self.production_steps())
-    }
-    /// Observed time t_obs \[time\].
-    pub fn production_time(&self) -> f64 {
-        self.production_steps() as f64 * self.dt
-    }
-    /// The blocks and their sub-blocks ([`crate::stats::blocking`]).
-    pub fn grid(&self) -> crate::stats::Grid {
-        crate::stats::Grid::new(self.blocks, self.steps_per_block, self.dt)
-    }
-    /// Block of a production step.
-    #[inline]
-    pub fn block_of(&self, production_step: u64) -> usize {
-        ((production_step / self.steps_per_block) as usize).min(self.blocks - 1)
-    }
-}
+pub use crate::layout::Layout;
 
 /// The time layout of a run from its parameters: warm-up steps, blocks and
 /// steps per block (production is rounded to whole blocks). A run of more
@@ -63,15 +30,8 @@ impl Layout {
 pub fn layout(p: &Params, c: &Controls) -> Result<Layout, ParamError> {
     p.validate()?;
     c.validate(p)?;
-    let dt = c.resolved_dt(p);
-    let production = (c.time / dt).round().max(c.blocks as f64) as u64;
-    let lay = Layout {
-        dt,
-        warmup_steps: (c.warmup / dt).round() as u64,
-        blocks: c.blocks,
-        steps_per_block: production / c.blocks as u64,
-    };
-    crate::budget::check_steps(&lay, c.max_steps)?;
+    let lay = Layout::of(c, c.resolved_dt(p));
+    check_steps(&lay, c.max_steps)?;
     Ok(lay)
 }
 
@@ -207,21 +167,20 @@ fn advance_steps(
 
 /// The outcome after `done` steps (warm-up included).
 fn outcome(
-    p: &Params,
-    c: &Controls,
-    lay: &Layout,
+    plan: &Plan,
     done: u64,
     counters: Counters,
     error: Option<String>,
     reports: Vec<Report>,
 ) -> RunOutcome {
+    let (c, lay) = (plan.controls(), plan.layout());
     let produced = done.saturating_sub(lay.warmup_steps);
     RunOutcome {
         run: RunInfo {
             seed: c.seed,
             dt: lay.dt,
             dt_automatic: c.dt.is_none(),
-            guard_tc: c.resolved_tc(p),
+            guard_tc: plan.model().law.guard_tc(),
             warmup_time: lay.warmup_steps as f64 * lay.dt,
             production_time: produced as f64 * lay.dt,
             warmup_steps: lay.warmup_steps,
@@ -232,7 +191,7 @@ fn outcome(
             production_steps_done: produced,
             version: env!("CARGO_PKG_VERSION").to_string(),
             error,
-            warnings: crate::budget::warnings(p, lay),
+            warnings: plan.warnings(),
         },
         counters,
         reports,
@@ -250,8 +209,9 @@ pub fn run(
     observers: &mut [&mut dyn Observer],
     mut progress: impl FnMut(Progress) -> bool,
 ) -> Result<RunOutcome, EngineError> {
-    let lay = layout(p, c)?;
-    let mut engine = Engine::new(p, c)?;
+    let plan = Plan::new(p, c, &ObserverConfig::scalars_only())?;
+    let lay = *plan.layout();
+    let mut engine = plan.engine();
     let mut done = 0u64;
     let error = match advance_steps(&mut engine, &lay, &mut done, observers, None, &mut progress) {
         Ok(_) => None,
@@ -259,7 +219,7 @@ pub fn run(
         Err(e) => return Err(e),
     };
     let reports = observers.iter().map(|o| o.report(p, &lay)).collect();
-    Ok(outcome(p, c, &lay, done, engine.counters(), error, reports))
+    Ok(outcome(&plan, done, engine.counters(), error, reports))
 }
 
 /// [`run`] with the observers of `cfg` ([`crate::observe::build`]: Thermo
@@ -278,10 +238,7 @@ pub fn run_configured(
 /// A run in progress with the observers of an [`ObserverConfig`], which
 /// can be paused, saved as a [`Checkpoint`] and resumed.
 pub struct Runner {
-    params: Params,
-    controls: Controls,
-    config: ObserverConfig,
-    layout: Layout,
+    plan: Plan,
     engine: Engine,
     observers: Vec<Box<dyn Observer + Send>>,
     /// Bath steps done, warm-up included.
@@ -294,16 +251,17 @@ impl Runner {
     /// A run at its start; invalid parameters, controls or observer
     /// settings are an error.
     pub fn new(p: &Params, c: &Controls, cfg: &ObserverConfig) -> Result<Self, EngineError> {
-        cfg.validate()?;
-        let layout = layout(p, c)?;
-        crate::budget::check_memory(p, &layout, cfg, None)?;
+        Self::from_plan(&Plan::new(p, c, cfg)?)
+    }
+
+    /// The run of a plan at its start; refused when its memory cannot fit
+    /// ([`Plan::check_memory`]). Nothing is checked again.
+    pub fn from_plan(plan: &Plan) -> Result<Self, EngineError> {
+        plan.check_memory(None)?;
         Ok(Self {
-            params: p.clone(),
-            controls: c.clone(),
-            config: cfg.clone(),
-            layout,
-            engine: Engine::new(p, c)?,
-            observers: crate::observe::build(p, &layout, cfg),
+            engine: plan.engine(),
+            observers: plan.build_observers(),
+            plan: plan.clone(),
             done: 0,
             error: None,
         })
@@ -313,7 +271,7 @@ impl Runner {
     pub fn resume(ck: Checkpoint) -> Result<Self, CheckpointError> {
         let misfit = |e: &dyn std::fmt::Display| CheckpointError::Misfit(e.to_string());
         let mut r = Self::new(&ck.params, &ck.controls, &ck.observers).map_err(|e| misfit(&e))?;
-        let total = r.layout.warmup_steps + r.layout.production_steps();
+        let total = r.plan.layout().total_steps();
         if ck.steps_done > total || ck.engine.step != ck.steps_done {
             return Err(CheckpointError::Misfit(format!(
                 "{} steps done (engine at step {}) of a run of {total}",
@@ -363,7 +321,7 @@ impl Runner {
             .collect();
         match advance_steps(
             &mut self.engine,
-            &self.layout,
+            self.plan.layout(),
             &mut self.done,
             &mut refs,
             interrupt,
@@ -371,7 +329,7 @@ impl Runner {
         ) {
             Ok(true) => Ok(Advance::Finished),
             Ok(false) => Ok(Advance::Paused),
-            Err(e) if self.done >= self.layout.warmup_steps => {
+            Err(e) if self.done >= self.plan.layout().warmup_steps => {
                 self.error = Some(e.to_string());
                 Ok(Advance::Finished)
             }
@@ -379,21 +337,26 @@ impl Runner {
         }
     }
 
+    /// The run's plan.
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
     pub fn layout(&self) -> &Layout {
-        &self.layout
+        self.plan.layout()
     }
 
     pub fn params(&self) -> &Params {
-        &self.params
+        self.plan.params()
     }
 
     pub fn controls(&self) -> &Controls {
-        &self.controls
+        self.plan.controls()
     }
 
     /// The observer settings the run was built with.
     pub fn observer_config(&self) -> &ObserverConfig {
-        &self.config
+        self.plan.observers()
     }
 
     /// Bath steps done, warm-up included.
@@ -413,9 +376,9 @@ impl Runner {
             return None;
         }
         Some(Checkpoint {
-            params: self.params.clone(),
-            controls: self.controls.clone(),
-            observers: self.config.clone(),
+            params: self.plan.params().clone(),
+            controls: self.plan.controls().clone(),
+            observers: self.plan.observers().clone(),
             steps_done: self.done,
             engine: self.engine.snapshot()?,
             accumulators: self
@@ -433,12 +396,10 @@ impl Runner {
         let reports = self
             .observers
             .iter()
-            .map(|o| o.report(&self.params, &self.layout))
+            .map(|o| o.report(self.plan.params(), self.plan.layout()))
             .collect();
         outcome(
-            &self.params,
-            &self.controls,
-            &self.layout,
+            &self.plan,
             self.done,
             self.engine.counters(),
             self.error.clone(),

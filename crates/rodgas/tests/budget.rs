@@ -8,6 +8,7 @@ use rodgas::checkpoint::Checkpoint;
 use rodgas::engine::EngineError;
 use rodgas::observe::ObserverConfig;
 use rodgas::run::{layout, Runner};
+use rodgas::Plan;
 use rodgas::{Controls, Params};
 use std::path::Path;
 
@@ -84,9 +85,8 @@ fn more_rods_than_memory_is_refused_before_allocating() {
     assert!(t0.elapsed().as_secs_f64() < 5.0);
     // the estimate grows linearly in N: twice the rods, twice the bytes
     // (within the fixed parts)
-    let lay = layout(&p, &c).unwrap();
     let total = |p: &Params| -> f64 {
-        memory(p, &lay, &ObserverConfig::all())
+        memory(&Plan::new(p, &c, &ObserverConfig::all()).unwrap())
             .iter()
             .map(|t| t.bytes)
             .sum()
@@ -99,7 +99,11 @@ fn more_rods_than_memory_is_refused_before_allocating() {
     let ratio = total(&p) / total(&half);
     assert!((ratio - 2.0).abs() < 0.01, "{ratio}");
     // with plenty of memory the same check passes
-    check_memory(&p, &lay, &ObserverConfig::all(), Some(1e15)).unwrap();
+    check_memory(
+        &Plan::new(&p, &c, &ObserverConfig::all()).unwrap(),
+        Some(1e15),
+    )
+    .unwrap();
 }
 
 /// The estimate at the paper point counts the layout's steps times N and
@@ -113,7 +117,7 @@ fn duration_counts_steps_rods_and_collisions() {
     };
     let c = Controls::default();
     let lay = layout(&p, &c).unwrap();
-    let d = budget::duration(&p, &lay, &ObserverConfig::scalars_only());
+    let d = budget::duration(&Plan::new(&p, &c, &ObserverConfig::scalars_only()).unwrap());
     assert_eq!(d.steps, lay.total_steps());
     assert_eq!(d.rod_steps, 1000.0 * lay.total_steps() as f64);
     let t_g = rodgas::theory::granular_temperature(&p);
@@ -124,7 +128,7 @@ fn duration_counts_steps_rods_and_collisions() {
     // 1.72e6 steps at 6e-8 s and 4.4e6 collisions at 1.36e7/s: about 10.3 s
     assert!(d.seconds > 10.0 && d.seconds < 10.6, "{}", d.seconds);
     // every observer on: the measured factor 1.95 on the rod-steps
-    let all = budget::duration(&p, &lay, &ObserverConfig::all());
+    let all = budget::duration(&Plan::new(&p, &c, &ObserverConfig::all()).unwrap());
     assert!(all.seconds > 1.9 * d.seconds && all.seconds < 2.0 * d.seconds);
 }
 

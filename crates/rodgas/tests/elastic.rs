@@ -149,10 +149,7 @@ fn rod_collision_rate_is_the_inverse_of_a_rods_mean_interval() {
         seed: 15,
         ..Controls::default()
     };
-    let cfg = ObserverConfig {
-        collision_time_pdf: true,
-        ..ObserverConfig::scalars_only()
-    };
+    let cfg = ObserverConfig::scalars_only().switched_on(&["collision_time_pdf"]);
     let out = run::run_configured(&p, &c, &cfg, |_| true).unwrap();
     let rod = out.get(Observable::RodCollisionRate).unwrap();
     let pair = out.get(Observable::CollisionRate).unwrap();

@@ -431,7 +431,7 @@ fn msd_default_origins_are_a_twentieth_of_the_velocity_time() {
         restitution: 0.6,
         ..Params::default()
     };
-    let sc = Scales::of(&p);
+    let sc = Scales::of(&p.model());
     assert!((sc.mean_free_time - 0.8).abs() < 1e-12);
     assert_eq!(sc.velocity_time, sc.mean_free_time);
     let lay = Layout {
@@ -451,19 +451,15 @@ fn msd_default_origins_are_a_twentieth_of_the_velocity_time() {
     assert!(s == 12 || s == 13);
     assert_eq!(origins_at_lag_1(&r), (samples - 1).div_ceil(s) as f64);
     // Every sample an origin.
-    let every = ObserverConfig {
-        msd_origin_every: Some(1),
-        ..ObserverConfig::all()
-    };
+    let every = ObserverConfig::all().with("msd_origin_every", 1).unwrap();
     let r = built_msd(&p, &lay, every);
     assert_eq!(origins_at_lag_1(&r), (samples - 1) as f64);
     // Explicit settings: samples every 4 steps, origins >= 10 steps apart
     // = 3 samples.
-    let explicit = ObserverConfig {
-        msd_every: 4,
-        msd_origin_every: Some(10),
-        ..ObserverConfig::all()
-    };
+    let explicit = ObserverConfig::all()
+        .with("msd_every", 4)
+        .and_then(|c| c.with("msd_origin_every", 10))
+        .unwrap();
     let r = built_msd(&p, &lay, explicit);
     assert!((lag_1(&r) - 4.0 * lay.dt).abs() < 1e-15);
     assert_eq!(origins_at_lag_1(&r), (samples / 4 - 1).div_ceil(3) as f64);
@@ -472,7 +468,7 @@ fn msd_default_origins_are_a_twentieth_of_the_velocity_time() {
         length: 1000.0,
         ..p.clone()
     };
-    let sc = Scales::of(&dilute);
+    let sc = Scales::of(&dilute.model());
     assert!(sc.mean_free_time > 5.0);
     assert!((sc.velocity_time - 1.0 / dilute.gamma).abs() < 1e-12);
     let andersen = Params {
@@ -480,14 +476,14 @@ fn msd_default_origins_are_a_twentieth_of_the_velocity_time() {
         andersen_rate: 10.0,
         ..p.clone()
     };
-    assert!((Scales::of(&andersen).velocity_time - 0.1).abs() < 1e-12);
+    assert!((Scales::of(&andersen.model()).velocity_time - 0.1).abs() < 1e-12);
     let kicks = Params {
         bath: BathKind::Kicks,
         ..dilute.clone()
     };
     assert_eq!(
-        Scales::of(&kicks).velocity_time,
-        Scales::of(&kicks).mean_free_time
+        Scales::of(&kicks.model()).velocity_time,
+        Scales::of(&kicks.model()).mean_free_time
     );
 }
 
@@ -750,11 +746,10 @@ fn build_returns_thermo_first_then_enabled_observers() {
         ]
     );
     assert_eq!(names(&ObserverConfig::scalars_only()), ["thermo"]);
-    let cfg = ObserverConfig {
-        msd: false,
-        velocity_pdf: false,
-        ..ObserverConfig::all()
-    };
+    let cfg = ObserverConfig::all()
+        .with("msd", false)
+        .and_then(|c| c.with("velocity_pdf", false))
+        .unwrap();
     assert_eq!(
         names(&cfg),
         [
@@ -776,45 +771,35 @@ fn build_returns_thermo_first_then_enabled_observers() {
 fn observer_config_serde_defaults_unknown_keys_and_validation() {
     let cfg: ObserverConfig =
         serde_json::from_str(r#"{"msd": false, "velocity_pdf_bins": 60}"#).unwrap();
-    assert!(!cfg.msd && cfg.structure_factor);
-    assert_eq!(cfg.velocity_pdf_bins, 60);
-    assert_eq!(cfg.spacing_pdf_bins, ObserverConfig::all().spacing_pdf_bins);
+    assert!(!cfg.is_on("msd") && cfg.is_on("structure_factor"));
+    assert_eq!(cfg.value("velocity_pdf_bins"), Some(&serde_json::json!(60)));
+    assert_eq!(
+        cfg.value("spacing_pdf_bins"),
+        ObserverConfig::all().value("spacing_pdf_bins")
+    );
     let e = serde_json::from_str::<ObserverConfig>(r#"{"msd_levels": 3}"#).unwrap_err();
     assert!(e.to_string().contains("unknown field"), "{e}");
     let bad = [
         (
-            ObserverConfig {
-                velocity_pdf_bins: 0,
-                ..ObserverConfig::all()
-            },
+            ObserverConfig::all().with("velocity_pdf_bins", 0).unwrap(),
             "velocity_pdf_bins must be >= 1",
         ),
         (
-            ObserverConfig {
-                spacing_pdf_range: -1.0,
-                ..ObserverConfig::all()
-            },
+            ObserverConfig::all()
+                .with("spacing_pdf_range", -1.0)
+                .unwrap(),
             "spacing_pdf_range must be a finite number > 0",
         ),
         (
-            ObserverConfig {
-                msd_base: 1,
-                ..ObserverConfig::all()
-            },
+            ObserverConfig::all().with("msd_base", 1).unwrap(),
             "msd_base must be >= 2",
         ),
         (
-            ObserverConfig {
-                snapshot_every: Some(0),
-                ..ObserverConfig::all()
-            },
+            ObserverConfig::all().with("snapshot_every", 0).unwrap(),
             "snapshot_every must be >= 1",
         ),
         (
-            ObserverConfig {
-                msd_origin_every: Some(0),
-                ..ObserverConfig::all()
-            },
+            ObserverConfig::all().with("msd_origin_every", 0).unwrap(),
             "msd_origin_every must be >= 1",
         ),
     ];

@@ -347,10 +347,7 @@ fn free_rods_msd_matches_ornstein_uhlenbeck_at_all_lags() {
         seed: 99,
         ..Controls::default()
     };
-    let cfg = ObserverConfig {
-        msd: true,
-        ..ObserverConfig::scalars_only()
-    };
+    let cfg = ObserverConfig::scalars_only().switched_on(&["msd"]);
     let run = Run::new(&p, &c, &cfg);
     let (t, r, err, groups) = (
         run.col(TableKind::Msd, "t"),
@@ -440,11 +437,7 @@ fn free_rods_spacing_and_structure_are_ideal() {
         seed: 5,
         ..Controls::default()
     };
-    let cfg = ObserverConfig {
-        spacing_pdf: true,
-        structure_factor: true,
-        ..ObserverConfig::scalars_only()
-    };
+    let cfg = ObserverConfig::scalars_only().switched_on(&["spacing_pdf", "structure_factor"]);
     let run = Run::new(&p, &c, &cfg);
     let (dx, pdf, err) = (
         run.col(TableKind::SpacingPdf, "dx"),
@@ -558,10 +551,7 @@ fn elastic_single_file_msd_approaches_harris() {
         seed: 77,
         ..Controls::default()
     };
-    let cfg = ObserverConfig {
-        msd: true,
-        ..ObserverConfig::scalars_only()
-    };
+    let cfg = ObserverConfig::scalars_only().switched_on(&["msd"]);
     let run = Run::new(&p, &c, &cfg);
     let (t, r, err) = (
         run.col(TableKind::Msd, "t"),

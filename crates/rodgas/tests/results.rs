@@ -24,10 +24,7 @@ fn folder() -> RunFolder {
         seed: 4,
         ..Controls::default()
     };
-    let cfg = ObserverConfig {
-        trajectory_frames: 4,
-        ..ObserverConfig::all()
-    };
+    let cfg = ObserverConfig::all().with("trajectory_frames", 4).unwrap();
     let out = run::run_configured(&p, &c, &cfg, |_| true).unwrap();
     RunFolder::from_outcome(&p, &c, &cfg, out, 1.25)
 }

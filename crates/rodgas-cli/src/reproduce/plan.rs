@@ -12,6 +12,7 @@ use super::paper::{self, DENSITY_L, RESTITUTIONS};
 use crate::point::PointSpec;
 use crate::sweep::point_seed;
 use anyhow::{bail, Result};
+use rodgas::observe::trajectory::TrajectoryOptions;
 use rodgas::observe::ObserverConfig;
 use rodgas::{Controls, Params};
 
@@ -192,11 +193,10 @@ pub fn large_points(p: &Preset, seed: u64, free: bool) -> Vec<PointSpec> {
                 p,
                 seed,
                 if r == 1.0 || r == paper::STRONG {
-                    ObserverConfig {
-                        trajectory_frames: TRAJECTORY_FRAMES,
-                        trajectory_rods: Some(TRAJECTORY_RODS),
-                        ..ObserverConfig::all()
-                    }
+                    ObserverConfig::all().update(|o: &mut TrajectoryOptions| {
+                        o.trajectory_frames = TRAJECTORY_FRAMES;
+                        o.trajectory_rods = Some(TRAJECTORY_RODS);
+                    })
                 } else {
                     ObserverConfig::all()
                 },
@@ -211,11 +211,7 @@ pub fn large_points(p: &Preset, seed: u64, free: bool) -> Vec<PointSpec> {
             collisions: false,
             ..paper::params(n, n as f64, 1.0)
         };
-        let obs = ObserverConfig {
-            msd: true,
-            vacf: true,
-            ..ObserverConfig::scalars_only()
-        };
+        let obs = ObserverConfig::scalars_only().switched_on(&["msd", "vacf"]);
         let mut s = spec(large_name(None), free, p.large_time, p, seed, obs);
         s.controls.warmup = p.large_warmup;
         v.push(s);
@@ -233,10 +229,7 @@ pub fn kicks_points(p: &Preset, seed: u64) -> Vec<PointSpec> {
                 bath: rodgas::BathKind::Kicks,
                 ..paper::params(n, n as f64, r)
             };
-            let obs = ObserverConfig {
-                pair_correlation: true,
-                ..ObserverConfig::scalars_only()
-            };
+            let obs = ObserverConfig::scalars_only().switched_on(&["pair_correlation"]);
             let mut s = spec(kicks_name(r), params, p.kicks_time, p, seed, obs);
             s.controls.warmup = p.kicks_warmup;
             s

@@ -6,7 +6,7 @@ use super::event_loop::{EventLoop, Frame, Rods};
 use super::ghosts::{order_segment, GhostScratch};
 use super::segments::Segment;
 use super::{Collision, Consts, Engine, EngineError, EventQueue, Totals, TILE};
-use crate::bath::RedrawClock;
+use crate::model::bath::RedrawClock;
 use crate::noise::Noise;
 use crate::queue::LoopPlan;
 use rayon::prelude::*;
@@ -156,7 +156,7 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             t0: self.state.time,
             step: self.step,
             // Elastic rods of equal mass: segments by ghost ordering.
-            ghosts: self.ghosts && c.restitution == 1.0 && !c.record && self.redraws.is_none(),
+            ghosts: self.ghosts && c.ghost_exact && !c.record,
             ring_ghosts: (self.v_range.1 - self.v_range.0) * c.phi_dt < 0.5 * free_length,
             ring_expected: self.expected_events,
         };

@@ -2,8 +2,8 @@
 //! the step in time order (collisions, the TC guard, the bath's redraws).
 
 use super::{closes, Collision, Consts, EngineError, Totals};
-use crate::bath::RedrawClock;
-use crate::kinematics::collide as collide_velocities;
+use crate::model::bath::RedrawClock;
+use crate::model::CollisionLaw;
 use crate::noise::Noise;
 use crate::queue::{Event, EventKind, EventQueue};
 
@@ -196,14 +196,13 @@ fn collide<const FRICTION: bool, Q: EventQueue>(
     let (wl, wr) = (vl * decay, vr * decay);
     let u = wl - wr;
     let abs_t = f.t0 + t;
-    let guarded = (abs_t - r.last[l] < c.tc) | (abs_t - r.last[rr] < c.tc);
-    let rest = if guarded { 1.0 } else { c.restitution };
-    let (wl2, wr2) = collide_velocities(wl, wr, rest);
+    let (rest, guarded) = c.law.resolve(u, abs_t - r.last[l], abs_t - r.last[rr]);
+    let (wl2, wr2) = CollisionLaw::collide(wl, wr, rest);
     set_velocity(r, tot, l, s, inv_decay, phi2, xl, wl2);
     set_velocity(r, tot, rr, s, inv_decay, phi2, xr, wr2);
     r.last[l] = abs_t;
     r.last[rr] = abs_t;
-    let impulse = c.mass * 0.5 * (1.0 + rest) * u;
+    let impulse = CollisionLaw::impulse(c.mass, u, rest);
     tot.impulse += impulse;
     tot.collisions += 1;
     tot.fast += (u > c.fast_speed) as u64;

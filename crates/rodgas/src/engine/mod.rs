@@ -52,8 +52,9 @@ mod finish;
 mod ghosts;
 mod segments;
 
-use crate::bath::{Bath, RedrawClock};
 use crate::kinematics::{flight_distance_factor, FAST_COLLISION_SPEED};
+use crate::model::bath::RedrawClock;
+use crate::model::{CollisionLaw, Model};
 use crate::noise::Noise;
 use crate::params::{Controls, ParamError, Params};
 use crate::queue::{BucketQueue, EventQueue};
@@ -125,8 +126,9 @@ struct Consts {
     length: f64,
     sigma: f64,
     mass: f64,
-    restitution: f64,
-    /// Friction during flights [1/time] ([`Bath::flight_friction`]).
+    /// The restitution and the TC guard ([`CollisionLaw`]).
+    law: CollisionLaw,
+    /// Friction during flights [1/time] ([`crate::Bath::flight_friction`]).
     gamma: f64,
     /// Bath step tau \[time\].
     dt: f64,
@@ -138,14 +140,15 @@ struct Consts {
     phi2_dt: f64,
     /// Standard deviation of the end-of-step kick [length/time] (0: none).
     kick_sd: f64,
-    /// TC guard contact time \[time\].
-    tc: f64,
     /// Approach speed above which a collision is "fast" [length/time].
     fast_speed: f64,
     max_events: u64,
     record: bool,
     /// Hard cores on (false: free rods, only redraw events).
     collisions: bool,
+    /// Elastic contacts may be resolved by ghost ordering
+    /// ([`Model::ghost_ordering_exact`]).
+    ghost_exact: bool,
 }
 
 /// What the event loops of one step added up.
@@ -284,9 +287,16 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
     pub fn with_queue(params: &Params, controls: &Controls, queue: Q) -> Result<Self, EngineError> {
         params.validate()?;
         controls.validate(params)?;
+        Ok(Self::planned(params, controls, &params.model(), queue))
+    }
+
+    /// A new system (as [`Engine::new`]) for parameters, controls and their
+    /// model already checked (by [`crate::plan::Plan`]); `model` is the
+    /// parameters' model with the controls' guard.
+    pub(crate) fn planned(params: &Params, controls: &Controls, model: &Model, queue: Q) -> Self {
         let noise = Noise::new(controls.seed);
         let state = State::equilibrium(params, &noise);
-        Self::from_state(params, controls, state, queue)
+        Self::assemble(params, controls, model, state, queue)
     }
 
     /// Start from a given state. The state must fit the parameters
@@ -301,32 +311,56 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
         params.validate()?;
         controls.validate(params)?;
         state.validate(params)?;
+        Ok(Self::assemble(
+            params,
+            controls,
+            &params.model(),
+            state,
+            queue,
+        ))
+    }
+
+    /// The engine of checked parameters, controls and model from a state
+    /// that fits them. The engine asks the model's pieces: the rods (one
+    /// kind: their mass and length), the collision law (with the controls'
+    /// guard), the ring's length, the bath's friction, kick and redraws.
+    fn assemble(
+        params: &Params,
+        controls: &Controls,
+        model: &Model,
+        state: State,
+        queue: Q,
+    ) -> Self {
         let dt = controls.resolved_dt(params);
-        let bath = Bath::of(params);
+        let bath = model.bath;
         let gamma = bath.flight_friction();
-        let t_scale = if params.bath_temperature > 0.0 {
-            params.bath_temperature
-        } else {
-            1.0
-        };
-        let n = params.n;
+        let rods = model
+            .rods
+            .uniform()
+            .expect("the engine runs rods of one kind");
+        assert!(
+            model.boundary.is_periodic() && model.field.is_none(),
+            "the engine runs a ring without a field"
+        );
+        let law = model.law.with_guard(controls.resolved_tc(params));
+        let n = model.rods.count();
         let c = Consts {
             n,
-            length: params.length,
-            sigma: params.sigma,
-            mass: params.mass,
-            restitution: params.restitution,
+            length: model.boundary.length(),
+            sigma: rods.sigma,
+            mass: rods.mass,
+            law,
             gamma,
             dt,
             phi_dt: flight_distance_factor(gamma, dt),
             decay_dt: (-gamma * dt).exp(),
             phi2_dt: flight_distance_factor(2.0 * gamma, dt),
             kick_sd: bath.kick_sd(dt),
-            tc: controls.resolved_tc(params),
-            fast_speed: FAST_COLLISION_SPEED * (t_scale / params.mass).sqrt(),
+            fast_speed: FAST_COLLISION_SPEED * (bath.temperature_scale() / rods.mass).sqrt(),
             max_events: controls.guard.max_events_per_step,
             record: false,
-            collisions: params.collisions && n > 1,
+            collisions: model.collides(),
+            ghost_exact: model.ghost_ordering_exact(),
         };
         let noise = Noise::new(controls.seed);
         let redraws = bath
@@ -365,7 +399,7 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
             rest_frame,
         };
         engine.find_candidates();
-        Ok(engine)
+        engine
     }
 
     pub fn state(&self) -> &State {
@@ -380,7 +414,7 @@ impl<Q: EventQueue + Default + Send> Engine<Q> {
     }
     /// TC guard contact time in use \[time\].
     pub fn tc(&self) -> f64 {
-        self.c.tc
+        self.c.law.guard_tc()
     }
     pub fn counters(&self) -> Counters {
         self.counters

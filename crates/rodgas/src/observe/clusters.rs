@@ -7,11 +7,15 @@
 //! (a rod joined to neither neighbour is a cluster of size 1). The elastic
 //! references are in [`crate::theory::clusters`].
 
+use super::{positive_range, Context, Describe, MemoryTerm, Options};
 use super::{Layout, Observer, StepInfo};
+use crate::observables::{Observable, TableKind};
 use crate::params::Params;
-use crate::results::{Observable, Report, Table, TableKind};
+use crate::report::{Report, Table};
+use crate::rules::ParamError;
 use crate::state::State;
 use crate::stats::{jackknife, BlockAverager, Estimate};
+use serde::{Deserialize, Serialize};
 
 /// Sizes of the clusters of one configuration: `gaps[i]` is the gap of
 /// pair (i - 1, i) (`gaps[0]` the wrap-around pair (N - 1, 0)), a pair is
@@ -217,5 +221,44 @@ impl Observer for Clusters {
             ],
         ));
         r
+    }
+}
+
+/// The options of the clusters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ClustersOptions {
+    /// Gap below which neighbours are joined in a cluster, in units of
+    /// lambda (L/N for free rods); sampled with the snapshots. Default 0.1.
+    pub cluster_threshold: f64,
+}
+
+impl Default for ClustersOptions {
+    fn default() -> Self {
+        Self {
+            cluster_threshold: 0.1,
+        }
+    }
+}
+
+impl Options for ClustersOptions {
+    fn validate(&self) -> Result<(), ParamError> {
+        positive_range("cluster_threshold", self.cluster_threshold)
+    }
+}
+
+impl Describe for Clusters {
+    const NAME: &'static str = "clusters";
+    type Options = ClustersOptions;
+    fn memory(_: &ClustersOptions, cx: &Context, out: &mut Vec<MemoryTerm>) {
+        out.push(MemoryTerm::new("n", Self::NAME, 24.0 * cx.params.n as f64));
+    }
+    fn build(o: &ClustersOptions, cx: &Context) -> Option<Box<dyn Observer + Send>> {
+        Some(Box::new(Clusters::new(
+            cx.layout,
+            o.cluster_threshold * cx.scales.mean_free_path,
+            cx.snapshot_every(),
+            !cx.params.collisions,
+        )))
     }
 }

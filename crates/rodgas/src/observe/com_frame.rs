@@ -27,9 +27,12 @@
 //! when the same V is subtracted from every v_j.
 
 use super::pdf::bin_average;
+use super::pdf::{histogram_bytes, VelocityPdfOptions};
+use super::{Context, Describe, MemoryTerm, NoOptions};
 use super::{Layout, Observer, StepInfo};
+use crate::observables::{Observable, TableKind};
 use crate::params::Params;
-use crate::results::{Observable, Report, Table, TableKind};
+use crate::report::{Report, Table};
 use crate::state::State;
 use crate::stats::{BlockAverager, BlockedHistogram};
 
@@ -157,5 +160,41 @@ impl Observer for ComFrame {
             vec![d.centers, d.density, d.stderr, gaussian],
         ));
         r
+    }
+}
+
+/// The centre-of-mass frame takes the range and bins of its P(c) from the
+/// velocity pdf's options ([`VelocityPdfOptions`]), and samples with the
+/// snapshots.
+impl Describe for ComFrame {
+    const NAME: &'static str = "com_frame";
+    type Options = NoOptions;
+    fn memory(_: &NoOptions, cx: &Context, out: &mut Vec<MemoryTerm>) {
+        let o = cx.config.options::<VelocityPdfOptions>();
+        let bytes = histogram_bytes(o.velocity_pdf_bins, cx.layout.blocks);
+        out.push(MemoryTerm::new(
+            "observers.velocity_pdf_bins",
+            Self::NAME,
+            bytes,
+        ));
+        out.push(MemoryTerm::new("n", Self::NAME, 8.0 * cx.params.n as f64));
+    }
+    fn build(_: &NoOptions, cx: &Context) -> Option<Box<dyn Observer + Send>> {
+        let o = cx.config.options::<VelocityPdfOptions>();
+        let p = cx.params;
+        // P(c) scaled by the expected granular temperature (Eq. (Tg), or the
+        // Williams–MacKintosh form for kicks), T_b when it has none.
+        let t_g = crate::theory::granular_temperature(p);
+        let t = if t_g.is_finite() && t_g > 0.0 {
+            t_g
+        } else {
+            cx.scales.temperature
+        };
+        Some(Box::new(ComFrame::new(
+            cx.layout,
+            o.velocity_pdf_range * (t / p.mass).sqrt(),
+            o.velocity_pdf_bins,
+            cx.snapshot_every(),
+        )))
     }
 }

@@ -1,21 +1,41 @@
-//! Read-only observers plugged into the run loop.
+//! Read-only observers plugged into the run loop, and the registry that
+//! describes them.
 //!
 //! The engine changes the state; an [`Observer`] only reads it: after every
 //! production bath step it gets `&State` (positions, velocities) and a
 //! [`StepInfo`] (the step's collisions and time integrals). When the run is
 //! over, [`Observer::report`] turns what it accumulated into a [`Report`]:
 //! scalars with standard errors and tables with standard errors, typed by
-//! [`crate::results::Observable`] and [`crate::results::TableKind`] (declare
-//! a new one there).
+//! [`crate::observables::Observable`] and [`crate::observables::TableKind`]
+//! (declare a new one there).
+//!
+//! # The registry
+//! Every observer describes itself in its own file, by implementing
+//! [`Describe`]: its name (the switch of `--observers`), its options (the
+//! keys of the `[observers]` table, the Python keywords: a serde struct with
+//! their defaults and rules), how they resolve from the state point
+//! ([`Context`]: the model, the layout, the natural [`Scales`]), the memory
+//! it will hold ([`MemoryTerm`]s, read by [`crate::budget`]) and its
+//! construction. [`REGISTRY`] lists them, one line each, in the order they
+//! are built; the configuration ([`ObserverConfig`]), [`build`], the switch
+//! names, the budget and the checkpoint (observers saved by name, in this
+//! order) all read it.
+//!
+//! **Adding an observer** is one file implementing [`Observer`] and
+//! [`Describe`], and one line in [`REGISTRY`] (plus its outputs declared in
+//! `observables.rs`).
 
-use crate::bath::Bath;
-pub use crate::engine::Collision;
+pub use crate::layout::Layout;
+use crate::model::Model;
 use crate::params::{ParamError, Params};
-use crate::results::Report;
+use crate::report::Report;
 use crate::state::State;
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value};
+use std::marker::PhantomData;
 
-pub use crate::run::Layout;
+pub use crate::engine::Collision;
 
 pub mod clusters;
 pub mod com_frame;
@@ -27,8 +47,8 @@ pub mod scattering;
 pub mod structure;
 pub mod thermo;
 pub mod trajectory;
-pub use clusters::Clusters;
 pub mod vacf;
+pub use clusters::Clusters;
 pub use com_frame::ComFrame;
 pub use msd::Msd;
 pub use pair_correlation::{PairCorrelation, PairCorrelationSettings};
@@ -39,118 +59,229 @@ pub use thermo::Thermo;
 pub use trajectory::Trajectory;
 pub use vacf::Vacf;
 
-/// Which observers a run carries, and their settings. The thermodynamic
-/// scalars ([`Thermo`]) are always on. TOML/JSON keys are the field names;
-/// missing keys take the defaults below, unknown keys are an error.
+/// Every observer and settings group, one line each, in the order the
+/// observers are built (so the order of a run's reports and of a
+/// checkpoint's accumulators). Thermo is always on; the trajectory is on
+/// when its window has frames; the others have a switch.
+pub static REGISTRY: &[&dyn Entry] = &[
+    &Kind::<Sampling>::NEW,
+    &Kind::<Thermo>::NEW,
+    &Kind::<VelocityPdf>::NEW,
+    &Kind::<SpacingPdf>::NEW,
+    &Kind::<CollisionTimePdf>::NEW,
+    &Kind::<StructureFactor>::NEW,
+    &Kind::<VelocityStructure>::NEW,
+    &Kind::<Msd>::NEW,
+    &Kind::<Vacf>::NEW,
+    &Kind::<Scattering>::NEW,
+    &Kind::<ComFrame>::NEW,
+    &Kind::<PairCorrelation>::NEW,
+    &Kind::<Clusters>::NEW,
+    &Kind::<Trajectory>::NEW,
+];
+
+/// How an observer is switched on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Switch {
+    /// Always on (the thermodynamic scalars).
+    Always,
+    /// A switch of `--observers`, named as the observer.
+    Named,
+    /// On when its options ask for it (the trajectory window's frames), or
+    /// a group of options without an observer of its own.
+    ByOptions,
+}
+
+/// The options of an observer in the `[observers]` table: a serde struct
+/// whose field names are the table's keys (flat, prefixed by the observer's
+/// name where they are its own), with its defaults (`Default`, `#[serde(default,
+/// deny_unknown_fields)]`) and its rules ([`Options::validate`]).
+pub trait Options: Serialize + DeserializeOwned + Default + Clone + 'static {
+    /// The first broken rule, naming the key.
+    fn validate(&self) -> Result<(), ParamError> {
+        Ok(())
+    }
+}
+
+/// No options.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NoOptions {}
+impl Options for NoOptions {}
+
+/// An observer's description of itself, implemented in its own file.
+pub trait Describe: 'static {
+    /// The observer's name: its switch, and its name in a checkpoint.
+    const NAME: &'static str;
+    /// How it is switched on.
+    const SWITCH: Switch = Switch::Named;
+    /// Its keys in the `[observers]` table.
+    type Options: Options;
+    /// Whether it measures anything at this state point (false: it is left
+    /// out even when switched on, e.g. collision times without collisions).
+    fn applies(_o: &Self::Options, _cx: &Context) -> bool {
+        true
+    }
+    /// Whether it is on by its options alone ([`Switch::ByOptions`]).
+    fn on_by_options(_o: &Self::Options) -> bool {
+        false
+    }
+    /// Whether it needs every collision of a step recorded
+    /// ([`Observer::wants_collisions`]); the budget asks before a run.
+    fn records_collisions(_o: &Self::Options) -> bool {
+        false
+    }
+    /// The bytes it will hold, term by term (estimates, erring large).
+    fn memory(o: &Self::Options, cx: &Context, out: &mut Vec<MemoryTerm>);
+    /// The observer, for a run laid out as `cx.layout`.
+    fn build(o: &Self::Options, cx: &Context) -> Option<Box<dyn Observer + Send>>;
+}
+
+/// One part of a run's memory: the setting that sizes it and its bytes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MemoryTerm {
+    /// The parameter that sizes it (`n`, `blocks`, `observers.msd_base`, ...).
+    pub parameter: &'static str,
+    /// What holds it.
+    pub what: &'static str,
+    pub bytes: f64,
+}
+
+impl MemoryTerm {
+    pub fn new(parameter: &'static str, what: &'static str, bytes: f64) -> Self {
+        Self {
+            parameter,
+            what,
+            bytes,
+        }
+    }
+}
+
+/// A [`Describe`] as a registry entry (object safe).
+pub trait Entry: Sync {
+    fn name(&self) -> &'static str;
+    fn switch(&self) -> Switch;
+    /// The options at their defaults, in declaration order.
+    fn default_options(&self) -> Vec<(String, Value)>;
+    fn validate(&self, cfg: &ObserverConfig) -> Result<(), ParamError>;
+    /// Whether `keys` (its options) have the types its options take; the
+    /// serde error otherwise.
+    fn check_types(&self, keys: Map<String, Value>) -> Result<(), String>;
+    /// Switched on (or always on, or on by its options).
+    fn is_on(&self, cfg: &ObserverConfig) -> bool;
+    fn applies(&self, cx: &Context) -> bool;
+    fn records_collisions(&self, cfg: &ObserverConfig) -> bool;
+    fn memory(&self, cx: &Context, out: &mut Vec<MemoryTerm>);
+    fn build(&self, cx: &Context) -> Option<Box<dyn Observer + Send>>;
+}
+
+/// The registry entry of observer `D`.
+pub struct Kind<D>(PhantomData<fn() -> D>);
+
+impl<D> Kind<D> {
+    pub const NEW: Self = Kind(PhantomData);
+}
+
+impl<D: Describe> Entry for Kind<D> {
+    fn name(&self) -> &'static str {
+        D::NAME
+    }
+    fn switch(&self) -> Switch {
+        D::SWITCH
+    }
+    fn default_options(&self) -> Vec<(String, Value)> {
+        match serde_json::to_value(D::Options::default()) {
+            Ok(Value::Object(m)) => m.into_iter().collect(),
+            _ => Vec::new(),
+        }
+    }
+    fn validate(&self, cfg: &ObserverConfig) -> Result<(), ParamError> {
+        cfg.options::<D::Options>().validate()
+    }
+    fn check_types(&self, keys: Map<String, Value>) -> Result<(), String> {
+        serde_json::from_value::<D::Options>(Value::Object(keys))
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    }
+    fn is_on(&self, cfg: &ObserverConfig) -> bool {
+        match D::SWITCH {
+            Switch::Always => true,
+            Switch::Named => cfg.is_switched_on(D::NAME),
+            Switch::ByOptions => D::on_by_options(&cfg.options::<D::Options>()),
+        }
+    }
+    fn applies(&self, cx: &Context) -> bool {
+        D::applies(&cx.config.options::<D::Options>(), cx)
+    }
+    fn records_collisions(&self, cfg: &ObserverConfig) -> bool {
+        D::records_collisions(&cfg.options::<D::Options>())
+    }
+    fn memory(&self, cx: &Context, out: &mut Vec<MemoryTerm>) {
+        D::memory(&cx.config.options::<D::Options>(), cx, out)
+    }
+    fn build(&self, cx: &Context) -> Option<Box<dyn Observer + Send>> {
+        D::build(&cx.config.options::<D::Options>(), cx)
+    }
+}
+
+/// What an observer's options resolve against: the state point, its model,
+/// the run's layout, the natural scales and the whole configuration (for
+/// options shared by several observers, e.g. [`SamplingOptions`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Context<'a> {
+    pub params: &'a Params,
+    pub model: &'a Model,
+    pub layout: &'a Layout,
+    pub scales: Scales,
+    pub config: &'a ObserverConfig,
+}
+
+impl<'a> Context<'a> {
+    pub fn new(
+        params: &'a Params,
+        model: &'a Model,
+        layout: &'a Layout,
+        config: &'a ObserverConfig,
+    ) -> Self {
+        Self {
+            params,
+            model,
+            layout,
+            scales: Scales::of(model),
+            config,
+        }
+    }
+
+    /// Bath steps closest to a time interval \[time\], at least 1.
+    pub fn steps_for(&self, time: f64) -> u64 {
+        steps_for(time, self.layout.dt)
+    }
+
+    /// Bath steps between the snapshots of the pdfs, S_v(k) and the
+    /// clusters ([`SamplingOptions::snapshot_every`]).
+    pub fn snapshot_every(&self) -> u64 {
+        self.config
+            .resolved_snapshot_every_with(&self.scales, self.layout.dt)
+    }
+}
+
+/// Which observers a run carries, and their options: on/off switches and
+/// the `[observers]` keys of every registered observer ([`REGISTRY`]),
+/// read and written as one flat map (TOML `[observers]`, the `observers`
+/// section of summary.json, the Python keywords). Missing keys take their
+/// defaults; unknown keys are an error. An observer's options are read
+/// typed with [`ObserverConfig::options`].
 ///
 /// Ranges and sampling intervals default from the state point, in units of
 /// the thermal speed sqrt(T_b/m), the mean free path lambda = F/N (L/N for
 /// free rods) and the mean free time tau_c = lambda sqrt(m/T_b) (T_b is an
 /// upper bound on T_g, so tau_c(T_b) is a lower bound on the real one; T = 1
-/// stands in for T_b = 0). See [`ObserverConfig::validate`] for the rules.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+/// stands in for T_b = 0): see each observer's options.
+#[derive(Debug, Clone, PartialEq)]
 pub struct ObserverConfig {
-    /// Velocity histogram P(v) and moments <v^n>, n = 1..4 ([`VelocityPdf`]).
-    pub velocity_pdf: bool,
-    /// Centre-to-centre spacing histogram P(dx) ([`SpacingPdf`]).
-    pub spacing_pdf: bool,
-    /// Histogram of the times between successive collisions of one rod
-    /// ([`CollisionTimePdf`]; runs with collisions and N >= 2 only).
-    pub collision_time_pdf: bool,
-    /// Static structure factor S(k), k = 2 pi n/L ([`StructureFactor`]).
-    pub structure_factor: bool,
-    /// Velocity structure function S_v(k) over labels ([`VelocityStructure`]).
-    pub velocity_structure: bool,
-    /// Mean-square displacement R(t), multiple-tau ([`Msd`]).
-    pub msd: bool,
-    /// Pair correlation g(x) ([`PairCorrelation`]; N >= 2).
-    pub pair_correlation: bool,
-    /// Clusters of rods joined by small gaps ([`Clusters`]).
-    pub clusters: bool,
-    /// Velocity autocorrelation C(t), multiple-tau ([`Vacf`]; lags,
-    /// sampling and origins as the MSD's).
-    pub vacf: bool,
-    /// Intermediate scattering function F(k,t) at the smallest
-    /// wavevectors and the collective diffusion D(k) ([`Scattering`]).
-    pub intermediate_scattering: bool,
-    /// Centre-of-mass frame T_g, kurtosis, pressure and P(v) ([`ComFrame`]).
-    pub com_frame: bool,
-    /// Velocity histogram covers [-a, a), a = `velocity_pdf_range` sqrt(T_b/m). Default 6.
-    pub velocity_pdf_range: f64,
-    /// Bins of the velocity histogram. Default 120.
-    pub velocity_pdf_bins: usize,
-    /// Spacing histogram covers [sigma, sigma + `spacing_pdf_range` lambda)
-    /// ([0, range L/N) for free rods). Default 12.
-    pub spacing_pdf_range: f64,
-    /// Bins of the spacing histogram. Default 150.
-    pub spacing_pdf_bins: usize,
-    /// Collision-time histogram covers [0, `collision_time_pdf_range` tau_c). Default 15.
-    pub collision_time_pdf_range: f64,
-    /// Bins of the collision-time histogram. Default 150.
-    pub collision_time_pdf_bins: usize,
-    /// Bath steps between the snapshots of `velocity_pdf`, `spacing_pdf` and
-    /// `velocity_structure`. Default (None): tau_c/4, at least 1.
-    pub snapshot_every: Option<u64>,
-    /// Bath steps between S(k) samples. Default (None): the larger of
-    /// 2 tau_c and a cost floor that keeps the transform under about 5% of
-    /// the engine's cost (see [`StructureFactor::default_every`]).
-    pub structure_factor_every: Option<u64>,
-    /// Largest mode n_max of S(k) (k = 2 pi n/L, n = 1..n_max). Default
-    /// (None): ceil(2 L/sigma) so that k_max sigma >= 4 pi, at least 2N,
-    /// capped at `structure_factor_max_modes`.
-    pub structure_factor_modes: Option<usize>,
-    /// Cap on the automatic n_max. Default 65536.
-    pub structure_factor_max_modes: usize,
-    /// Base m of the multiple-tau MSD: level l keeps positions every m^l
-    /// samples, and gives lags j m^l samples, j = 1..m-1. Default 8.
-    pub msd_base: usize,
-    /// Bath steps between the finest MSD samples (the shortest lag). Default 1.
-    pub msd_every: u64,
-    /// Least bath steps between the MSD's time origins: lags j m^l samples
-    /// use origins every m^l ceil(s/m^l) samples, s = `msd_origin_every` /
-    /// `msd_every` rounded up (every sample once m^l >= s). The lags are the
-    /// same for any value; 1 takes every sample as an origin at every lag.
-    /// Default (None): t_v/20, at least 1, with t_v the smaller of tau_c
-    /// and the bath's time 1/gamma or 1/nu ([`Scales::velocity_time`]; 13
-    /// bath steps at the paper point, where t_v = tau_c = 0.8): origins
-    /// much closer than the velocity correlation time add nothing (at the
-    /// paper point every error bar is the same within 0.5% as with every
-    /// sample an origin), and the finest levels, pairing every sample with
-    /// m - 1 stored ones, would otherwise be most of the observers' cost.
-    pub msd_origin_every: Option<u64>,
-    /// g(x) covers [sigma, `pair_correlation_range` L) ([0, ...) for free
-    /// rods), in (0, 1/2]. Default 1/4.
-    pub pair_correlation_range: f64,
-    /// Bin width of g(x) in units of lambda (L/N for free rods); at most
-    /// 10^6 bins (wider bins beyond). Default 0.1.
-    pub pair_correlation_bin_width: f64,
-    /// Bath steps between g(x) samples. Default (None): the larger of
-    /// 2 tau_c and a cost floor that keeps g(x) under about 5% of the
-    /// engine's cost ([`PairCorrelation::default_every`]).
-    pub pair_correlation_every: Option<u64>,
-    /// Window of the power-law fit g(x) = A x^-eta
-    /// (`pair_correlation_exponent`): from `pair_correlation_fit_from`
-    /// lambda (past the contact structure) to `pair_correlation_fit_to` L
-    /// (well inside the ring, whose finite size bends g back to 1).
-    /// Defaults 5 and 1/20.
-    pub pair_correlation_fit_from: f64,
-    pub pair_correlation_fit_to: f64,
-    /// Gap below which neighbours are joined in a cluster, in units of
-    /// lambda (L/N for free rods); sampled with the snapshots. Default 0.1.
-    pub cluster_threshold: f64,
-    /// Trajectory window ([`Trajectory`]): frames recorded from the start
-    /// of production, 0 for none (at most 10^6). Default 0.
-    pub trajectory_frames: usize,
-    /// Bath steps between trajectory frames. Default (None): tau_c/2.
-    pub trajectory_every: Option<u64>,
-    /// Rods recorded: labels 0..`trajectory_rods` (a stretch of the ring).
-    /// Default (None): all.
-    pub trajectory_rods: Option<usize>,
-    /// Modes n = 1..`intermediate_scattering_modes` of F(k,t), k = 2 pi n/L. Default 16.
-    pub intermediate_scattering_modes: usize,
-    /// Bath steps between F(k,t) samples. Default (None): tau_c/4, at least 1.
-    pub intermediate_scattering_every: Option<u64>,
+    /// Every key (switches first, then each entry's options, in registry
+    /// order) and its value.
+    entries: Vec<(String, Value)>,
 }
 
 impl Default for ObserverConfig {
@@ -161,178 +292,167 @@ impl Default for ObserverConfig {
 }
 
 impl ObserverConfig {
-    /// Every observer on, default settings.
+    /// Every observer on, default options.
     pub fn all() -> Self {
-        Self {
-            velocity_pdf: true,
-            spacing_pdf: true,
-            collision_time_pdf: true,
-            structure_factor: true,
-            velocity_structure: true,
-            msd: true,
-            vacf: true,
-            intermediate_scattering: true,
-            com_frame: true,
-            velocity_pdf_range: 6.0,
-            velocity_pdf_bins: 120,
-            spacing_pdf_range: 12.0,
-            spacing_pdf_bins: 150,
-            collision_time_pdf_range: 15.0,
-            collision_time_pdf_bins: 150,
-            snapshot_every: None,
-            structure_factor_every: None,
-            structure_factor_modes: None,
-            structure_factor_max_modes: 65536,
-            msd_base: 8,
-            msd_every: 1,
-            msd_origin_every: None,
-            pair_correlation: true,
-            clusters: true,
-            pair_correlation_range: 0.25,
-            pair_correlation_bin_width: 0.1,
-            pair_correlation_every: None,
-            pair_correlation_fit_from: 5.0,
-            pair_correlation_fit_to: 0.05,
-            cluster_threshold: 0.1,
-            trajectory_frames: 0,
-            trajectory_every: None,
-            trajectory_rods: None,
-            intermediate_scattering_modes: 16,
-            intermediate_scattering_every: None,
-        }
+        Self::with_switches(true)
     }
 
-    /// Only [`Thermo`], default settings for the rest.
+    /// Only [`Thermo`], default options for the rest.
     pub fn scalars_only() -> Self {
-        Self {
-            velocity_pdf: false,
-            spacing_pdf: false,
-            collision_time_pdf: false,
-            structure_factor: false,
-            velocity_structure: false,
-            msd: false,
-            pair_correlation: false,
-            clusters: false,
-            vacf: false,
-            intermediate_scattering: false,
-            com_frame: false,
-            ..Self::all()
-        }
+        Self::with_switches(false)
     }
 
-    /// Check the settings; the first broken rule is returned. [`build`]
-    /// panics on a configuration that fails this check.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        let ranges = [
-            ("velocity_pdf_range", self.velocity_pdf_range),
-            ("spacing_pdf_range", self.spacing_pdf_range),
-            ("collision_time_pdf_range", self.collision_time_pdf_range),
-            (
-                "pair_correlation_bin_width",
-                self.pair_correlation_bin_width,
-            ),
-            ("pair_correlation_fit_from", self.pair_correlation_fit_from),
-            ("cluster_threshold", self.cluster_threshold),
-        ];
-        for (name, x) in ranges {
-            if !(x.is_finite() && x > 0.0) {
-                return Err(ParamError::new(
-                    name,
-                    format!("must be a finite number > 0, got {x}"),
-                ));
-            }
+    fn with_switches(on: bool) -> Self {
+        let mut entries: Vec<(String, Value)> = Self::switch_names()
+            .into_iter()
+            .map(|n| (n, Value::Bool(on)))
+            .collect();
+        for e in REGISTRY {
+            entries.extend(e.default_options());
         }
-        let counts = [
-            ("velocity_pdf_bins", self.velocity_pdf_bins),
-            ("spacing_pdf_bins", self.spacing_pdf_bins),
-            ("collision_time_pdf_bins", self.collision_time_pdf_bins),
-            (
-                "structure_factor_max_modes",
-                self.structure_factor_max_modes,
-            ),
-            (
-                "intermediate_scattering_modes",
-                self.intermediate_scattering_modes,
-            ),
-        ];
-        for (name, x) in counts {
-            if x == 0 {
-                return Err(ParamError::new(name, "must be >= 1, got 0"));
-            }
-        }
-        if self.structure_factor_modes == Some(0) {
+        Self { entries }
+    }
+
+    /// The names of the observer switches, as `--observers` and the Python
+    /// `observers=` take them, in registry order.
+    pub fn switch_names() -> Vec<String> {
+        REGISTRY
+            .iter()
+            .filter(|e| e.switch() == Switch::Named)
+            .map(|e| e.name().to_string())
+            .collect()
+    }
+
+    /// Every key of the `[observers]` table (switches and options).
+    pub fn keys(&self) -> impl Iterator<Item = &str> {
+        self.entries.iter().map(|(k, _)| k.as_str())
+    }
+
+    /// The value of key `key`, if it is one.
+    pub fn value(&self, key: &str) -> Option<&Value> {
+        self.entries.iter().find(|(k, _)| k == key).map(|(_, v)| v)
+    }
+
+    /// Whether switch `name` is on.
+    pub fn is_switched_on(&self, name: &str) -> bool {
+        self.value(name) == Some(&Value::Bool(true))
+    }
+
+    /// Whether observer `name` is on: switched on, always on (thermo) or
+    /// on by its options (trajectory).
+    pub fn is_on(&self, name: &str) -> bool {
+        REGISTRY
+            .iter()
+            .find(|e| e.name() == name)
+            .is_some_and(|e| e.is_on(self))
+    }
+
+    /// The options `O` of one observer, read from their keys.
+    pub fn options<O: Options>(&self) -> O {
+        let keys = match serde_json::to_value(O::default()) {
+            Ok(Value::Object(m)) => m,
+            _ => return O::default(),
+        };
+        let sub: Map<String, Value> = keys
+            .into_iter()
+            .map(|(k, d)| {
+                let v = self.value(&k).cloned().unwrap_or(d);
+                (k, v)
+            })
+            .collect();
+        // Every value was checked when it was set (`set`), so this holds.
+        serde_json::from_value(Value::Object(sub)).unwrap_or_default()
+    }
+
+    /// Set key `key` to `value` (a switch or an option), checking its type
+    /// against the observer's options; the error names the key.
+    pub fn set(&mut self, key: &str, value: Value) -> Result<(), ParamError> {
+        let Some(i) = self.entries.iter().position(|(k, _)| k == key) else {
             return Err(ParamError::new(
-                "structure_factor_modes",
-                "must be >= 1, got 0",
-            ));
-        }
-        for (name, x) in [
-            ("snapshot_every", self.snapshot_every),
-            ("structure_factor_every", self.structure_factor_every),
-            ("msd_every", Some(self.msd_every)),
-            ("msd_origin_every", self.msd_origin_every),
-            ("pair_correlation_every", self.pair_correlation_every),
-            ("trajectory_every", self.trajectory_every),
-            (
-                "intermediate_scattering_every",
-                self.intermediate_scattering_every,
-            ),
-        ] {
-            if x == Some(0) {
-                return Err(ParamError::new(name, "must be >= 1 (bath steps), got 0"));
-            }
-        }
-        if self.msd_base < 2 {
-            return Err(ParamError::new(
-                "msd_base",
-                format!("must be >= 2, got {}", self.msd_base),
-            ));
-        }
-        for (name, x) in [
-            ("pair_correlation_range", self.pair_correlation_range),
-            ("pair_correlation_fit_to", self.pair_correlation_fit_to),
-        ] {
-            if !(x > 0.0 && x <= 0.5) {
-                return Err(ParamError::new(
-                    name,
-                    format!("must lie in (0, 0.5] (a fraction of L), got {x}"),
-                ));
-            }
-        }
-        if self.trajectory_frames > MAX_TRAJECTORY_FRAMES {
-            return Err(ParamError::new(
-                "trajectory_frames",
+                key,
                 format!(
-                    "must be at most {MAX_TRAJECTORY_FRAMES}, got {}",
-                    self.trajectory_frames
+                    "is not an observer key (known keys: {})",
+                    self.keys().collect::<Vec<_>>().join(", ")
                 ),
             ));
-        }
-        if self.trajectory_rods == Some(0) {
-            return Err(ParamError::new("trajectory_rods", "must be >= 1, got 0"));
+        };
+        let old = std::mem::replace(&mut self.entries[i].1, value);
+        if let Err(e) = self.check_types() {
+            self.entries[i].1 = old;
+            return Err(ParamError::new(key, e));
         }
         Ok(())
     }
-}
 
-impl ObserverConfig {
-    /// The names of the observer switches (the boolean fields), as
-    /// `--observers` and the Python `observers=` take them.
-    pub fn switch_names() -> Vec<String> {
-        let v = serde_json::to_value(Self::all()).expect("ObserverConfig serialises");
-        v.as_object()
-            .map(|o| {
-                o.iter()
-                    .filter(|(_, v)| v.is_boolean())
-                    .map(|(k, _)| k.clone())
-                    .collect()
-            })
-            .unwrap_or_default()
+    /// This configuration with key `key` set to `value` (see [`Self::set`]).
+    pub fn with(mut self, key: &str, value: impl Serialize) -> Result<Self, ParamError> {
+        let v = serde_json::to_value(value).map_err(|e| ParamError::new(key, e.to_string()))?;
+        self.set(key, v)?;
+        Ok(self)
+    }
+
+    /// This configuration with the options `O` of one observer changed by
+    /// `f` (typed: `cfg.update(|o: &mut TrajectoryOptions| o.trajectory_frames = 100)`).
+    pub fn update<O: Options>(mut self, f: impl FnOnce(&mut O)) -> Self {
+        let mut o = self.options::<O>();
+        f(&mut o);
+        if let Ok(Value::Object(m)) = serde_json::to_value(&o) {
+            for (k, v) in m {
+                if let Some(e) = self.entries.iter_mut().find(|(key, _)| *key == k) {
+                    e.1 = v;
+                }
+            }
+        }
+        self
+    }
+
+    /// This configuration with the observers `names` switched on as well.
+    ///
+    /// # Panics
+    /// On a name that is not a switch ([`Self::switch_names`]): for names
+    /// written in code; user input goes through [`Self::with_observers`].
+    pub fn switched_on(mut self, names: &[&str]) -> Self {
+        for name in names {
+            assert!(
+                Self::switch_names().iter().any(|n| n == name),
+                "no observer switch `{name}`"
+            );
+            self = self.with(name, true).expect("a switch takes a boolean");
+        }
+        self
+    }
+
+    /// The serde error of the first value of the wrong type, if any.
+    fn check_types(&self) -> Result<(), String> {
+        for (k, v) in &self.entries {
+            if Self::switch_names().iter().any(|n| n == k) && !v.is_boolean() {
+                return Err(format!("invalid type: {v}, expected a boolean"));
+            }
+        }
+        for e in REGISTRY {
+            let keys: Map<String, Value> = e
+                .default_options()
+                .into_iter()
+                .map(|(k, d)| {
+                    let v = self.value(&k).cloned().unwrap_or(d);
+                    (k, v)
+                })
+                .collect();
+            e.check_types(keys)?;
+        }
+        Ok(())
+    }
+
+    /// Check the options; the first broken rule is returned (the key named
+    /// as in the `[observers]` table; [`crate::plan::Plan`] prefixes
+    /// `observers.`).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        REGISTRY.iter().try_for_each(|e| e.validate(self))
     }
 
     /// This configuration with exactly the observers of `list` switched on:
     /// `all`, `none` (or empty) or a comma list of [`Self::switch_names`];
-    /// the settings (bins, ranges, sampling) are kept.
+    /// the options (bins, ranges, sampling) are kept.
     pub fn with_observers(&self, list: &str) -> Result<Self, ParamError> {
         let names = Self::switch_names();
         let list = list.trim();
@@ -354,26 +474,116 @@ impl ObserverConfig {
                 ),
             ));
         }
-        let mut v = serde_json::to_value(self).expect("ObserverConfig serialises");
-        let obj = v.as_object_mut().expect("ObserverConfig is a struct");
-        for name in &names {
-            obj.insert(
-                name.clone(),
-                serde_json::Value::Bool(on.contains(&name.as_str())),
-            );
+        let mut out = self.clone();
+        for (k, v) in &mut out.entries {
+            if names.iter().any(|n| n == k) {
+                *v = Value::Bool(on.contains(&k.as_str()));
+            }
         }
-        serde_json::from_value(v).map_err(|e| ParamError::new("observers", e.to_string()))
+        Ok(out)
     }
-}
 
-impl ObserverConfig {
     /// Bath steps between the snapshots of the pdfs and of S_v(k):
     /// `snapshot_every`, or by default the step count closest to tau_c/4
     /// ([`Scales::mean_free_time`]), at least 1.
     pub fn resolved_snapshot_every(&self, p: &Params, dt: f64) -> u64 {
-        self.snapshot_every
-            .unwrap_or_else(|| steps_for(0.25 * Scales::of(p).mean_free_time, dt))
+        self.resolved_snapshot_every_with(&Scales::of(&p.model()), dt)
     }
+
+    fn resolved_snapshot_every_with(&self, sc: &Scales, dt: f64) -> u64 {
+        self.options::<SamplingOptions>()
+            .snapshot_every
+            .unwrap_or_else(|| steps_for(0.25 * sc.mean_free_time, dt))
+    }
+}
+
+impl Serialize for ObserverConfig {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(self.entries.len()))?;
+        for (k, v) in &self.entries {
+            m.serialize_entry(k, v)?;
+        }
+        m.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for ObserverConfig {
+    /// A map of `[observers]` keys over the defaults of [`ObserverConfig::all`];
+    /// an unknown key or a value of the wrong type is an error naming it.
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let given = Map::<String, Value>::deserialize(d)?;
+        let mut cfg = Self::all();
+        for (k, v) in given {
+            if cfg.value(&k).is_none() {
+                let known: Vec<&str> = cfg.keys().collect();
+                return Err(D::Error::custom(format!(
+                    "unknown field `{k}`, expected one of {}",
+                    known.join(", ")
+                )));
+            }
+            cfg.set(&k, v).map_err(|e| D::Error::custom(e.rule))?;
+        }
+        Ok(cfg)
+    }
+}
+
+/// The options shared by the observers that sample snapshots (the pdfs,
+/// S_v(k), the clusters and the centre-of-mass frame).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SamplingOptions {
+    /// Bath steps between the snapshots of `velocity_pdf`, `spacing_pdf`,
+    /// `velocity_structure`, `clusters` and `com_frame`. Default (None):
+    /// tau_c/4, at least 1.
+    pub snapshot_every: Option<u64>,
+}
+
+impl Options for SamplingOptions {
+    fn validate(&self) -> Result<(), ParamError> {
+        positive_steps("snapshot_every", self.snapshot_every)
+    }
+}
+
+/// The registry entry of [`SamplingOptions`] (no observer of its own).
+pub struct Sampling;
+
+impl Describe for Sampling {
+    const NAME: &'static str = "sampling";
+    const SWITCH: Switch = Switch::ByOptions;
+    type Options = SamplingOptions;
+    fn memory(_: &SamplingOptions, _: &Context, _: &mut Vec<MemoryTerm>) {}
+    fn build(_: &SamplingOptions, _: &Context) -> Option<Box<dyn Observer + Send>> {
+        None
+    }
+}
+
+/// An optional sampling interval is at least one bath step.
+pub fn positive_steps(name: &str, x: Option<u64>) -> Result<(), ParamError> {
+    if x == Some(0) {
+        return Err(ParamError::new(name, "must be >= 1 (bath steps), got 0"));
+    }
+    Ok(())
+}
+
+/// A count is at least 1.
+pub fn positive_count(name: &str, x: usize) -> Result<(), ParamError> {
+    if x == 0 {
+        return Err(ParamError::new(name, "must be >= 1, got 0"));
+    }
+    Ok(())
+}
+
+/// A range or width is a finite number > 0.
+pub fn positive_range(name: &str, x: f64) -> Result<(), ParamError> {
+    if !(x.is_finite() && x > 0.0) {
+        return Err(ParamError::new(
+            name,
+            format!("must be a finite number > 0, got {x}"),
+        ));
+    }
+    Ok(())
 }
 
 /// Natural scales of a state point, used for the default ranges and
@@ -395,20 +605,12 @@ pub struct Scales {
 }
 
 impl Scales {
-    pub fn of(p: &Params) -> Self {
-        let temperature = if p.bath_temperature > 0.0 {
-            p.bath_temperature
-        } else {
-            1.0
-        };
-        let mean_free_path = if p.collisions {
-            p.mean_free_path()
-        } else {
-            p.length / p.n as f64
-        };
-        let thermal_speed = (temperature / p.mass).sqrt();
+    pub fn of(m: &Model) -> Self {
+        let temperature = m.bath.temperature_scale();
+        let mean_free_path = m.mean_free_path();
+        let thermal_speed = (temperature / m.rods.mass(0)).sqrt();
         let mean_free_time = mean_free_path / thermal_speed;
-        let bath_rate = Bath::of(p).relaxation_rate().unwrap_or(0.0);
+        let bath_rate = m.bath.relaxation_rate().unwrap_or(0.0);
         let velocity_time = if bath_rate > 0.0 {
             mean_free_time.min(1.0 / bath_rate)
         } else {
@@ -424,23 +626,25 @@ impl Scales {
     }
 }
 
-/// Largest trajectory window, in frames.
-pub const MAX_TRAJECTORY_FRAMES: usize = 1_000_000;
-/// Most bins of g(x).
-const MAX_PAIR_BINS: f64 = 1e6;
-
-/// Default spacing of the MSD's time origins in units of
-/// [`Scales::velocity_time`].
-const MSD_ORIGIN_SPACING: f64 = 0.05;
-
 /// Bath steps closest to a time interval, at least 1.
-fn steps_for(time: f64, dt: f64) -> u64 {
+pub fn steps_for(time: f64, dt: f64) -> u64 {
     ((time / dt).round() as u64).max(1)
 }
 
-/// The observers of a run, [`Thermo`] first, then the enabled ones in the
-/// order of the fields of [`ObserverConfig`]. The caller owns them and passes
-/// `&mut` references to [`crate::run::run`].
+/// Levels of a multiple-tau correlator of base `base` over `samples`
+/// samples: the fewest whose longest lag (m-1) m^(L-1) covers samples - 1
+/// (an estimate for the budget, in f64 so that absurd sizes stay finite).
+pub fn correlator_levels(samples: f64, base: f64) -> f64 {
+    if samples <= base {
+        return 1.0;
+    }
+    1.0 + ((samples - 1.0) / (base - 1.0)).log(base).ceil().max(0.0)
+}
+
+/// The observers of a run laid out as `layout`, in [`REGISTRY`] order
+/// (Thermo first), those switched on and measuring anything at this state
+/// point. The caller owns them and passes `&mut` references to
+/// [`crate::run::run`].
 ///
 /// Free rods (`collisions == false`) pass each other: `spacing_pdf` then
 /// uses the sorted ring positions (x mod L) and the range [0, range L/N);
@@ -449,173 +653,48 @@ fn steps_for(time: f64, dt: f64) -> u64 {
 /// left out (there are no collisions), as it is for a single rod.
 ///
 /// # Panics
-/// If `cfg` fails [`ObserverConfig::validate`].
+/// If `cfg` fails [`ObserverConfig::validate`] (a [`crate::plan::Plan`]
+/// has checked it).
 pub fn build(p: &Params, layout: &Layout, cfg: &ObserverConfig) -> Vec<Box<dyn Observer + Send>> {
     if let Err(e) = cfg.validate() {
         panic!("invalid observer configuration: {e}");
     }
-    let sc = Scales::of(p);
-    let snapshot_every = cfg.resolved_snapshot_every(p, layout.dt);
-    let mut v: Vec<Box<dyn Observer + Send>> = vec![Box::new(Thermo::new(layout))];
-    if cfg.velocity_pdf {
-        let a = cfg.velocity_pdf_range * sc.thermal_speed;
-        v.push(Box::new(VelocityPdf::new(
-            layout,
-            a,
-            cfg.velocity_pdf_bins,
-            snapshot_every,
-        )));
-    }
-    if cfg.spacing_pdf {
-        let (lo, hi) = if p.collisions {
-            (p.sigma, p.sigma + cfg.spacing_pdf_range * sc.mean_free_path)
-        } else {
-            (0.0, cfg.spacing_pdf_range * sc.mean_free_path)
-        };
-        v.push(Box::new(SpacingPdf::new(
-            layout,
-            lo,
-            hi,
-            cfg.spacing_pdf_bins,
-            snapshot_every,
-            !p.collisions,
-        )));
-    }
-    if cfg.collision_time_pdf && p.collisions && p.n >= 2 {
-        v.push(Box::new(CollisionTimePdf::new(
-            layout,
-            p.n,
-            cfg.collision_time_pdf_range * sc.mean_free_time,
-            cfg.collision_time_pdf_bins,
-        )));
-    }
-    if cfg.structure_factor {
-        let modes = cfg
-            .structure_factor_modes
-            .unwrap_or_else(|| StructureFactor::default_modes(p, cfg.structure_factor_max_modes));
-        let every = cfg.structure_factor_every.unwrap_or_else(|| {
-            steps_for(2.0 * sc.mean_free_time, layout.dt)
-                .max(StructureFactor::default_every(p.n, modes))
-        });
-        v.push(Box::new(StructureFactor::new(
-            layout, p.n, p.length, modes, every,
-        )));
-    }
-    if cfg.velocity_structure {
-        v.push(Box::new(VelocityStructure::new(
-            layout,
-            p.n,
-            snapshot_every,
-        )));
-    }
-    let origin_every = cfg
-        .msd_origin_every
-        .unwrap_or_else(|| steps_for(MSD_ORIGIN_SPACING * sc.velocity_time, layout.dt))
-        .div_ceil(cfg.msd_every);
-    if cfg.msd {
-        v.push(Box::new(Msd::with_origin_spacing(
-            layout,
-            p.n,
-            cfg.msd_base,
-            cfg.msd_every,
-            origin_every,
-        )));
-    }
-    if cfg.vacf {
-        v.push(Box::new(Vacf::new(
-            layout,
-            p.n,
-            cfg.msd_base,
-            cfg.msd_every,
-            origin_every,
-        )));
-    }
-    if cfg.intermediate_scattering {
-        let every = cfg
-            .intermediate_scattering_every
-            .unwrap_or_else(|| steps_for(0.25 * sc.mean_free_time, layout.dt));
-        v.push(Box::new(Scattering::new(
-            layout,
-            p.n,
-            p.length,
-            cfg.intermediate_scattering_modes,
-            SCATTERING_BASE,
-            every,
-            Scattering::default_fit_start(p, sc.mean_free_time),
-        )));
-    }
-    if cfg.com_frame {
-        // P(c) scaled by the expected granular temperature (Eq. (Tg), or the
-        // Williams–MacKintosh form for kicks), T_b when it has none.
-        let t_g = crate::theory::granular_temperature(p);
-        let t = if t_g.is_finite() && t_g > 0.0 {
-            t_g
-        } else {
-            sc.temperature
-        };
-        v.push(Box::new(ComFrame::new(
-            layout,
-            cfg.velocity_pdf_range * (t / p.mass).sqrt(),
-            cfg.velocity_pdf_bins,
-            snapshot_every,
-        )));
-    }
-    let lo = if p.collisions { p.sigma } else { 0.0 };
-    let hi = cfg.pair_correlation_range * p.length;
-    if cfg.pair_correlation && p.n >= 2 && hi > lo {
-        let width = cfg.pair_correlation_bin_width * sc.mean_free_path;
-        let bins = ((hi - lo) / width).round().clamp(1.0, MAX_PAIR_BINS) as usize;
-        let every = cfg.pair_correlation_every.unwrap_or_else(|| {
-            steps_for(2.0 * sc.mean_free_time, layout.dt)
-                .max(PairCorrelation::default_every(p.n, p.length, hi))
-        });
-        let contact_window = if p.collisions {
-            p.sigma.min(sc.mean_free_path)
-        } else {
-            sc.mean_free_path
-        };
-        v.push(Box::new(PairCorrelation::new(
-            layout,
-            p.length,
-            PairCorrelationSettings {
-                lo,
-                hi,
-                bins,
-                every,
-                sort: !p.collisions,
-                contact_window,
-                fit_window: [
-                    cfg.pair_correlation_fit_from * sc.mean_free_path,
-                    cfg.pair_correlation_fit_to * p.length,
-                ],
-            },
-        )));
-    }
-    if cfg.clusters && p.n >= 1 {
-        v.push(Box::new(Clusters::new(
-            layout,
-            cfg.cluster_threshold * sc.mean_free_path,
-            snapshot_every,
-            !p.collisions,
-        )));
-    }
-    if cfg.trajectory_frames > 0 {
-        let every = cfg
-            .trajectory_every
-            .unwrap_or_else(|| steps_for(0.5 * sc.mean_free_time, layout.dt));
-        v.push(Box::new(Trajectory::of_rods(
-            layout,
-            0..cfg.trajectory_rods.unwrap_or(p.n),
-            every,
-            cfg.trajectory_frames,
-        )));
-    }
-    v
+    build_checked(p, &p.model(), layout, cfg)
 }
 
-/// Level base of the F(k,t) correlator: 15 lags per factor 16 of lag,
-/// enough points for the fit of D(k) over its window.
-const SCATTERING_BASE: usize = 16;
+/// [`build`] for settings already checked (by the plan).
+pub(crate) fn build_checked(
+    p: &Params,
+    model: &Model,
+    layout: &Layout,
+    cfg: &ObserverConfig,
+) -> Vec<Box<dyn Observer + Send>> {
+    let cx = Context::new(p, model, layout, cfg);
+    REGISTRY
+        .iter()
+        .filter(|e| e.is_on(cfg) && e.applies(&cx))
+        .filter_map(|e| e.build(&cx))
+        .collect()
+}
+
+/// The memory of the observers of `cfg` switched on, term by term
+/// \[bytes\] (each observer's own estimate, [`Describe::memory`]).
+pub fn memory(p: &Params, model: &Model, layout: &Layout, cfg: &ObserverConfig) -> Vec<MemoryTerm> {
+    let cx = Context::new(p, model, layout, cfg);
+    let mut out = Vec::new();
+    for e in REGISTRY.iter().filter(|e| e.is_on(cfg)) {
+        e.memory(&cx, &mut out);
+    }
+    out
+}
+
+/// Whether some observer of `cfg` switched on needs every collision
+/// recorded (the engine then runs its event loop even for elastic rods).
+pub fn records_collisions(cfg: &ObserverConfig) -> bool {
+    REGISTRY
+        .iter()
+        .any(|e| e.is_on(cfg) && e.records_collisions(cfg))
+}
 
 /// What happened during one bath step.
 #[derive(Debug, Clone, Copy)]

@@ -41,11 +41,15 @@
 //! long lags low until the warm-up exceeds the lag (see
 //! [`super::StructureFactor`]).
 
+use super::{correlator_levels, positive_steps, Context, Describe, MemoryTerm, Options};
 use super::{Layout, Observer, StepInfo};
+use crate::observables::TableKind;
 use crate::params::Params;
-use crate::results::{Report, Table, TableKind};
+use crate::report::{Report, Table};
+use crate::rules::ParamError;
 use crate::state::State;
 use crate::stats::jackknife;
+use serde::{Deserialize, Serialize};
 
 /// Fewest groups of blocks behind a reported MSD standard error.
 pub const MIN_ERROR_GROUPS: usize = 4;
@@ -296,5 +300,113 @@ impl Observer for Msd {
             vec![t, msd, err, origins, groups],
         ));
         r
+    }
+}
+
+/// The options of the MSD (also the lags, sampling and origins of the
+/// VACF, [`super::Vacf`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MsdOptions {
+    /// Base m of the multiple-tau MSD: level l keeps positions every m^l
+    /// samples, and gives lags j m^l samples, j = 1..m-1. Default 8.
+    pub msd_base: usize,
+    /// Bath steps between the finest MSD samples (the shortest lag). Default 1.
+    pub msd_every: u64,
+    /// Least bath steps between the MSD's time origins: lags j m^l samples
+    /// use origins every m^l ceil(s/m^l) samples, s = `msd_origin_every` /
+    /// `msd_every` rounded up (every sample once m^l >= s). The lags are the
+    /// same for any value; 1 takes every sample as an origin at every lag.
+    /// Default (None): t_v/20, at least 1, with t_v the smaller of tau_c
+    /// and the bath's time 1/gamma or 1/nu ([`super::Scales::velocity_time`]; 13
+    /// bath steps at the paper point, where t_v = tau_c = 0.8): origins
+    /// much closer than the velocity correlation time add nothing (at the
+    /// paper point every error bar is the same within 0.5% as with every
+    /// sample an origin), and the finest levels, pairing every sample with
+    /// m - 1 stored ones, would otherwise be most of the observers' cost.
+    pub msd_origin_every: Option<u64>,
+}
+
+impl Default for MsdOptions {
+    fn default() -> Self {
+        Self {
+            msd_base: 8,
+            msd_every: 1,
+            msd_origin_every: None,
+        }
+    }
+}
+
+/// Default spacing of the MSD's time origins in units of
+/// [`Scales::velocity_time`].
+const MSD_ORIGIN_SPACING: f64 = 0.05;
+
+impl Options for MsdOptions {
+    fn validate(&self) -> Result<(), ParamError> {
+        positive_steps("msd_every", Some(self.msd_every))?;
+        positive_steps("msd_origin_every", self.msd_origin_every)?;
+        if self.msd_base < 2 {
+            return Err(ParamError::new(
+                "msd_base",
+                format!("must be >= 2, got {}", self.msd_base),
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl MsdOptions {
+    /// The spacing of the time origins in samples (`msd_origin_every`, or
+    /// its default, over `msd_every`, rounded up).
+    pub fn origin_spacing(&self, cx: &Context) -> u64 {
+        self.msd_origin_every
+            .unwrap_or_else(|| cx.steps_for(MSD_ORIGIN_SPACING * cx.scales.velocity_time))
+            .div_ceil(self.msd_every)
+    }
+
+    /// The memory of one multiple-tau history of N rods at these options:
+    /// per-rod history (sized by `n`, or by the base when it is far above
+    /// its default) and the per-block sums of `rows_extra` + its lags.
+    pub(crate) fn memory(
+        &self,
+        cx: &Context,
+        what: &'static str,
+        rows_extra: f64,
+        out: &mut Vec<MemoryTerm>,
+    ) {
+        let n = cx.params.n as f64;
+        let blocks = cx.layout.blocks as f64;
+        let production = cx.layout.production_steps() as f64;
+        let base = self.msd_base as f64;
+        let samples = (production / self.msd_every.max(1) as f64).max(1.0);
+        let rows = correlator_levels(samples, base) * (base - 1.0);
+        let history = if self.msd_base > 64 {
+            "observers.msd_base"
+        } else {
+            "n"
+        };
+        out.push(MemoryTerm::new(history, what, 8.0 * n * rows));
+        out.push(MemoryTerm::new(
+            "observers.msd_base",
+            what,
+            16.0 * (rows + rows_extra) * blocks,
+        ));
+    }
+}
+
+impl Describe for Msd {
+    const NAME: &'static str = "msd";
+    type Options = MsdOptions;
+    fn memory(o: &MsdOptions, cx: &Context, out: &mut Vec<MemoryTerm>) {
+        o.memory(cx, Self::NAME, 0.0, out);
+    }
+    fn build(o: &MsdOptions, cx: &Context) -> Option<Box<dyn Observer + Send>> {
+        Some(Box::new(Msd::with_origin_spacing(
+            cx.layout,
+            cx.params.n,
+            o.msd_base,
+            o.msd_every,
+            o.origin_spacing(cx),
+        )))
     }
 }

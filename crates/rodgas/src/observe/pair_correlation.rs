@@ -7,12 +7,16 @@
 //! measured to the right only, up to at most L/2: every pair closer than
 //! that is counted once, and g(x) = g(L - x) gives the rest.
 
+use super::{positive_range, positive_steps, Context, Describe, MemoryTerm, Options};
 use super::{Layout, Observer, StepInfo};
+use crate::observables::{Observable, TableKind};
 use crate::params::Params;
-use crate::results::{Observable, Report, Table, TableKind};
+use crate::report::{Report, Table};
+use crate::rules::ParamError;
 use crate::state::State;
 use crate::stats::fit::{line_fit, power_law_fit, FitError, PowerLawFit};
 use crate::stats::{jackknife, Estimate};
+use serde::{Deserialize, Serialize};
 
 /// Pair correlation g(x) \[1\] over bins of width w on [lo, hi), hi <= L/2,
 /// sampled every `every` bath steps: per sample, every rod and each rod to
@@ -288,5 +292,130 @@ impl Observer for PairCorrelation {
             vec![self.centres(), g, e],
         ));
         r
+    }
+}
+
+/// Most bins of g(x) (wider bins beyond).
+pub const MAX_PAIR_BINS: f64 = 1e6;
+
+/// The options of g(x).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PairCorrelationOptions {
+    /// g(x) covers [sigma, `pair_correlation_range` L) ([0, ...) for free
+    /// rods), in (0, 1/2]. Default 1/4.
+    pub pair_correlation_range: f64,
+    /// Bin width of g(x) in units of lambda (L/N for free rods); at most
+    /// [`MAX_PAIR_BINS`] bins (wider bins beyond). Default 0.1.
+    pub pair_correlation_bin_width: f64,
+    /// Bath steps between g(x) samples. Default (None): the larger of
+    /// 2 tau_c and a cost floor that keeps g(x) under about 5% of the
+    /// engine's cost ([`PairCorrelation::default_every`]).
+    pub pair_correlation_every: Option<u64>,
+    /// Window of the power-law fit g(x) = A x^-eta
+    /// (`pair_correlation_exponent`): from `pair_correlation_fit_from`
+    /// lambda (past the contact structure) to `pair_correlation_fit_to` L
+    /// (well inside the ring, whose finite size bends g back to 1).
+    /// Defaults 5 and 1/20.
+    pub pair_correlation_fit_from: f64,
+    pub pair_correlation_fit_to: f64,
+}
+
+impl Default for PairCorrelationOptions {
+    fn default() -> Self {
+        Self {
+            pair_correlation_range: 0.25,
+            pair_correlation_bin_width: 0.1,
+            pair_correlation_every: None,
+            pair_correlation_fit_from: 5.0,
+            pair_correlation_fit_to: 0.05,
+        }
+    }
+}
+
+impl Options for PairCorrelationOptions {
+    fn validate(&self) -> Result<(), ParamError> {
+        positive_range(
+            "pair_correlation_bin_width",
+            self.pair_correlation_bin_width,
+        )?;
+        positive_range("pair_correlation_fit_from", self.pair_correlation_fit_from)?;
+        positive_steps("pair_correlation_every", self.pair_correlation_every)?;
+        for (name, x) in [
+            ("pair_correlation_range", self.pair_correlation_range),
+            ("pair_correlation_fit_to", self.pair_correlation_fit_to),
+        ] {
+            if !(x > 0.0 && x <= 0.5) {
+                return Err(ParamError::new(
+                    name,
+                    format!("must lie in (0, 0.5] (a fraction of L), got {x}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl PairCorrelationOptions {
+    /// The range [lo, hi) and the number of bins at this state point.
+    fn bins(&self, cx: &Context) -> (f64, f64, f64) {
+        let p = cx.params;
+        let lo = if p.collisions { p.sigma } else { 0.0 };
+        let hi = self.pair_correlation_range * p.length;
+        let width = self.pair_correlation_bin_width * cx.scales.mean_free_path;
+        let bins = ((hi - lo) / width).round().clamp(1.0, MAX_PAIR_BINS);
+        (lo, hi, bins)
+    }
+}
+
+impl Describe for PairCorrelation {
+    const NAME: &'static str = "pair_correlation";
+    type Options = PairCorrelationOptions;
+    /// N >= 2, and a range above sigma.
+    fn applies(o: &PairCorrelationOptions, cx: &Context) -> bool {
+        let (lo, hi, _) = o.bins(cx);
+        cx.params.n >= 2 && hi > lo
+    }
+    fn memory(o: &PairCorrelationOptions, cx: &Context, out: &mut Vec<MemoryTerm>) {
+        if cx.params.n < 2 {
+            return;
+        }
+        let (_, _, bins) = o.bins(cx);
+        out.push(MemoryTerm::new(
+            "observers.pair_correlation_bin_width",
+            Self::NAME,
+            8.0 * bins * cx.layout.blocks as f64,
+        ));
+        out.push(MemoryTerm::new("n", Self::NAME, 8.0 * cx.params.n as f64));
+    }
+    fn build(o: &PairCorrelationOptions, cx: &Context) -> Option<Box<dyn Observer + Send>> {
+        let p = cx.params;
+        let sc = &cx.scales;
+        let (lo, hi, bins) = o.bins(cx);
+        let every = o.pair_correlation_every.unwrap_or_else(|| {
+            cx.steps_for(2.0 * sc.mean_free_time)
+                .max(PairCorrelation::default_every(p.n, p.length, hi))
+        });
+        let contact_window = if p.collisions {
+            p.sigma.min(sc.mean_free_path)
+        } else {
+            sc.mean_free_path
+        };
+        Some(Box::new(PairCorrelation::new(
+            cx.layout,
+            p.length,
+            PairCorrelationSettings {
+                lo,
+                hi,
+                bins: bins as usize,
+                every,
+                sort: !p.collisions,
+                contact_window,
+                fit_window: [
+                    o.pair_correlation_fit_from * sc.mean_free_path,
+                    o.pair_correlation_fit_to * p.length,
+                ],
+            },
+        )))
     }
 }

@@ -5,11 +5,15 @@
 //! outside the range count in the normalisation (the pdf integrates to
 //! 1 - outside fraction), and the outside fraction is reported.
 
+use super::{positive_count, positive_range, Context, Describe, MemoryTerm, Options};
 use super::{Layout, Observer, StepInfo};
+use crate::observables::{Observable, TableKind};
 use crate::params::Params;
-use crate::results::{Observable, Report, Table, TableKind};
+use crate::report::{Report, Table};
+use crate::rules::ParamError;
 use crate::state::State;
 use crate::stats::{jackknife, BlockAverager, BlockedHistogram, Estimate};
+use serde::{Deserialize, Serialize};
 
 /// Gauss–Legendre nodes and weights on [-1, 1], 5 points (exact for
 /// polynomials of degree 9): used for bin averages of smooth closed forms.
@@ -312,5 +316,173 @@ impl Observer for CollisionTimePdf {
             vec![d.centers, d.density, d.stderr],
         ));
         r
+    }
+}
+
+/// Bytes of a blocked histogram of `bins` bins over `blocks` blocks.
+pub(crate) fn histogram_bytes(bins: usize, blocks: usize) -> f64 {
+    8.0 * bins as f64 * (blocks as f64 + 2.0)
+}
+
+/// The options of P(v) (also the range and bins of the centre-of-mass
+/// frame's P(c), [`super::ComFrame`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct VelocityPdfOptions {
+    /// The histogram covers [-a, a), a = `velocity_pdf_range` sqrt(T_b/m). Default 6.
+    pub velocity_pdf_range: f64,
+    /// Bins of the velocity histogram. Default 120.
+    pub velocity_pdf_bins: usize,
+}
+
+impl Default for VelocityPdfOptions {
+    fn default() -> Self {
+        Self {
+            velocity_pdf_range: 6.0,
+            velocity_pdf_bins: 120,
+        }
+    }
+}
+
+impl Options for VelocityPdfOptions {
+    fn validate(&self) -> Result<(), ParamError> {
+        positive_range("velocity_pdf_range", self.velocity_pdf_range)?;
+        positive_count("velocity_pdf_bins", self.velocity_pdf_bins)
+    }
+}
+
+impl Describe for VelocityPdf {
+    const NAME: &'static str = "velocity_pdf";
+    type Options = VelocityPdfOptions;
+    fn memory(o: &VelocityPdfOptions, cx: &Context, out: &mut Vec<MemoryTerm>) {
+        let bytes = histogram_bytes(o.velocity_pdf_bins, cx.layout.blocks);
+        out.push(MemoryTerm::new(
+            "observers.velocity_pdf_bins",
+            Self::NAME,
+            bytes,
+        ));
+        out.push(MemoryTerm::new("n", Self::NAME, 0.0));
+    }
+    fn build(o: &VelocityPdfOptions, cx: &Context) -> Option<Box<dyn Observer + Send>> {
+        let a = o.velocity_pdf_range * cx.scales.thermal_speed;
+        Some(Box::new(VelocityPdf::new(
+            cx.layout,
+            a,
+            o.velocity_pdf_bins,
+            cx.snapshot_every(),
+        )))
+    }
+}
+
+/// The options of P(dx).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SpacingPdfOptions {
+    /// The histogram covers [sigma, sigma + `spacing_pdf_range` lambda)
+    /// ([0, range L/N) for free rods). Default 12.
+    pub spacing_pdf_range: f64,
+    /// Bins of the spacing histogram. Default 150.
+    pub spacing_pdf_bins: usize,
+}
+
+impl Default for SpacingPdfOptions {
+    fn default() -> Self {
+        Self {
+            spacing_pdf_range: 12.0,
+            spacing_pdf_bins: 150,
+        }
+    }
+}
+
+impl Options for SpacingPdfOptions {
+    fn validate(&self) -> Result<(), ParamError> {
+        positive_range("spacing_pdf_range", self.spacing_pdf_range)?;
+        positive_count("spacing_pdf_bins", self.spacing_pdf_bins)
+    }
+}
+
+impl Describe for SpacingPdf {
+    const NAME: &'static str = "spacing_pdf";
+    type Options = SpacingPdfOptions;
+    fn memory(o: &SpacingPdfOptions, cx: &Context, out: &mut Vec<MemoryTerm>) {
+        let bytes = histogram_bytes(o.spacing_pdf_bins, cx.layout.blocks);
+        out.push(MemoryTerm::new(
+            "observers.spacing_pdf_bins",
+            Self::NAME,
+            bytes,
+        ));
+        out.push(MemoryTerm::new("n", Self::NAME, 8.0 * cx.params.n as f64));
+    }
+    fn build(o: &SpacingPdfOptions, cx: &Context) -> Option<Box<dyn Observer + Send>> {
+        let p = cx.params;
+        let reach = o.spacing_pdf_range * cx.scales.mean_free_path;
+        let (lo, hi) = if p.collisions {
+            (p.sigma, p.sigma + reach)
+        } else {
+            (0.0, reach)
+        };
+        Some(Box::new(SpacingPdf::new(
+            cx.layout,
+            lo,
+            hi,
+            o.spacing_pdf_bins,
+            cx.snapshot_every(),
+            !p.collisions,
+        )))
+    }
+}
+
+/// The options of the collision-time pdf.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CollisionTimePdfOptions {
+    /// The histogram covers [0, `collision_time_pdf_range` tau_c). Default 15.
+    pub collision_time_pdf_range: f64,
+    /// Bins of the collision-time histogram. Default 150.
+    pub collision_time_pdf_bins: usize,
+}
+
+impl Default for CollisionTimePdfOptions {
+    fn default() -> Self {
+        Self {
+            collision_time_pdf_range: 15.0,
+            collision_time_pdf_bins: 150,
+        }
+    }
+}
+
+impl Options for CollisionTimePdfOptions {
+    fn validate(&self) -> Result<(), ParamError> {
+        positive_range("collision_time_pdf_range", self.collision_time_pdf_range)?;
+        positive_count("collision_time_pdf_bins", self.collision_time_pdf_bins)
+    }
+}
+
+impl Describe for CollisionTimePdf {
+    const NAME: &'static str = "collision_time_pdf";
+    type Options = CollisionTimePdfOptions;
+    /// Runs with collisions and N >= 2 only.
+    fn applies(_: &CollisionTimePdfOptions, cx: &Context) -> bool {
+        cx.params.collisions && cx.params.n >= 2
+    }
+    fn records_collisions(_: &CollisionTimePdfOptions) -> bool {
+        true
+    }
+    fn memory(o: &CollisionTimePdfOptions, cx: &Context, out: &mut Vec<MemoryTerm>) {
+        let bytes = histogram_bytes(o.collision_time_pdf_bins, cx.layout.blocks);
+        out.push(MemoryTerm::new(
+            "observers.collision_time_pdf_bins",
+            Self::NAME,
+            bytes,
+        ));
+        out.push(MemoryTerm::new("n", Self::NAME, 8.0 * cx.params.n as f64));
+    }
+    fn build(o: &CollisionTimePdfOptions, cx: &Context) -> Option<Box<dyn Observer + Send>> {
+        Some(Box::new(CollisionTimePdf::new(
+            cx.layout,
+            cx.params.n,
+            o.collision_time_pdf_range * cx.scales.mean_free_time,
+            o.collision_time_pdf_bins,
+        )))
     }
 }

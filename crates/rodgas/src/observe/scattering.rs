@@ -26,11 +26,17 @@
 
 use super::correlator::{Lag, MultipleTau};
 use super::structure::{DensityModes, ModesMethod};
+use super::{
+    correlator_levels, positive_count, positive_steps, Context, Describe, MemoryTerm, Options,
+};
 use super::{Layout, Observer, StepInfo};
+use crate::observables::TableKind;
 use crate::params::Params;
-use crate::results::{Report, Table, TableKind};
+use crate::report::{Report, Table};
+use crate::rules::ParamError;
 use crate::state::State;
 use rustfft::num_complex::Complex64;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// The fit window starts at FIT_START max(1/gamma, tau_c) by default.
@@ -223,5 +229,80 @@ impl Observer for Scattering {
         r.push_table(Table::new(TableKind::IntermediateScattering, f.into()));
         r.push_table(Table::new(TableKind::CollectiveDiffusion, d.into()));
         r
+    }
+}
+
+/// Level base of the F(k,t) correlator: 15 lags per factor 16 of lag,
+/// enough points for the fit of D(k) over its window.
+pub const SCATTERING_BASE: usize = 16;
+
+/// The options of F(k,t).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ScatteringOptions {
+    /// Modes n = 1..`intermediate_scattering_modes` of F(k,t), k = 2 pi n/L. Default 16.
+    pub intermediate_scattering_modes: usize,
+    /// Bath steps between F(k,t) samples. Default (None): tau_c/4, at least 1.
+    pub intermediate_scattering_every: Option<u64>,
+}
+
+impl Default for ScatteringOptions {
+    fn default() -> Self {
+        Self {
+            intermediate_scattering_modes: 16,
+            intermediate_scattering_every: None,
+        }
+    }
+}
+
+impl Options for ScatteringOptions {
+    fn validate(&self) -> Result<(), ParamError> {
+        positive_count(
+            "intermediate_scattering_modes",
+            self.intermediate_scattering_modes,
+        )?;
+        positive_steps(
+            "intermediate_scattering_every",
+            self.intermediate_scattering_every,
+        )
+    }
+}
+
+impl ScatteringOptions {
+    /// Bath steps between samples: the option, or tau_c/4.
+    fn every(&self, cx: &Context) -> u64 {
+        self.intermediate_scattering_every
+            .unwrap_or_else(|| cx.steps_for(0.25 * cx.scales.mean_free_time))
+    }
+}
+
+impl Describe for Scattering {
+    const NAME: &'static str = "intermediate_scattering";
+    type Options = ScatteringOptions;
+    fn memory(o: &ScatteringOptions, cx: &Context, out: &mut Vec<MemoryTerm>) {
+        let modes = o.intermediate_scattering_modes as f64;
+        let base = SCATTERING_BASE as f64;
+        let production = cx.layout.production_steps() as f64;
+        let every = o.every(cx) as f64;
+        let levels = correlator_levels((production / every).max(1.0), base);
+        let rows = 1.0 + levels * (base - 1.0);
+        let blocks = cx.layout.blocks as f64;
+        out.push(MemoryTerm::new(
+            "observers.intermediate_scattering_modes",
+            Self::NAME,
+            8.0 * modes * rows * (2.0 + blocks) + 64.0 * modes,
+        ));
+    }
+    fn build(o: &ScatteringOptions, cx: &Context) -> Option<Box<dyn Observer + Send>> {
+        let p = cx.params;
+        Some(Box::new(Scattering::new(
+            cx.layout,
+            p.n,
+            p.length,
+            o.intermediate_scattering_modes,
+            SCATTERING_BASE,
+            o.every(cx),
+            Scattering::default_fit_start(p, cx.scales.mean_free_time),
+        )))
     }
 }

@@ -15,15 +15,19 @@
 //! relative to sum_j |1| = N; tests/observers_estimators.rs checks
 //! |S_nufft - S_direct| < 1e-8 max(S, 1) on random configurations.
 
+use super::{positive_count, positive_steps, Context, Describe, MemoryTerm, NoOptions, Options};
 use super::{Layout, Observer, StepInfo};
+use crate::observables::{Observable, TableKind};
 use crate::params::Params;
-use crate::results::{Observable, Report, Table, TableKind};
+use crate::report::{Report, Table};
+use crate::rules::ParamError;
 use crate::state::State;
 use crate::stats::fit::{ornstein_zernike_fit_windowed, OzWindow};
 use crate::stats::{Estimate, StreamingBlockMeans};
 use crate::theory;
 use rustfft::num_complex::Complex64;
 use rustfft::{Fft, FftPlanner};
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 use std::sync::Arc;
 
@@ -478,5 +482,100 @@ impl Observer for VelocityStructure {
         let mut r = Report::default();
         r.push_table(Table::new(TableKind::VelocityStructure, vec![k, s, e]));
         r
+    }
+}
+
+/// The options of S(k).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StructureFactorOptions {
+    /// Bath steps between S(k) samples. Default (None): the larger of
+    /// 2 tau_c and a cost floor that keeps the transform under about 5% of
+    /// the engine's cost ([`StructureFactor::default_every`]).
+    pub structure_factor_every: Option<u64>,
+    /// Largest mode n_max of S(k) (k = 2 pi n/L, n = 1..n_max). Default
+    /// (None): ceil(2 L/sigma) so that k_max sigma >= 4 pi, at least 2N,
+    /// capped at `structure_factor_max_modes`.
+    pub structure_factor_modes: Option<usize>,
+    /// Cap on the automatic n_max. Default 65536.
+    pub structure_factor_max_modes: usize,
+}
+
+impl Default for StructureFactorOptions {
+    fn default() -> Self {
+        Self {
+            structure_factor_every: None,
+            structure_factor_modes: None,
+            structure_factor_max_modes: 65536,
+        }
+    }
+}
+
+impl Options for StructureFactorOptions {
+    fn validate(&self) -> Result<(), ParamError> {
+        positive_count(
+            "structure_factor_max_modes",
+            self.structure_factor_max_modes,
+        )?;
+        if self.structure_factor_modes == Some(0) {
+            return Err(ParamError::new(
+                "structure_factor_modes",
+                "must be >= 1, got 0",
+            ));
+        }
+        positive_steps("structure_factor_every", self.structure_factor_every)
+    }
+}
+
+impl StructureFactorOptions {
+    /// n_max: `structure_factor_modes`, or [`StructureFactor::default_modes`].
+    pub fn modes(&self, p: &Params) -> usize {
+        self.structure_factor_modes
+            .unwrap_or_else(|| StructureFactor::default_modes(p, self.structure_factor_max_modes))
+    }
+}
+
+impl Describe for StructureFactor {
+    const NAME: &'static str = "structure_factor";
+    type Options = StructureFactorOptions;
+    fn memory(o: &StructureFactorOptions, cx: &Context, out: &mut Vec<MemoryTerm>) {
+        // Three rows of streamed block means, the NUFFT grid and its output.
+        let name = if o.structure_factor_modes.is_some() {
+            "observers.structure_factor_modes"
+        } else {
+            "observers.structure_factor_max_modes"
+        };
+        out.push(MemoryTerm::new(
+            name,
+            Self::NAME,
+            128.0 * o.modes(cx.params) as f64,
+        ));
+    }
+    fn build(o: &StructureFactorOptions, cx: &Context) -> Option<Box<dyn Observer + Send>> {
+        let p = cx.params;
+        let modes = o.modes(p);
+        let every = o.structure_factor_every.unwrap_or_else(|| {
+            cx.steps_for(2.0 * cx.scales.mean_free_time)
+                .max(StructureFactor::default_every(p.n, modes))
+        });
+        Some(Box::new(StructureFactor::new(
+            cx.layout, p.n, p.length, modes, every,
+        )))
+    }
+}
+
+/// S_v(k) has no options of its own (it samples with the snapshots).
+impl Describe for VelocityStructure {
+    const NAME: &'static str = "velocity_structure";
+    type Options = NoOptions;
+    fn memory(_: &NoOptions, cx: &Context, out: &mut Vec<MemoryTerm>) {
+        out.push(MemoryTerm::new("n", Self::NAME, 64.0 * cx.params.n as f64));
+    }
+    fn build(_: &NoOptions, cx: &Context) -> Option<Box<dyn Observer + Send>> {
+        Some(Box::new(VelocityStructure::new(
+            cx.layout,
+            cx.params.n,
+            cx.snapshot_every(),
+        )))
     }
 }

@@ -1,9 +1,11 @@
 //! The scalar thermodynamics of DESIGN §3: temperature, pressure (kinetic
 //! and collisional), collision rates, kurtosis and energy fluctuation.
 
+use super::{Context, Describe, MemoryTerm, NoOptions, Switch};
 use super::{Layout, Observer, StepInfo};
+use crate::observables::Observable;
 use crate::params::Params;
-use crate::results::{Observable, Report};
+use crate::report::Report;
 use crate::state::State;
 use crate::stats::{BlockAverager, Check, Checked, Estimate};
 
@@ -131,5 +133,22 @@ impl Observer for Thermo {
         // (below `temperature` by O(gamma dt) T_b: noise arrives at step ends).
         r.push_checked(Observable::TemperatureInStepAverage, b.mean_checked(T_TIME));
         r
+    }
+}
+
+/// The thermodynamic scalars are always measured; they have no options.
+impl Describe for Thermo {
+    const NAME: &'static str = "thermo";
+    const SWITCH: Switch = Switch::Always;
+    type Options = NoOptions;
+    fn memory(_: &NoOptions, cx: &Context, out: &mut Vec<MemoryTerm>) {
+        out.push(MemoryTerm::new(
+            "blocks",
+            "scalar block sums",
+            64.0 * 8.0 * cx.layout.blocks as f64,
+        ));
+    }
+    fn build(_: &NoOptions, cx: &Context) -> Option<Box<dyn Observer + Send>> {
+        Some(Box::new(Thermo::new(cx.layout)))
     }
 }

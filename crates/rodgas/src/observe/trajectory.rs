@@ -2,10 +2,14 @@
 //! regular times, for space-time pictures (rods' positions against time)
 //! and for analysis outside rodgas.
 
+use super::{positive_steps, Context, Describe, MemoryTerm, Options, Switch};
 use super::{Layout, Observer, StepInfo};
+use crate::observables::TableKind;
 use crate::params::Params;
-use crate::results::{Report, Table, TableKind};
+use crate::report::{Report, Table};
+use crate::rules::ParamError;
 use crate::state::State;
+use serde::{Deserialize, Serialize};
 
 /// Positions (unwrapped, as in [`State::x`]) \[length\] and velocities
 /// [length/time] of the rods with labels in `rods` (all of them by
@@ -115,5 +119,70 @@ impl Observer for Trajectory {
             vec![t, rod, self.x.clone(), self.v.clone()],
         ));
         r
+    }
+}
+
+/// Largest trajectory window, in frames.
+pub const MAX_TRAJECTORY_FRAMES: usize = 1_000_000;
+
+/// The options of the trajectory window (on when it has frames).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrajectoryOptions {
+    /// Frames recorded from the start of production, 0 for none (at most
+    /// [`MAX_TRAJECTORY_FRAMES`]). Default 0.
+    pub trajectory_frames: usize,
+    /// Bath steps between trajectory frames. Default (None): tau_c/2.
+    pub trajectory_every: Option<u64>,
+    /// Rods recorded: labels 0..`trajectory_rods` (a stretch of the ring).
+    /// Default (None): all.
+    pub trajectory_rods: Option<usize>,
+}
+
+impl Options for TrajectoryOptions {
+    fn validate(&self) -> Result<(), ParamError> {
+        positive_steps("trajectory_every", self.trajectory_every)?;
+        if self.trajectory_frames > MAX_TRAJECTORY_FRAMES {
+            return Err(ParamError::new(
+                "trajectory_frames",
+                format!(
+                    "must be at most {MAX_TRAJECTORY_FRAMES}, got {}",
+                    self.trajectory_frames
+                ),
+            ));
+        }
+        if self.trajectory_rods == Some(0) {
+            return Err(ParamError::new("trajectory_rods", "must be >= 1, got 0"));
+        }
+        Ok(())
+    }
+}
+
+impl Describe for Trajectory {
+    const NAME: &'static str = "trajectory";
+    const SWITCH: Switch = Switch::ByOptions;
+    type Options = TrajectoryOptions;
+    fn on_by_options(o: &TrajectoryOptions) -> bool {
+        o.trajectory_frames > 0
+    }
+    fn memory(o: &TrajectoryOptions, cx: &Context, out: &mut Vec<MemoryTerm>) {
+        let n = cx.params.n as f64;
+        let rods = o.trajectory_rods.map_or(n, |r| (r as f64).min(n));
+        out.push(MemoryTerm::new(
+            "observers.trajectory_frames",
+            Self::NAME,
+            o.trajectory_frames as f64 * (16.0 * rods + 8.0),
+        ));
+    }
+    fn build(o: &TrajectoryOptions, cx: &Context) -> Option<Box<dyn Observer + Send>> {
+        let every = o
+            .trajectory_every
+            .unwrap_or_else(|| cx.steps_for(0.5 * cx.scales.mean_free_time));
+        Some(Box::new(Trajectory::of_rods(
+            cx.layout,
+            0..o.trajectory_rods.unwrap_or(cx.params.n),
+            every,
+            o.trajectory_frames,
+        )))
     }
 }

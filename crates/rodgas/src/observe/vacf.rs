@@ -18,9 +18,12 @@
 //! C(t).
 
 use super::correlator::MultipleTau;
+use super::msd::MsdOptions;
+use super::{Context, Describe, MemoryTerm, NoOptions};
 use super::{Layout, Observer, StepInfo};
+use crate::observables::TableKind;
 use crate::params::Params;
-use crate::results::{Report, Table, TableKind};
+use crate::report::{Report, Table};
 use crate::state::State;
 
 /// Velocity autocorrelation, multiple-tau.
@@ -107,5 +110,27 @@ impl Observer for Vacf {
         let mut r = Report::default();
         r.push_table(Table::new(TableKind::Vacf, cols.into()));
         r
+    }
+}
+
+/// The VACF takes its lags, sampling and origins from the MSD's options
+/// ([`MsdOptions`]).
+impl Describe for Vacf {
+    const NAME: &'static str = "vacf";
+    type Options = NoOptions;
+    fn memory(_: &NoOptions, cx: &Context, out: &mut Vec<MemoryTerm>) {
+        cx.config
+            .options::<MsdOptions>()
+            .memory(cx, Self::NAME, 1.0, out);
+    }
+    fn build(_: &NoOptions, cx: &Context) -> Option<Box<dyn Observer + Send>> {
+        let o = cx.config.options::<MsdOptions>();
+        Some(Box::new(Vacf::new(
+            cx.layout,
+            cx.params.n,
+            o.msd_base,
+            o.msd_every,
+            o.origin_spacing(cx),
+        )))
     }
 }

@@ -671,9 +671,17 @@ impl Params {
     /// The defaults with the physics `values` applied (keys of other
     /// sections are ignored), validated.
     pub fn from_values(values: &[(&str, ParamValue)]) -> Result<Self, ParamError> {
+        let p = Self::with_values(values)?;
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// The defaults with the physics `values` applied, not yet validated
+    /// (a [`crate::plan::Plan`] validates them, once). Only a value of the
+    /// wrong kind, or two keys that set one field, is an error here.
+    pub fn with_values(values: &[(&str, ParamValue)]) -> Result<Self, ParamError> {
         let mut p = Params::default();
         apply(values, &mut p, &mut Controls::default(), Section::Physics)?;
-        p.validate()?;
         Ok(p)
     }
 }
@@ -682,9 +690,16 @@ impl Controls {
     /// The defaults with the control `values` applied (keys of other
     /// sections are ignored), validated against `params`.
     pub fn from_values(values: &[(&str, ParamValue)], params: &Params) -> Result<Self, ParamError> {
+        let c = Self::with_values(values, params)?;
+        c.validate(params)?;
+        Ok(c)
+    }
+
+    /// The defaults with the control `values` applied, not yet validated
+    /// (see [`Params::with_values`]).
+    pub fn with_values(values: &[(&str, ParamValue)], params: &Params) -> Result<Self, ParamError> {
         let mut c = Controls::default();
         apply(values, &mut params.clone(), &mut c, Section::Controls)?;
-        c.validate(params)?;
         Ok(c)
     }
 }

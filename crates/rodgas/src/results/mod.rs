@@ -5,7 +5,8 @@
 //!   one-line meaning. `Observable::Temperature.name()` is `"temperature"`,
 //!   the key in `summary.json`; theory, the CLI and the figures use the same
 //!   names through this type.
-//! - [`Report`], [`Scalar`], [`Table`], [`Column`] ([`table`]): what an
+//! - [`Report`], [`Scalar`], [`Table`], [`Column`] (from [`crate::report`], the
+//!   low part below the observers, re-exported here): what an
 //!   observer hands back, read by type: `report.get(Observable::Temperature)`,
 //!   `report.table(TableKind::Msd)`; [`crate::run::RunOutcome`] does the
 //!   same over the reports of all the observers of a run.
@@ -44,20 +45,18 @@
 //! needs for this module alone; CSV and NPY are written and parsed here
 //! without further crates.
 
-pub mod csv;
 pub mod error;
 pub mod folder;
-pub mod npy;
 pub use crate::observables;
+pub use crate::report::{csv, npy};
 pub mod summary;
-pub mod table;
 
-pub use self::csv::{fmt_csv, table_csv};
+pub use crate::report::{fmt_csv, parse_npy_header, table_csv, table_npy};
+pub use crate::report::{Column, Report, Scalar, Table};
 pub use error::ResultsError;
 pub use folder::{load, load_table, write, write_atomic, Staging, SUMMARY};
-pub use npy::{parse_npy_header, table_npy};
 pub use observables::{Observable, TableKind};
 pub use summary::{
-    nan_as_null, Derived, Named, ObservableEntry, RunFolder, RunSection, Summary, TableInfo,
+    nan_as_null, run_to_folder, Derived, Named, ObservableEntry, RunFolder, RunSection, Summary,
+    TableInfo,
 };
-pub use table::{Column, Report, Scalar, Table};

@@ -4,11 +4,11 @@
 //! them and as [`super::load`] reads them back.
 
 use super::error::ResultsError;
-use super::observables::{Observable, TableKind};
-use super::table::Table;
 use crate::engine::Counters;
+use crate::observables::{Observable, TableKind};
 use crate::observe::ObserverConfig;
 use crate::params::{Controls, Params};
+use crate::report::Table;
 use crate::run::{RunInfo, RunOutcome};
 use crate::stats::{Check, Estimate};
 use serde::de::{MapAccess, Visitor};
@@ -344,6 +344,27 @@ impl RunFolder {
     pub fn table(&self, kind: TableKind) -> Option<&Table> {
         self.tables.iter().find(|t| t.kind == kind)
     }
+}
+
+/// Run a planned point with its observers to the end, into a run folder
+/// (summary and tables) with the wall-clock time it took: the one path from
+/// a plan to a folder that the command line and the Python bindings take.
+pub fn run_to_folder(
+    plan: &crate::plan::Plan,
+    progress: impl FnMut(crate::run::Progress) -> bool,
+) -> Result<RunFolder, crate::engine::EngineError> {
+    let t0 = std::time::Instant::now();
+    let mut runner = crate::run::Runner::from_plan(plan)?;
+    runner.advance(None, progress)?;
+    let outcome = runner.outcome();
+    let wall = t0.elapsed().as_secs_f64();
+    Ok(RunFolder::from_outcome(
+        plan.params(),
+        plan.controls(),
+        plan.observers(),
+        outcome,
+        wall,
+    ))
 }
 
 #[cfg(test)]

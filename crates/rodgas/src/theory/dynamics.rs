@@ -2,7 +2,7 @@
 //! ballistic and normal limits, single-file diffusion (Harris, Alexander &
 //! Pincus, Kollmann) and the Lebowitz-Percus tagged rod.
 
-use crate::bath::Bath;
+use crate::model::bath::Bath;
 use crate::params::Params;
 use std::f64::consts::PI;
 

@@ -72,7 +72,7 @@ pub use pressure::{
 pub use summary::{summary, TheoryValue};
 pub use temperature::{granular_temperature, solve_temperature_cubic};
 
-use crate::bath::Bath;
+use crate::model::bath::Bath;
 use crate::params::Params;
 
 /// Whether rods actually collide: collisions switched on and at least two

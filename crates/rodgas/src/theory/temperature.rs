@@ -2,7 +2,7 @@
 //! Andersen and kicks counterparts.
 
 use super::{collisions_active, dissipation_factor};
-use crate::bath::Bath;
+use crate::model::bath::Bath;
 use crate::params::Params;
 
 /// Positive root of s y^3 + y^2 = 1, given c = s^{1/3} in [0, +inf].

@@ -58,7 +58,11 @@ impl FigureChecks for Clusters {
                 let [size, fraction, stderr] =
                     d.columns(&name, TableKind::Clusters, ["size", "fraction", "stderr"])?;
                 let params = d.params(&name)?;
-                threshold = d.observers(&name)?.cluster_threshold * params.mean_free_path();
+                threshold = d
+                    .observers(&name)?
+                    .options::<rodgas::observe::clusters::ClustersOptions>()
+                    .cluster_threshold
+                    * params.mean_free_path();
                 Ok(ClusterCurve {
                     r,
                     params,

@@ -9,6 +9,7 @@ use super::{approximate, exceeds, Check, Checked, FigureChecks};
 use crate::reproduce::data::Data;
 use crate::reproduce::plan;
 use anyhow::Result;
+use rodgas::observe::pair_correlation::PairCorrelationOptions;
 use rodgas::results::{Observable, TableKind};
 use rodgas::stats::fit::power_law_fit;
 use rodgas::{Estimate, Params};
@@ -52,8 +53,12 @@ impl FigureChecks for PowerLaw {
                 let params = d.params(&name)?;
                 let obs = d.observers(&name)?;
                 let window = [
-                    obs.pair_correlation_fit_from * params.mean_free_path(),
-                    obs.pair_correlation_fit_to * params.length,
+                    obs.options::<PairCorrelationOptions>()
+                        .pair_correlation_fit_from
+                        * params.mean_free_path(),
+                    obs.options::<PairCorrelationOptions>()
+                        .pair_correlation_fit_to
+                        * params.length,
                 ];
                 let amplitude = power_law_fit(&x, &g, &stderr, window[0], window[1])
                     .map_or(f64::NAN, |f| f.amplitude.mean);

@@ -2,7 +2,7 @@
 //! numbers in their shortest round-trip form (`NaN`, `inf`, `-inf` for
 //! non-finite values). Column names are identifiers (no quoting needed).
 
-use super::table::Table;
+use super::Table;
 
 /// Format a float for CSV: shortest round-trip form, exponent for very
 /// large or small magnitudes (`NaN`, `inf` for non-finite values).
@@ -63,7 +63,7 @@ pub fn csv_columns(bytes: &[u8]) -> Result<(Vec<String>, Vec<Vec<f64>>), String>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::results::TableKind;
+    use crate::observables::TableKind;
 
     #[test]
     fn header_and_exact_numbers() {

@@ -18,10 +18,44 @@
 //! (gamma = `Params::gamma`, nu = `Params::andersen_rate`, T_b =
 //! `Params::bath_temperature`, m = `Params::mass`, tau the bath step.)
 //!
-//! Adding a bath: a variant of [`BathKind`] and one arm in each method below.
+//! Adding a bath: a variant of [`BathKind`] and one arm in each method below
+//! (the parameters that feed it: `Bath::of` in `params.rs`).
 
 use crate::noise::{Noise, Purpose};
-use crate::params::{non_negative, BathKind, ParamError, Params};
+use crate::rules::{non_negative, ParamError};
+use serde::{Deserialize, Serialize};
+
+/// The stochastic bath acting on every rod.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum BathKind {
+    /// Kramers (Langevin) bath of the paper: m dv/dt = -m gamma v + xi,
+    /// `<xi xi> = 2 gamma m T_b delta`. Integrated as piecewise-exact
+    /// Ornstein-Uhlenbeck: friction flights, Gaussian kick at each bath step.
+    #[default]
+    Kramers,
+    /// Andersen thermostat: each rod's velocity is redrawn from the
+    /// Maxwellian at T_b at Poisson times of rate `andersen_rate` per rod;
+    /// free flights (no friction) in between.
+    Andersen,
+    /// White-noise kicks without friction (Williams & MacKintosh, PRE 1996,
+    /// the gamma -> 0 limit with gamma T_b fixed): dv = sqrt(2 gamma T_b/m) dW.
+    Kicks,
+}
+
+impl BathKind {
+    /// Every bath, in the order they are listed to users.
+    pub const ALL: [BathKind; 3] = [BathKind::Kramers, BathKind::Andersen, BathKind::Kicks];
+
+    /// The name used in flags, config files and summary.json.
+    pub fn name(self) -> &'static str {
+        match self {
+            BathKind::Kramers => "kramers",
+            BathKind::Andersen => "andersen",
+            BathKind::Kicks => "kicks",
+        }
+    }
+}
 
 /// The bath of one state point. Cheap to build and `Copy`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,15 +85,36 @@ pub struct Redraws {
 }
 
 impl Bath {
-    /// The bath of state point `p`.
-    pub fn of(p: &Params) -> Self {
+    /// A bath of kind `kind` with friction gamma [1/time], Andersen rate nu
+    /// [1/time] and temperature T_b \[energy\], acting on rods of mass m
+    /// \[mass\]; `momentum_conserving` removes the mean of each step's
+    /// kicks. (The bath of a state point is `Bath::of(&Params)`.)
+    pub fn new(
+        kind: BathKind,
+        gamma: f64,
+        andersen_rate: f64,
+        temperature: f64,
+        mass: f64,
+        momentum_conserving: bool,
+    ) -> Self {
         Self {
-            kind: p.bath,
-            gamma: p.gamma,
-            andersen_rate: p.andersen_rate,
-            temperature: p.bath_temperature,
-            mass: p.mass,
-            momentum_conserving: p.momentum_conserving,
+            kind,
+            gamma,
+            andersen_rate,
+            temperature,
+            mass,
+            momentum_conserving,
+        }
+    }
+
+    /// The temperature that sets the state point's scales \[energy\]: T_b,
+    /// or 1 when T_b = 0 (no bath heat: the start is drawn at T = 1 and the
+    /// natural units of speed and time are those of T = 1).
+    pub fn temperature_scale(&self) -> f64 {
+        if self.temperature > 0.0 {
+            self.temperature
+        } else {
+            1.0
         }
     }
 
@@ -239,6 +294,7 @@ impl RedrawClock {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::params::Params;
 
     fn bath(kind: BathKind) -> Bath {
         Bath::of(&Params {

@@ -2,7 +2,7 @@
 //! little-endian float64 array of shape (rows, columns), the columns in the
 //! table's order (`numpy.load` reads it).
 
-use super::table::Table;
+use super::Table;
 
 /// The header of a `.npy` v1.0 file for a float64 array of shape (rows,
 /// cols): magic, version, header length, then the dict padded with spaces
@@ -96,7 +96,7 @@ pub fn npy_columns(bytes: &[u8]) -> Result<Vec<Vec<f64>>, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::results::TableKind;
+    use crate::observables::TableKind;
 
     #[test]
     fn header_is_aligned_and_parses() {

@@ -1,7 +1,16 @@
-//! Tables and observer reports: what an observer hands back at the end of a
-//! run, typed by [`TableKind`] and [`Observable`].
+//! What a measurement hands back, low in the library so that observers
+//! and closed forms can build it: [`Report`] (scalars with their errors,
+//! tables), [`Scalar`], [`Table`], [`Column`], and a table's bytes as CSV
+//! ([`csv`]) and NPY ([`npy`]). The run folder that holds reports on disk
+//! (summary.json, write, load) is [`crate::results`], above the run.
 
-use super::observables::{Observable, TableKind};
+pub mod csv;
+pub mod npy;
+
+pub use self::csv::{fmt_csv, table_csv};
+pub use npy::{parse_npy_header, table_npy};
+
+use crate::observables::{Observable, TableKind};
 use crate::stats::{Check, Checked, Estimate};
 
 /// One column of a table: name, unit and values.
