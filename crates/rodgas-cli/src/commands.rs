@@ -1,10 +1,10 @@
 //! The subcommands. Each returns `Ok(Outcome)` or an error that `main`
 //! prints on one line as `error: ...` with exit status 2.
 
+use crate::drive::{parse_duration, Drive};
 use crate::output::{fmt_estimate, fmt_human, render, state_point_line};
 use crate::point::PointSpec;
 use crate::preflight;
-use crate::resume::{parse_duration, Drive};
 use crate::settings::{sweepable_keys, ControlArgs, PhysicsArgs, Settings, Value};
 use crate::sweep::{self, point_seed, Manifest, RunOptions, Shard, POINTS, SWEEP_CSV};
 use crate::theory_adapter;
@@ -213,7 +213,7 @@ pub fn run(args: &RunArgs, stop: &AtomicBool) -> Result<Outcome> {
 
 /// `rodgas resume DIR`.
 pub fn resume(args: &ResumeArgs, stop: &AtomicBool) -> Result<Outcome> {
-    let (runner, wall, saved_every) = crate::resume::load(&args.dir)?;
+    let (runner, wall, saved_every) = crate::drive::load(&args.dir)?;
     let every = match args.checkpoint_every.as_deref() {
         Some(t) => Some(parse_duration("checkpoint-every", t)?),
         None => saved_every,
@@ -245,7 +245,7 @@ fn finish_run(
     staging: Option<Staging>,
     stop: &AtomicBool,
 ) -> Result<Outcome> {
-    let bar = crate::resume::bar_for(&runner);
+    let bar = crate::drive::bar_for(&runner);
     let mut in_warmup = None;
     let drive = Drive {
         dir: out,
@@ -253,7 +253,7 @@ fn finish_run(
         stop,
         wall_before,
     };
-    let sim = crate::resume::drive(runner, &drive, staging, |p| {
+    let sim = crate::drive::drive(runner, &drive, staging, |p| {
         bar.set_position(p.steps_done);
         if in_warmup != Some(p.in_warmup) {
             in_warmup = Some(p.in_warmup);

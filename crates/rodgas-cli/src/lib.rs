@@ -11,16 +11,19 @@
 //!   (summary.json and its tables, written and read by `rodgas::results`);
 //! - [`preflight`]: before a run starts: the step limit, memory, estimated duration, warnings;
 //! - [`output`]: numbers and the run's table for people (stdout);
+//! - [`drive`]: one run driven to its end, with checkpoints and interruption
+//!   (`run`, each sweep point, `resume`);
 //! - [`sweep`]: [`sweep::run_points`] (parallel, reusable, resumable) and sweep.csv;
+//! - [`theory_adapter`]: the closed forms `rodgas theory` prints;
 //! - [`commands`]: the subcommands and their clap definitions.
 
 pub mod commands;
+pub mod drive;
 pub mod output;
 pub mod point;
 pub mod preflight;
 pub mod progress;
 pub mod reproduce;
-pub mod resume;
 pub mod settings;
 pub mod sweep;
 pub mod theory_adapter;

@@ -3,7 +3,7 @@
 //! (summary.json, NAME.csv, NAME.npy) is written by `rodgas::results`.
 
 use rodgas::budget::sig3;
-use rodgas::results::{ObservableEntry, Summary};
+use rodgas::results::{Observable, ObservableEntry, Summary};
 use rodgas::stats::blocking::LONG_ENOUGH;
 use rodgas::Params;
 use std::fmt::Write as _;
@@ -112,12 +112,29 @@ pub fn render(summary: &Summary) -> String {
     for (name, o) in summary.observables.iter() {
         let (m, e) = fmt_estimate(o.mean, o.stderr);
         let mark = if o.is_unreliable() { "  *" } else { "" };
-        let _ = writeln!(s, "{name:w$}  {m:>14} ± {e:<12}  {}{mark}", o.unit);
+        let unit = unit_label(name, &o.unit);
+        let _ = writeln!(s, "{name:w$}  {m:>14} ± {e:<12}  {unit}{mark}");
     }
     if let Some(w) = unreliable_warning(summary) {
         let _ = writeln!(s, "\n{w}");
     }
     s
+}
+
+/// The unit column of [`render`]: the unit, and for the collision rates
+/// which count they are, since both carry "1/time (per rod)":
+/// `collision_rate` (and `_fast`) counts each collision once, M_c/(N t),
+/// `rod_collision_rate` the collisions of one rod, 2 M_c/(N t).
+fn unit_label(name: &str, unit: &str) -> String {
+    match Observable::from_name(name) {
+        Some(Observable::CollisionRate | Observable::CollisionRateFast) => {
+            format!("{unit}, each collision once: M_c/(N t)")
+        }
+        Some(Observable::RodCollisionRate) => {
+            format!("{unit}, collisions of one rod: 2 M_c/(N t)")
+        }
+        _ => unit.to_string(),
+    }
 }
 
 /// x rounded up to 3 significant digits (a length that is at least x).

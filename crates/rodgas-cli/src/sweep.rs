@@ -15,9 +15,9 @@
 //! OUT/points/<k>_<key>=<value>/  summary.json, NAME.csv, NAME.npy per point
 //! ```
 
+use crate::drive::{matching_checkpoint, Drive};
 use crate::point::{validate_observers, PointSpec};
 use crate::progress::Bar;
-use crate::resume::{matching_checkpoint, Drive};
 use anyhow::{anyhow, bail, Context, Result};
 use rayon::prelude::*;
 use rodgas::results::{fmt_csv, load_table, Staging, Summary, Table, TableKind, SUMMARY};
@@ -188,7 +188,7 @@ pub fn run_points_checkpointed(
                 stop: opts.stop,
                 wall_before,
             };
-            let sim = crate::resume::drive(runner, &drive, Some(staging), |p| {
+            let sim = crate::drive::drive(runner, &drive, Some(staging), |p| {
                 bar.inc(p.steps_done - last);
                 last = p.steps_done;
             })?;

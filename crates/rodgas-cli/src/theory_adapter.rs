@@ -1,5 +1,6 @@
-//! The one place the CLI touches `rodgas::theory`, so that the contract
-//! (`summary(&Params) -> Vec<TheoryValue>`) is used in a single spot.
+//! The closed forms that `rodgas theory` prints: [`rodgas::theory::summary`]
+//! at a state point, as the command's `Result`. The figures and checks of
+//! `rodgas reproduce` call `rodgas::theory` directly.
 
 use anyhow::Result;
 use rodgas::Params;

@@ -54,10 +54,10 @@ fn main() {
         ..Controls::default()
     };
     if std::env::var("QUEUE").as_deref() == Ok("heap") {
-        let q = rodgas::queue::HeapQueue::default();
+        let q = rodgas::queue::reference::HeapQueue::default();
         report(Engine::with_queue(&p, &c, q).unwrap(), warmup, steps);
     } else if std::env::var("QUEUE").as_deref() == Ok("tree") {
-        let q = rodgas::queue::PairTree::default();
+        let q = rodgas::queue::reference::PairTree::default();
         report(Engine::with_queue(&p, &c, q).unwrap(), warmup, steps);
     } else {
         report(Engine::new(&p, &c).unwrap(), warmup, steps);

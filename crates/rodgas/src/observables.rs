@@ -91,9 +91,9 @@ vocabulary! {
         PressureCollisional = "pressure_collisional", "energy/length",
             "Collisional (virial) term of the pressure, sigma/(L t_obs) * (sum of impulses).";
         CollisionRate = "collision_rate", "1/time (per rod)",
-            "Collisions per unit time divided by N, M_c/(N t_obs), each collision counted once: the rate at which one given pair of neighbours collides (N pairs on the ring), and the paper's 'collision frequency per particle' of its Eq. (excpressure); half of rod_collision_rate.";
-        RodCollisionRate = "rod_collision_rate", "1/time",
-            "Rate at which one rod collides, 2 M_c/(N t_obs) (each collision involves two rods): the inverse of mean_collision_interval, as the tau_c of the paper's Eq. (tauc) and collision-time pdf is a rod's own time.";
+            "Collisions per unit time divided by the number of rods, M_c/(N t_obs), each collision counted once (M_c collisions in t_obs): the rate at which one given pair of neighbours collides (N pairs on the ring), and the paper's 'collision frequency per particle' of its Eq. (excpressure). Not the rate at which one rod collides, which is twice this (rod_collision_rate).";
+        RodCollisionRate = "rod_collision_rate", "1/time (per rod)",
+            "Rate at which one rod collides, 2 M_c/(N t_obs): each collision involves two rods and counts for both, so this is twice collision_rate. The inverse of mean_collision_interval, as the tau_c of the paper's Eq. (tauc) and collision-time pdf is a rod's own time.";
         CollisionRateFast = "collision_rate_fast", "1/time (per rod)",
             "As collision_rate (each collision once), for collisions with approach speed above 1e-3 sqrt(T_b/m); independent of how the collapse guard cuts a cascade off.";
         Kurtosis = "kurtosis", "1",

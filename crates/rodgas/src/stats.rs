@@ -15,15 +15,15 @@ use serde::{Deserialize, Serialize};
 pub mod blocking;
 pub mod fit;
 
-pub use blocking::{Check, Grid};
+pub use blocking::{ErrorBarCheck, Grid};
 
 /// An estimate with the blocking analysis of its error: `value.stderr` is
 /// the error to report (the default blocks' one where they are reliable).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Checked {
+pub struct CheckedEstimate {
     pub value: Estimate,
     /// `None` where the levels could not be fitted (too few blocks).
-    pub check: Option<Check>,
+    pub check: Option<ErrorBarCheck>,
 }
 
 /// A mean and its standard error, in the units of the quantity.
@@ -153,7 +153,7 @@ impl BlockAverager {
 
     /// `reported` (f over the default blocks) checked by the blocking
     /// analysis of f.
-    fn checked(&self, reported: Estimate, f: impl Fn(&[f64]) -> f64) -> Checked {
+    fn checked(&self, reported: Estimate, f: impl Fn(&[f64]) -> f64) -> CheckedEstimate {
         let mut levels = self.levels(&f);
         let at = self.grid.block_level();
         // The time covered: every sub-block up to the last with samples.
@@ -168,7 +168,7 @@ impl BlockAverager {
         }
         // Blocks too short make the default error low: the checked error is
         // never below it (a fit that happens to come out lower is noise).
-        let check = blocking::check(&levels, at, total).map(|c| Check {
+        let check = blocking::check(&levels, at, total).map(|c| ErrorBarCheck {
             stderr: if c.reliable {
                 c.stderr
             } else {
@@ -180,19 +180,19 @@ impl BlockAverager {
             Some(c) if !c.reliable => c.stderr,
             _ => reported.stderr,
         };
-        Checked {
+        CheckedEstimate {
             value: Estimate::new(reported.mean, stderr),
             check,
         }
     }
 
     /// [`Self::mean`] with its error checked ([`blocking`]).
-    pub fn mean_checked(&self, j: usize) -> Checked {
+    pub fn mean_checked(&self, j: usize) -> CheckedEstimate {
         self.checked(self.mean(j), |m| m[j])
     }
 
     /// [`Self::jackknife`] with its error checked ([`blocking`]).
-    pub fn jackknife_checked(&self, f: impl Fn(&[f64]) -> f64) -> Checked {
+    pub fn jackknife_checked(&self, f: impl Fn(&[f64]) -> f64) -> CheckedEstimate {
         self.checked(self.jackknife(&f), f)
     }
 }

@@ -17,7 +17,7 @@
 use rodgas::observe::{Layout, Observer, StepInfo, Thermo};
 use rodgas::results::{Observable, Report};
 use rodgas::state::State;
-use rodgas::stats::{BlockAverager, Checked, Estimate};
+use rodgas::stats::{BlockAverager, CheckedEstimate, Estimate};
 use rodgas::{run, Controls, Params};
 
 /// m (1/N) sum v^2 after every bath step, block-averaged as Thermo does.
@@ -46,7 +46,7 @@ impl Observer for Tg {
 
 struct One {
     old: Estimate,
-    new: Checked,
+    new: CheckedEstimate,
 }
 
 fn one_run(p: &Params, c: &Controls) -> One {
@@ -259,7 +259,7 @@ fn gaussian_series_of_ten_effective_samples_cover_at_two_sigma() {
 
 /// A Gaussian AR(1) series with correlation e^{-t/tau} sampled every dt,
 /// mean `mean`, standard deviation `sd`, on the grid of 32 blocks.
-fn gauss_run(seed: u64, steps: u64, dt: f64, tau: f64, sd: f64) -> (Estimate, Checked) {
+fn gauss_run(seed: u64, steps: u64, dt: f64, tau: f64, sd: f64) -> (Estimate, CheckedEstimate) {
     use rand::{rngs::StdRng, SeedableRng};
     use rand_distr::{Distribution, StandardNormal};
     let mut rng = StdRng::seed_from_u64(seed);

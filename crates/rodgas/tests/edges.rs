@@ -8,7 +8,8 @@
 //! standard error and a relative bound; each says where its expected value
 //! comes from.
 
-use rodgas::queue::{EventQueue, HeapQueue, SortedVecQueue};
+use rodgas::queue::reference::{HeapQueue, SortedVecQueue};
+use rodgas::queue::EventQueue;
 use rodgas::results::Observable;
 use rodgas::theory::{dynamics::msd_ornstein_uhlenbeck, pressure};
 use rodgas::{run, Bath, Controls, Engine, EngineError, Estimate, Params, State};

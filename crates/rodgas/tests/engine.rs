@@ -5,7 +5,7 @@ mod common;
 
 use common::{controls, random_state, system};
 use proptest::prelude::*;
-use rodgas::queue::{HeapQueue, SortedVecQueue};
+use rodgas::queue::reference::{HeapQueue, SortedVecQueue};
 use rodgas::{BathKind, Controls, Engine, Params, State};
 
 proptest! {

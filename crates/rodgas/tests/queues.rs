@@ -7,7 +7,8 @@ mod common;
 
 use common::{controls, system};
 use proptest::prelude::*;
-use rodgas::queue::{BucketQueue, EventQueue, HeapQueue, PairTree, SortedVecQueue};
+use rodgas::queue::reference::{HeapQueue, PairTree, SortedVecQueue};
+use rodgas::queue::{BucketQueue, EventQueue};
 use rodgas::{BathKind, Controls, Engine, Params, State};
 
 fn same_as_reference<Q: EventQueue + Default + Send>(

@@ -5,7 +5,7 @@ use super::{Layout, Observer, StepInfo};
 use crate::params::Params;
 use crate::results::{Observable, Report};
 use crate::state::State;
-use crate::stats::{BlockAverager, Check, Checked, Estimate};
+use crate::stats::{BlockAverager, CheckedEstimate, ErrorBarCheck, Estimate};
 
 // Series sampled once per bath step.
 const T_TIME: usize = 0; // kinetic_integral / (N dt) = time average of m v^2 over the step
@@ -110,9 +110,9 @@ impl Observer for Thermo {
         let (v, check) = (rate.value, rate.check);
         r.push_checked(
             Observable::RodCollisionRate,
-            Checked {
+            CheckedEstimate {
                 value: Estimate::new(2.0 * v.mean, 2.0 * v.stderr),
-                check: check.map(|c| Check {
+                check: check.map(|c| ErrorBarCheck {
                     stderr: 2.0 * c.stderr,
                     ..c
                 }),

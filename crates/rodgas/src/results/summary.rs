@@ -10,7 +10,7 @@ use crate::engine::Counters;
 use crate::observe::ObserverConfig;
 use crate::params::{Controls, Params};
 use crate::run::{RunInfo, RunOutcome};
-use crate::stats::{Check, Estimate};
+use crate::stats::{ErrorBarCheck, Estimate};
 use serde::de::{MapAccess, Visitor};
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
@@ -139,7 +139,7 @@ impl ObservableEntry {
     }
 
     /// An entry with the blocking analysis of its error, if any.
-    pub fn checked(observable: Observable, value: Estimate, check: Option<Check>) -> Self {
+    pub fn checked(observable: Observable, value: Estimate, check: Option<ErrorBarCheck>) -> Self {
         let mut e = Self::new(observable, value);
         if let Some(c) = check {
             e.reliable = Some(c.reliable);

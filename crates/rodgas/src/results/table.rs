@@ -2,7 +2,7 @@
 //! run, typed by [`TableKind`] and [`Observable`].
 
 use super::observables::{Observable, TableKind};
-use crate::stats::{Check, Checked, Estimate};
+use crate::stats::{CheckedEstimate, ErrorBarCheck, Estimate};
 
 /// One column of a table: name, unit and values.
 #[derive(Debug, Clone, PartialEq)]
@@ -80,7 +80,7 @@ pub struct Scalar {
     pub observable: Observable,
     pub value: Estimate,
     /// The blocking analysis of its error, where there is one.
-    pub check: Option<Check>,
+    pub check: Option<ErrorBarCheck>,
 }
 
 /// What an observer reports: scalars with standard errors and tables.
@@ -101,7 +101,7 @@ impl Report {
     }
 
     /// Add a scalar with the blocking analysis of its error.
-    pub fn push_checked(&mut self, observable: Observable, value: Checked) {
+    pub fn push_checked(&mut self, observable: Observable, value: CheckedEstimate) {
         self.scalars.push(Scalar {
             observable,
             value: value.value,

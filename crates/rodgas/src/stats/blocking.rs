@@ -151,13 +151,6 @@ pub struct Level {
     pub stderr: f64,
 }
 
-impl Level {
-    /// The standard error of `stderr`: stderr / sqrt(2 (n - 1)) (FP Eq. 28).
-    pub fn stderr_error(&self) -> f64 {
-        self.stderr / (2.0 * (self.blocks as f64 - 1.0)).sqrt()
-    }
-}
-
 /// Rows of block means (equal-width rows) with their sample counts, merged
 /// pairwise; the level's jackknife error of `f`. Empty rows (count 0) are
 /// left out of each level's jackknife but keep their place in the merging.
@@ -340,7 +333,7 @@ pub fn fit(levels: &[Level], total: f64) -> Option<Fit> {
 
 /// The verdict on one estimate's error.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Check {
+pub struct ErrorBarCheck {
     /// The default blocks are long enough (at least [`LONG_ENOUGH`]
     /// correlation times).
     pub reliable: bool,
@@ -374,7 +367,7 @@ pub fn student_factor(dof: f64) -> f64 {
 /// Check the errors of `levels` (finest first; `block_level` the index of
 /// the default blocks) of a run of length `total` \[time\]; `None` when the
 /// levels cannot be fitted (then the default error stands unchecked).
-pub fn check(levels: &[Level], block_level: usize, total: f64) -> Option<Check> {
+pub fn check(levels: &[Level], block_level: usize, total: f64) -> Option<ErrorBarCheck> {
     let fit = fit(levels, total)?;
     let long = |l: &Level| !fit.at_bound && l.length >= LONG_ENOUGH * fit.tau_high;
     let plateau = levels
@@ -382,7 +375,7 @@ pub fn check(levels: &[Level], block_level: usize, total: f64) -> Option<Check> 
         .position(|l| !fit.at_bound && l.length >= LONG_ENOUGH * fit.tau);
     let default = levels.get(block_level)?;
     if long(default) {
-        return Some(Check {
+        return Some(ErrorBarCheck {
             reliable: true,
             stderr: default.stderr,
             error_blocks: Some(default.blocks),
@@ -406,7 +399,7 @@ pub fn check(levels: &[Level], block_level: usize, total: f64) -> Option<Check> 
             (fit.variance(total).sqrt(), dof.clamp(1.0, most.max(1.0)))
         }
     };
-    Some(Check {
+    Some(ErrorBarCheck {
         reliable: false,
         stderr: plain * student_factor(dof),
         error_blocks: coarser.map(|l| l.blocks),

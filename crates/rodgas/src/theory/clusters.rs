@@ -33,12 +33,6 @@ pub fn cluster_size_pdf_limit(size: usize, threshold: f64, mean_free_path: f64) 
     (1.0 - p) * p.powi(size as i32 - 1)
 }
 
-/// Mean number of rods per cluster [1] in the thermodynamic limit:
-/// e^{c/lambda}.
-pub fn mean_cluster_size_limit(threshold: f64, mean_free_path: f64) -> f64 {
-    (threshold / mean_free_path).exp()
-}
-
 /// Mean cluster size N/<number of clusters> [1] on a ring of N >= 2 rods,
 /// free length F, for 0 <= c < F/N: (1 - c/F)^{-(N-1)}.
 pub fn mean_cluster_size_ring(threshold: f64, n: usize, free_length: f64) -> f64 {

@@ -77,8 +77,7 @@ pub fn summary(p: &Params) -> Vec<TheoryValue> {
     // No stationary state (heating without bound): nothing that depends on T_g.
     let steady = t_g.is_finite();
 
-    if !steady {
-    } else if !collisions_active(p) {
+    if steady && !collisions_active(p) {
         // Free rods: the ideal gas at T_g.
         let ideal = "ideal gas (free rods)";
         push(Observable::Pressure, rho * t_g, ideal, eq);
@@ -87,7 +86,7 @@ pub fn summary(p: &Params) -> Vec<TheoryValue> {
         push(Observable::Compressibility, 1.0 / (rho * t_g), ideal, eq);
         push(Observable::CollisionRate, 0.0, ideal, true);
         push(Observable::CollisionRateFast, 0.0, ideal, true);
-    } else if eq {
+    } else if steady && eq {
         let p_exact = elastic_pressure_finite_n(p);
         let finite_n = "N elastic rods on a ring: T_b (1/L + (N-1)/(L - N sigma)) (Tonks 1936)";
         push(Observable::Pressure, p_exact, finite_n, true);
@@ -116,7 +115,7 @@ pub fn summary(p: &Params) -> Vec<TheoryValue> {
             "elastic rods: (N-1)/F sqrt(T_b/(pi m)) exp(-m u0^2/(4 T_b))",
             true,
         );
-    } else {
+    } else if steady {
         push(
             Observable::Pressure,
             pressure(p),

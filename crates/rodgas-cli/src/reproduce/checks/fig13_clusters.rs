@@ -38,13 +38,6 @@ pub struct ClustersOutcome {
     pub grows: Vec<Check>,
 }
 
-impl Clusters {
-    /// The elastic joined probability p of a pair at threshold c.
-    pub fn elastic_joined(&self, p: &Params) -> f64 {
-        clusters::joined_fraction_ring(self.threshold, p.n, p.free_length())
-    }
-}
-
 impl FigureChecks for Clusters {
     type Outcome = ClustersOutcome;
     const FIGURE: &'static str = "fig13";

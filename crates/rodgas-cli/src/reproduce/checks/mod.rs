@@ -71,7 +71,7 @@ pub const EXACT_ALPHA: f64 = 6.334e-5;
 /// Fewest groups of blocks behind an error that enters a simultaneous
 /// z-score test: with G groups the error is itself uncertain by about
 /// 1/sqrt(2(G-1)) (27% at G = 8).
-pub const MIN_ERROR_GROUPS: f64 = 8.0;
+pub const MIN_GROUPS_FOR_MAX_Z: f64 = 8.0;
 
 /// z beyond which a step against a claimed monotonic trend counts.
 pub const TREND_Z: f64 = 3.0;
@@ -242,7 +242,7 @@ pub fn chi2_check(name: &str, fig: &str, c: (Estimate, f64, usize), note: &str) 
 }
 
 /// A simultaneous exact check of a curve (x, y ± e) against `f` at every
-/// row whose error rests on at least [`MIN_ERROR_GROUPS`] groups of blocks:
+/// row whose error rests on at least [`MIN_GROUPS_FOR_MAX_Z`] groups of blocks:
 /// max |z| against the Bonferroni critical value, i.e. every |z| below the
 /// Student-t quantile (groups - 1 degrees of freedom) of two-sided tail
 /// [`EXACT_ALPHA`]/K over the K rows ([`rodgas::stats::max_z_bonferroni`]).
@@ -259,7 +259,7 @@ pub fn max_z_check(
 ) -> Check {
     let rows: Vec<usize> = (0..x.len())
         .filter(|&i| {
-            groups[i] >= MIN_ERROR_GROUPS && e[i] > 0.0 && e[i].is_finite() && y[i].is_finite()
+            groups[i] >= MIN_GROUPS_FOR_MAX_Z && e[i] > 0.0 && e[i].is_finite() && y[i].is_finite()
         })
         .collect();
     let z: Vec<(f64, u32)> = rows
@@ -283,12 +283,12 @@ pub fn max_z_check(
             )
             .pass(m.pass)
             .note(&format!(
-                "pass: every {row}'s |z| below the Bonferroni critical value, Student t with ν = error groups - 1 at tail {EXACT_ALPHA:.1e}/{} ({:.2} at the worst {row}, ν = {}; largest |z| {:.2}); valid for correlated {row}s, unlike mean z²; {row}s with errors from fewer than {MIN_ERROR_GROUPS} groups of blocks left out; {note}",
+                "pass: every {row}'s |z| below the Bonferroni critical value, Student t with ν = error groups - 1 at tail {EXACT_ALPHA:.1e}/{} ({:.2} at the worst {row}, ν = {}; largest |z| {:.2}); valid for correlated {row}s, unlike mean z²; {row}s with errors from fewer than {MIN_GROUPS_FOR_MAX_Z} groups of blocks left out; {note}",
                 m.count, m.threshold, m.dof, m.max_abs_z
             ))
         }
         None => Check::new(
-            &format!("{name}: no {row} with an error from {MIN_ERROR_GROUPS} groups"),
+            &format!("{name}: no {row} with an error from {MIN_GROUPS_FOR_MAX_Z} groups"),
             fig,
             CheckKind::Exact,
             f64::NAN,

@@ -1,7 +1,9 @@
-//! Runs that survive interruption: one state point driven through
-//! [`rodgas::run::Runner`], with a checkpoint in its run folder every
-//! `--checkpoint-every` of wall-clock time and on SIGINT/SIGTERM, and
-//! `rodgas resume DIR` to take it up again.
+//! The driver of every run the CLI makes (`rodgas run`, each point of
+//! `rodgas sweep`, `rodgas resume`): [`drive`] takes one state point's
+//! [`rodgas::run::Runner`] to its end, with a checkpoint in its run folder
+//! every `--checkpoint-every` of wall-clock time and on SIGINT/SIGTERM, and
+//! writes its results. [`load`] and [`matching_checkpoint`] take a
+//! checkpointed run up again (`rodgas resume DIR`, a re-run sweep).
 //!
 //! In a run folder `DIR`: `checkpoint.rodgas` ([`rodgas::checkpoint`])
 //! while the run is unfinished, written atomically (a `kill -9` loses at
