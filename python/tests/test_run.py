@@ -135,8 +135,8 @@ def test_elastic_exact_checks():
     """Elastic rods in a Kramers bath are an equilibrium hard-rod gas: every
     quantity rodgas.theory marks exact (T_g = T_b, the finite-N pressure
     T_b (1/L + (N-1)/(L - N sigma)), kurtosis 3, energy fluctuation 2/N, the
-    collision rates, ...; sources in theory()[name]["source"], DESIGN.md
-    section 4) must agree with the run: |z| < 5 against the block standard
+    collision rates, ...; sources in theory()[name]["source"], docs/physics.md
+    §4) must agree with the run: |z| < 5 against the block standard
     error, and a relative error below 5% where the value is not 0. Fixed seed."""
     point = dict(n=40, length=40, restitution=1.0, warmup=100, time=4000, seed=3, observers="none")
     res = rodgas.run(**point)

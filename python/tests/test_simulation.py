@@ -57,7 +57,7 @@ def test_same_seed_same_trajectory_bit_for_bit():
 
 def test_elastic_rods_equilibrate_at_the_bath_temperature():
     """Elastic rods (r = 1) in a Kramers bath are an equilibrium hard-rod
-    gas, so T_g = m <v^2> = T_b exactly (DESIGN.md section 4; paper Eq. (Tg)
+    gas, so T_g = m <v^2> = T_b exactly (docs/physics.md §4; paper Eq. (Tg)
     at r = 1). Fixed seed; 32 block means give the standard error; the
     check is |z| < 5 and a relative error below 5%."""
     sim = rodgas.Simulation(n=40, length=40, restitution=1.0, bath_temperature=1.0, seed=11)

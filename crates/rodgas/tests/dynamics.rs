@@ -2,7 +2,7 @@
 //! function F(k,t) with the collective diffusion D(k), Lebowitz–Percus'
 //! tagged-rod diffusion without bath, and the centre-of-mass frame.
 //!
-//! Tier 1 (STYLE.md): each estimator against the naive O(T^2) sum over
+//! Tier 1 (docs/testing.md): each estimator against the naive O(T^2) sum over
 //! all pairs of samples on seeded synthetic data. Tier 3: the exact
 //! results (free-rod VACF, elastic overdamped D = D0/S(0), Lebowitz–Percus
 //! D_coll, the Kramers bath's centre of mass) with fixed seeds, z-scores

@@ -102,7 +102,7 @@ fn one_rod_msd_is_ornstein_uhlenbeck() {
 // ---------------------------------------------------------------- N = 2
 
 /// Two elastic rods in the bath on a ring of L = 2: the exact canonical
-/// results for N rods on a ring with N = 2 (DESIGN §4): T_g = T_b,
+/// results for N rods on a ring with N = 2 (docs/physics.md §4): T_g = T_b,
 /// P = T_b (1/L + (N - 1)/(L - N sigma)) (configurational integral
 /// L F^{N-1}/(N-1)!), collision rate M_c/(N t) = (N - 1)/F sqrt(T_b/(pi m))
 /// (contact density of a gap times the mean approach speed).
@@ -358,7 +358,7 @@ fn inelastic_limit_runs_stay_sane() {
 
 /// With the guard, r = 0 is a meaningful state point: its observables do
 /// not depend on the guard's contact time t_c over a factor of 100 around
-/// the default (the property DESIGN §3 asks of the guard): T_g, P and the
+/// the default (the property docs/physics.md §2 asks of the guard): T_g, P and the
 /// rate of fast collisions (approach speed above 1e-3 sqrt(T_b/m)) agree
 /// within their errors (combined z < 6, 3% relative).
 #[test]
@@ -765,7 +765,7 @@ fn bath_step_far_above_tau_c_stays_exact() {
 
 /// The densest packings: rho sigma = 0.99 and 0.999 of elastic rods start
 /// (an exact equilibrium placement), run, and have the exact pressure of N
-/// elastic rods on a ring, T_b (1/L + (N - 1)/(L - N sigma)) (DESIGN §4;
+/// elastic rods on a ring, T_b (1/L + (N - 1)/(L - N sigma)) (docs/physics.md §4;
 /// Tonks' P = rho T/(1 - rho sigma) up to 1/N), and T_g = T_b. For
 /// elastic rods the canonical state is stationary under the scheme for any
 /// step (free ghosts stay uniform, their velocities exact OU), so a step of

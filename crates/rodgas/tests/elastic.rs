@@ -1,5 +1,5 @@
-//! Tier 3 of STYLE.md: elastic rods in a bath form an equilibrium hard-rod
-//! gas, whose properties are known exactly (DESIGN §4). Fixed seeds; each
+//! Tier 3 of docs/testing.md: elastic rods in a bath form an equilibrium hard-rod
+//! gas, whose properties are known exactly (docs/physics.md §4). Fixed seeds; each
 //! check is a z-score against the block-averaged standard error plus a
 //! relative bound.
 
@@ -11,7 +11,7 @@ use rodgas::{run, BathKind, Controls, Estimate, Params};
 mod physics;
 use physics::{assert_close, scalars};
 
-/// Exact results for N elastic rods on a ring at temperature T (DESIGN §4):
+/// Exact results for N elastic rods on a ring at temperature T (docs/physics.md §4):
 /// P = T (1/L + (N-1)/(L - N sigma)) from the configurational integral
 /// L F^{N-1}/(N-1)!; `collision_rate` (each collision once, M_c/(N t_obs):
 /// the rate of one neighbour pair) (N-1)/F sqrt(T/(pi m)) (contact density

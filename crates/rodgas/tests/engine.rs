@@ -1,4 +1,4 @@
-//! Tier 2 of STYLE.md: exact invariants of the engine on random states, the
+//! Tier 2 of docs/testing.md: exact invariants of the engine on random states, the
 //! fast queue against the plain reference, determinism.
 
 mod common;
@@ -102,7 +102,7 @@ fn two_rod_head_on_collision_time() {
     assert!((st.x[0] - 0.5).abs() < 1e-14 && (st.x[1] - 2.5).abs() < 1e-14);
 }
 
-/// Under friction the contact time is t* = -ln(1 - gamma g/u)/gamma (DESIGN §2).
+/// Under friction the contact time is t* = -ln(1 - gamma g/u)/gamma (docs/physics.md §2).
 #[test]
 fn contact_time_under_friction() {
     let gamma = 0.5;

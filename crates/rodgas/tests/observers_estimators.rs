@@ -1,4 +1,4 @@
-//! Tier 1 of STYLE.md: every observer's estimator against a naive reference
+//! Tier 1 of docs/testing.md: every observer's estimator against a naive reference
 //! on seeded synthetic data (no engine): NUFFT S(k) vs the direct sum, S_v
 //! FFT vs the direct sum, multiple-tau MSD vs the O(T^2) sum over origins,
 //! histograms vs direct counts, block errors vs a direct computation.

@@ -1,7 +1,7 @@
-//! Tier 3 of STYLE.md for the observers: runs of the real engine with fixed
+//! Tier 3 of docs/testing.md for the observers: runs of the real engine with fixed
 //! seeds, checked against closed forms with a z-score against the measured
 //! (block) standard error plus a relative bound. Elastic rods in a Kramers
-//! bath are an equilibrium hard-rod gas (DESIGN §4), free rods are
+//! bath are an equilibrium hard-rod gas (docs/physics.md §4), free rods are
 //! independent Ornstein-Uhlenbeck particles. The closed forms are written
 //! here, independently of `theory.rs`.
 //!
@@ -120,7 +120,7 @@ fn finite_n_structure_factor(n_rods: usize, length: f64, sigma: f64, mode: usize
 }
 
 /// Bin average over [a, b] of the pdf of one gap g = dx - sigma of N rods
-/// on a ring, (N-1)/F (1 - g/F)^{N-2} (DESIGN §4: the gaps are a uniform
+/// on a ring, (N-1)/F (1 - g/F)^{N-2} (docs/physics.md §4: the gaps are a uniform
 /// partition of F into N parts).
 fn finite_n_spacing_bin(n: usize, free: f64, a: f64, b: f64) -> f64 {
     let cdf_c = |g: f64| (1.0 - (g / free).clamp(0.0, 1.0)).powi(n as i32 - 1);
@@ -305,7 +305,7 @@ fn elastic_small_system_matches_exact_hard_rod_forms() {
 }
 
 /// Free rods: independent Ornstein-Uhlenbeck particles, R(t) = 2 (T_b/(m
-/// gamma)) (t - (1 - e^{-gamma t})/gamma) (DESIGN §4), at every lag whose
+/// gamma)) (t - (1 - e^{-gamma t})/gamma) (docs/physics.md §4), at every lag whose
 /// error is well determined. The scheme's O(gamma dt) ~ 1e-3 deviation is
 /// below the errors.
 ///

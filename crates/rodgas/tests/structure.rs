@@ -2,12 +2,12 @@
 //! its Fourier transform, the Ornstein–Zernike and power-law fits, the
 //! cluster finder and the trajectory window.
 //!
-//! Tiers of STYLE.md: the closed forms against independent evaluations
+//! Tiers of docs/testing.md: the closed forms against independent evaluations
 //! (full sums, Percus' S(k), normalisation); the estimators against naive
 //! references on seeded configurations (all N^2 pairs, the direct density
 //! modes, hand-built clusters, synthetic curves of known parameters); and
 //! fixed-seed runs of elastic rods, an exact equilibrium hard-rod gas
-//! (DESIGN §4), against the exact finite-N forms with z-scores against the
+//! (docs/physics.md §4), against the exact finite-N forms with z-scores against the
 //! block errors plus a relative bound.
 
 // Reference computations index several parallel arrays by bin.

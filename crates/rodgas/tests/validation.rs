@@ -53,7 +53,7 @@ fn fit_line(x: &[f64], y: &[Estimate]) -> (f64, f64, f64) {
 
 /// dt convergence: T_g and P at several bath steps, extrapolated linearly to
 /// dt -> 0; the default step's systematic error must be below its own
-/// statistical error (DESIGN §2).
+/// statistical error (docs/physics.md §2).
 #[test]
 #[ignore]
 fn dt_convergence_at_collapse_point() {

@@ -1,4 +1,4 @@
-//! The state points behind the paper's figures (DESIGN §5), per preset.
+//! The state points behind the paper's figures (docs/physics.md §5), per preset.
 //!
 //! Every point has the paper's common parameters ([`paper`]), in groups:
 //! - [`Group::Density`] (Figs. 1–3): L = 40, N over rho sigma from 0.02 to

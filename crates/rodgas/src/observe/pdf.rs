@@ -1,4 +1,4 @@
-//! Distributions (DESIGN §3): the velocity pdf P(v) with its moments, the
+//! Distributions (docs/physics.md §3): the velocity pdf P(v) with its moments, the
 //! spacing pdf P(dx) and the pdf of the times between successive collisions
 //! of one rod. Each is a [`BlockedHistogram`]: a density per block of the
 //! run, reported as the mean over blocks with its standard error; entries

@@ -1,4 +1,4 @@
-//! Structure factors (DESIGN §3): the static structure factor
+//! Structure factors (docs/physics.md §3): the static structure factor
 //! S(k) = <|sum_j e^{i k x_j}|^2>/N at k = 2 pi n/L, and the velocity
 //! structure function S_v(k) = <|v~(k)|^2> over rod labels,
 //! v~(k) = N^{-1/2} sum_j v_j e^{-i k j}, k = 2 pi n/N.

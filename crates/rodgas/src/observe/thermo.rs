@@ -1,4 +1,4 @@
-//! The scalar thermodynamics of DESIGN §3: temperature, pressure (kinetic
+//! The scalar thermodynamics of docs/physics.md §3: temperature, pressure (kinetic
 //! and collisional), collision rates, kurtosis and energy fluctuation.
 
 use super::{Layout, Observer, StepInfo};

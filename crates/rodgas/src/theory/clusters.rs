@@ -1,5 +1,5 @@
 //! Clusters of elastic hard rods: rods joined by gaps below a threshold c
-//! (the gap of a pair is x_i - x_{i-1} - sigma, DESIGN §3), maximal runs of
+//! (the gap of a pair is x_i - x_{i-1} - sigma, docs/physics.md §3), maximal runs of
 //! joined rods being clusters (single rods are clusters of size 1).
 //!
 //! - **Thermodynamic limit** (Tonks 1936): the gaps are independent
@@ -8,7 +8,7 @@
 //!   P(s) = (1 - p) p^{s-1} (the fraction of clusters with s rods), with
 //!   mean 1/(1 - p) = e^{c/lambda}.
 //! - **N rods on a ring** (gaps a uniform partition of F = L - N sigma,
-//!   DESIGN §4): one gap exceeds c with probability (1 - c/F)^{N-1}, so the
+//!   docs/physics.md §4): one gap exceeds c with probability (1 - c/F)^{N-1}, so the
 //!   mean number of clusters is N (1 - c/F)^{N-1} (for c < F/N, where not
 //!   every pair can be joined) and the mean cluster size N/<clusters> is
 //!   (1 - c/F)^{-(N-1)}.

@@ -29,7 +29,7 @@ pub fn collision_rate_estimate(p: &Params) -> f64 {
 
 /// Exact collision rate per rod of N elastic rods at T_b on a ring
 /// [1/time] (total collisions per unit time divided by N, each collision
-/// counted once, the estimator `collision_rate` of DESIGN §3):
+/// counted once, the estimator `collision_rate` of docs/physics.md §3):
 ///
 /// (N - 1)/F * sqrt(T_b/(pi m)).
 ///
@@ -45,7 +45,7 @@ pub fn elastic_collision_rate(p: &Params) -> f64 {
 /// Exact rate per rod of elastic collisions with approach speed above
 /// `speed` [1/time]: (N - 1)/F * sqrt(T_b/(pi m)) * exp(-m speed^2/(4 T_b)),
 /// since the contact flux of approach speed u is u p(u), u ~ N(0, 2 T_b/m).
-/// This is the guard-independent `collision_rate_fast` of DESIGN §3 with
+/// This is the guard-independent `collision_rate_fast` of docs/physics.md §3 with
 /// speed = FAST_COLLISION_SPEED sqrt(T_b/m).
 pub fn elastic_collision_rate_above(p: &Params, speed: f64) -> f64 {
     if !collisions_active(p) || p.bath_temperature == 0.0 {

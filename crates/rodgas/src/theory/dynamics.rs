@@ -31,7 +31,7 @@ fn ou_shape(x: f64) -> f64 {
 /// R(t) = 2 (T/(m rate)) (t - (1 - e^{-rate t})/rate).
 ///
 /// This is the exact Ornstein-Uhlenbeck (Kramers, rate = gamma) result
-/// (DESIGN §4; Uhlenbeck & Ornstein, Phys. Rev. 36, 823 (1930)) and also the
+/// (docs/physics.md §4; Uhlenbeck & Ornstein, Phys. Rev. 36, 823 (1930)) and also the
 /// Andersen one (rate = nu: velocities decorrelate by Poisson redraws).
 /// Written as 2 (T/m) t^2 phi(rate t), stable for small rate t; rate = 0
 /// gives the ballistic T t^2/m.
@@ -50,7 +50,7 @@ pub fn velocity_relaxation_rate(p: &Params) -> Option<f64> {
     Bath::of(p).relaxation_rate()
 }
 
-/// MSD of free (non-colliding) rods at T_b [length^2], DESIGN §4:
+/// MSD of free (non-colliding) rods at T_b [length^2], docs/physics.md §4:
 /// R(t) = 2 (T_b/(m gamma)) (t - (1 - e^{-gamma t})/gamma) (exact
 /// Ornstein-Uhlenbeck; paper §V.B, Fig. 10 circles); see
 /// [`msd_ornstein_uhlenbeck`]. Andersen: gamma -> nu. Kicks: NaN (the

@@ -18,7 +18,7 @@ pub fn energy_fluctuation_independent(n: usize, kurtosis: f64) -> f64 {
 
 /// Velocity structure function of elastic rods, S_v(k) = T_b/m for every k
 /// [length^2/time^2]: independent Maxwellian velocities, v~(k) =
-/// N^{-1/2} sum_j v_j e^{-ikj} (DESIGN §3).
+/// N^{-1/2} sum_j v_j e^{-ikj} (docs/physics.md §3).
 pub fn velocity_structure_elastic(temperature: f64, mass: f64) -> f64 {
     temperature / mass
 }
@@ -140,7 +140,7 @@ fn gap_survival(g: f64, n: usize, free_length: f64) -> f64 {
 /// g = dx - sigma, P(dx) = (N - 1)/F (1 - g/F)^{N-2} for g in [0, F], 0
 /// outside. The N gaps are a uniform partition of the free length F
 /// (Dirichlet(1, ..., 1), from the configurational integral L F^{N-1}/(N-1)!;
-/// DESIGN §4), so one gap is F times a Beta(1, N - 1) variable. Mean
+/// docs/physics.md §4), so one gap is F times a Beta(1, N - 1) variable. Mean
 /// lambda = F/N; tends to [`spacing_pdf_limit`] as N -> inf at fixed
 /// lambda. N = 1 (one gap equal to F, a delta): 0 everywhere, use
 /// [`spacing_pdf_finite_bin`].

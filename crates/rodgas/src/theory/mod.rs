@@ -1,4 +1,4 @@
-//! Closed forms: theory overlays and test targets (DESIGN §4).
+//! Closed forms: theory overlays and test targets (docs/physics.md §4).
 //!
 //! Every function is pure (no I/O) and documents its formula, its units and
 //! its source. "The paper" is Cecconi, Diotallevi, Marini Bettolo Marconi &

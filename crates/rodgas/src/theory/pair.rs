@@ -1,5 +1,5 @@
 //! Pair correlation g(x) of elastic hard rods and the structure factor it
-//! implies (paper §IV.E; DESIGN §4).
+//! implies (paper §IV.E; docs/physics.md §4).
 //!
 //! In one dimension the pair correlation of hard rods is the sum of the
 //! distance distributions of the n-th neighbours (Salsburg, Zwanzig &
@@ -14,7 +14,7 @@
 //!   mean lambda = (1 - rho sigma)/rho): f_n(x) = Gamma(n, lambda) density at
 //!   y = x - n sigma, y^{n-1} e^{-y/lambda}/(lambda^n (n-1)!); rho' = rho;
 //! - **N rods on a ring** (the N gaps are a uniform partition of the free
-//!   length F = L - N sigma, DESIGN §4): the sum of n of them is F times a
+//!   length F = L - N sigma, docs/physics.md §4): the sum of n of them is F times a
 //!   Beta(n, N - n) variable, f_n(x) = Beta(n, N - n) density at
 //!   u = (x - n sigma)/F, divided by F, n = 1..N-1; rho' = (N - 1)/L, so
 //!   that g averages to 1 over the ring and tends to 1 at large x.

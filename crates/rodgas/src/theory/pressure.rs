@@ -54,7 +54,7 @@ pub fn tonks_pressure(n: usize, length: f64, sigma: f64, temperature: f64) -> f6
 ///
 /// From the canonical configurational integral Z = L F^{N-1}/(N-1)!,
 /// F = L - N sigma (one rod's position times the uniform partition of F into
-/// N gaps), P = T d ln Z/dL (DESIGN §4; Tonks, Phys. Rev. 50, 955 (1936) for
+/// N gaps), P = T d ln Z/dL (docs/physics.md §4; Tonks, Phys. Rev. 50, 955 (1936) for
 /// the method). It equals the virial pressure the simulation measures; it
 /// tends to [`tonks_pressure`] as N grows (they differ by 0.5% at N = L = 40,
 /// sigma = 0.2). Free rods (or N = 1): N T_b/L.

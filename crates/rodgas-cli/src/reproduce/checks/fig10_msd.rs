@@ -74,7 +74,7 @@ pub struct MsdOutcome {
 /// The time L^2/(4 pi^2 D) in which the slowest density mode of the ring,
 /// k = 2 pi/L, relaxes, D = D0/S(0) the collective diffusion constant of
 /// the elastic gas (D0 = T_b/(m gamma), S(0) = (1 - rho sigma)^2 from
-/// Percus; DESIGN §4 and paper Appendix A). Beyond a fraction of it the
+/// Percus; docs/physics.md §4 and paper Appendix A). Beyond a fraction of it the
 /// finite ring is felt: a tagged rod's R(t) crosses over from single-file
 /// sub-diffusion to the centre-of-mass diffusion 2 D0 t/N.
 pub fn ring_time(p: &Params) -> f64 {

@@ -4,7 +4,7 @@
 //! `observers.trajectory_*`). The picture shows neighbours moving together
 //! in the inelastic gas; its checks read that from the same window: the
 //! correlation of neighbouring rods' velocities, <v_i v_{i+1}>/<v^2>, is 0
-//! for elastic rods (independent Maxwellians, DESIGN §4) and positive for
+//! for elastic rods (independent Maxwellians, docs/physics.md §4) and positive for
 //! r < 1 (the velocity correlations of the paper's §IV.C).
 
 use super::{exact, exceeds, Check, Checked, FigureChecks};

@@ -8,7 +8,7 @@
 //! the measurement and word the caption from these outcomes.
 //!
 //! "exact" checks are closed forms that hold exactly for elastic rods in a
-//! bath (an equilibrium hard-rod gas, DESIGN §4); "approximate" ones test
+//! bath (an equilibrium hard-rod gas, docs/physics.md §4); "approximate" ones test
 //! the paper's mean-field formulas and qualitative claims, which are
 //! expected to hold only roughly.
 
