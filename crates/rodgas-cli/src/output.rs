@@ -181,3 +181,28 @@ pub fn unreliable_warning(summary: &Summary) -> Option<String> {
         sig3(need),
     ))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Both collision rates carry the unit "1/time (per rod)" (collision_rate's
+    /// is pinned by the golden files), so the printed label says which
+    /// count each is: M_c/(N t) for collision_rate and collision_rate_fast,
+    /// 2 M_c/(N t) for rod_collision_rate, as their meanings do.
+    #[test]
+    fn the_collision_rate_labels_say_what_they_count() {
+        for o in [Observable::CollisionRate, Observable::CollisionRateFast] {
+            let label = unit_label(o.name(), o.unit());
+            assert!(label.ends_with("each collision once: M_c/(N t)"), "{o}: {label}");
+        }
+        let rod = Observable::RodCollisionRate;
+        let label = unit_label(rod.name(), rod.unit());
+        assert!(label.ends_with("collisions of one rod: 2 M_c/(N t)"), "{label}");
+        assert!(Observable::CollisionRate.meaning().contains("M_c/(N t_obs)"));
+        assert!(rod.meaning().contains("2 M_c/(N t_obs)"));
+        assert!(rod.meaning().contains("twice collision_rate"));
+        let t = Observable::Temperature;
+        assert_eq!(unit_label(t.name(), t.unit()), t.unit());
+    }
+}
