@@ -194,12 +194,20 @@ mod tests {
     fn the_collision_rate_labels_say_what_they_count() {
         for o in [Observable::CollisionRate, Observable::CollisionRateFast] {
             let label = unit_label(o.name(), o.unit());
-            assert!(label.ends_with("each collision once: M_c/(N t)"), "{o}: {label}");
+            assert!(
+                label.ends_with("each collision once: M_c/(N t)"),
+                "{o}: {label}"
+            );
         }
         let rod = Observable::RodCollisionRate;
         let label = unit_label(rod.name(), rod.unit());
-        assert!(label.ends_with("collisions of one rod: 2 M_c/(N t)"), "{label}");
-        assert!(Observable::CollisionRate.meaning().contains("M_c/(N t_obs)"));
+        assert!(
+            label.ends_with("collisions of one rod: 2 M_c/(N t)"),
+            "{label}"
+        );
+        assert!(Observable::CollisionRate
+            .meaning()
+            .contains("M_c/(N t_obs)"));
         assert!(rod.meaning().contains("2 M_c/(N t_obs)"));
         assert!(rod.meaning().contains("twice collision_rate"));
         let t = Observable::Temperature;
