@@ -1,7 +1,7 @@
 //! The in-step event queue. The engine uses [`BucketQueue`], a calendar
 //! queue with lazy invalidation, behind the [`EventQueue`] trait; the
 //! reference queues the tests and benchmarks compare it against (a sorted
-//! Vec, a binary heap, a tournament tree) live in [`reference`].
+//! Vec, a binary heap, a tournament tree) live in [`reference`](mod@reference).
 //!
 //! An [`Event`] is 16 bytes of plain integers ordered lexicographically:
 //! the bits of its (non-negative) time key, which order like the keys

@@ -33,7 +33,7 @@
 //! assert!((theory::pressure(&elastic) - 40.0 / 32.0).abs() < 1e-14);
 //! ```
 //!
-//! Layout: [`temperature`] (Eq. (Tg)), [`pressure`] (equation of state,
+//! Layout: [`temperature`] (Eq. (Tg)), [`pressure`](mod@pressure) (equation of state,
 //! compressibility), [`collisions`] (rates, collision-time law),
 //! [`hard_rods`] (velocities, S(k), spacings), [`dynamics`] (MSDs),
 //! `summary` (the list `rodgas theory` prints). Every function is

@@ -27,7 +27,7 @@ pub struct ClusterCurve {
 
 pub struct Clusters {
     pub curves: Vec<ClusterCurve>,
-    /// The gap threshold c [length].
+    /// The gap threshold c \[length\].
     pub threshold: f64,
 }
 
