@@ -3,7 +3,7 @@
 //! (summary.json, NAME.csv, NAME.npy) is written by `rodgas::results`.
 
 use rodgas::budget::sig3;
-use rodgas::results::{ObservableEntry, Summary};
+use rodgas::results::{Observable, ObservableEntry, Summary};
 use rodgas::stats::blocking::LONG_ENOUGH;
 use rodgas::Params;
 use std::fmt::Write as _;
@@ -112,12 +112,29 @@ pub fn render(summary: &Summary) -> String {
     for (name, o) in summary.observables.iter() {
         let (m, e) = fmt_estimate(o.mean, o.stderr);
         let mark = if o.is_unreliable() { "  *" } else { "" };
-        let _ = writeln!(s, "{name:w$}  {m:>14} ± {e:<12}  {}{mark}", o.unit);
+        let unit = unit_label(name, &o.unit);
+        let _ = writeln!(s, "{name:w$}  {m:>14} ± {e:<12}  {unit}{mark}");
     }
     if let Some(w) = unreliable_warning(summary) {
         let _ = writeln!(s, "\n{w}");
     }
     s
+}
+
+/// The unit column of [`render`]: the unit, and for the collision rates
+/// which count they are, since both carry "1/time (per rod)":
+/// `collision_rate` (and `_fast`) counts each collision once, M_c/(N t),
+/// `rod_collision_rate` the collisions of one rod, 2 M_c/(N t).
+fn unit_label(name: &str, unit: &str) -> String {
+    match Observable::from_name(name) {
+        Some(Observable::CollisionRate | Observable::CollisionRateFast) => {
+            format!("{unit}, each collision once: M_c/(N t)")
+        }
+        Some(Observable::RodCollisionRate) => {
+            format!("{unit}, collisions of one rod: 2 M_c/(N t)")
+        }
+        _ => unit.to_string(),
+    }
 }
 
 /// x rounded up to 3 significant digits (a length that is at least x).
@@ -163,4 +180,37 @@ pub fn unreliable_warning(summary: &Summary) -> Option<String> {
         if at_bound { "well over " } else { "" },
         sig3(need),
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Both collision rates carry the unit "1/time (per rod)" (collision_rate's
+    /// is pinned by the golden files), so the printed label says which
+    /// count each is: M_c/(N t) for collision_rate and collision_rate_fast,
+    /// 2 M_c/(N t) for rod_collision_rate, as their meanings do.
+    #[test]
+    fn the_collision_rate_labels_say_what_they_count() {
+        for o in [Observable::CollisionRate, Observable::CollisionRateFast] {
+            let label = unit_label(o.name(), o.unit());
+            assert!(
+                label.ends_with("each collision once: M_c/(N t)"),
+                "{o}: {label}"
+            );
+        }
+        let rod = Observable::RodCollisionRate;
+        let label = unit_label(rod.name(), rod.unit());
+        assert!(
+            label.ends_with("collisions of one rod: 2 M_c/(N t)"),
+            "{label}"
+        );
+        assert!(Observable::CollisionRate
+            .meaning()
+            .contains("M_c/(N t_obs)"));
+        assert!(rod.meaning().contains("2 M_c/(N t_obs)"));
+        assert!(rod.meaning().contains("twice collision_rate"));
+        let t = Observable::Temperature;
+        assert_eq!(unit_label(t.name(), t.unit()), t.unit());
+    }
 }

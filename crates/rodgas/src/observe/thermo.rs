@@ -1,4 +1,4 @@
-//! The scalar thermodynamics of DESIGN §3: temperature, pressure (kinetic
+//! The scalar thermodynamics of docs/physics.md §3: temperature, pressure (kinetic
 //! and collisional), collision rates, kurtosis and energy fluctuation.
 
 use super::{Context, Describe, MemoryTerm, NoOptions, Switch};
@@ -7,7 +7,7 @@ use crate::observables::Observable;
 use crate::params::Params;
 use crate::report::Report;
 use crate::state::State;
-use crate::stats::{BlockAverager, Check, Checked, Estimate};
+use crate::stats::{BlockAverager, CheckedEstimate, ErrorBarCheck, Estimate};
 
 // Series sampled once per bath step.
 const T_TIME: usize = 0; // kinetic_integral / (N dt) = time average of m v^2 over the step
@@ -112,9 +112,9 @@ impl Observer for Thermo {
         let (v, check) = (rate.value, rate.check);
         r.push_checked(
             Observable::RodCollisionRate,
-            Checked {
+            CheckedEstimate {
                 value: Estimate::new(2.0 * v.mean, 2.0 * v.stderr),
-                check: check.map(|c| Check {
+                check: check.map(|c| ErrorBarCheck {
                     stderr: 2.0 * c.stderr,
                     ..c
                 }),

@@ -11,7 +11,7 @@ pub use self::csv::{fmt_csv, table_csv};
 pub use npy::{parse_npy_header, table_npy};
 
 use crate::observables::{Observable, TableKind};
-use crate::stats::{Check, Checked, Estimate};
+use crate::stats::{CheckedEstimate, ErrorBarCheck, Estimate};
 
 /// One column of a table: name, unit and values.
 #[derive(Debug, Clone, PartialEq)]
@@ -89,7 +89,7 @@ pub struct Scalar {
     pub observable: Observable,
     pub value: Estimate,
     /// The blocking analysis of its error, where there is one.
-    pub check: Option<Check>,
+    pub check: Option<ErrorBarCheck>,
 }
 
 /// What an observer reports: scalars with standard errors and tables.
@@ -110,7 +110,7 @@ impl Report {
     }
 
     /// Add a scalar with the blocking analysis of its error.
-    pub fn push_checked(&mut self, observable: Observable, value: Checked) {
+    pub fn push_checked(&mut self, observable: Observable, value: CheckedEstimate) {
         self.scalars.push(Scalar {
             observable,
             value: value.value,

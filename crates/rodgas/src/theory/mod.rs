@@ -1,4 +1,4 @@
-//! Closed forms: theory overlays and test targets (DESIGN §4).
+//! Closed forms: theory overlays and test targets (docs/physics.md §4).
 //!
 //! Every function is pure (no I/O) and documents its formula, its units and
 //! its source. "The paper" is Cecconi, Diotallevi, Marini Bettolo Marconi &
@@ -33,7 +33,7 @@
 //! assert!((theory::pressure(&elastic) - 40.0 / 32.0).abs() < 1e-14);
 //! ```
 //!
-//! Layout: [`temperature`] (Eq. (Tg)), [`pressure`] (equation of state,
+//! Layout: [`temperature`] (Eq. (Tg)), [`pressure`](mod@pressure) (equation of state,
 //! compressibility), [`collisions`] (rates, collision-time law),
 //! [`hard_rods`] (velocities, S(k), spacings), [`dynamics`] (MSDs),
 //! `summary` (the list `rodgas theory` prints). Every function is

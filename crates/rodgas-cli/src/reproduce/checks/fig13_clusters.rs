@@ -27,7 +27,7 @@ pub struct ClusterCurve {
 
 pub struct Clusters {
     pub curves: Vec<ClusterCurve>,
-    /// The gap threshold c [length].
+    /// The gap threshold c \[length\].
     pub threshold: f64,
 }
 
@@ -36,13 +36,6 @@ pub struct ClustersOutcome {
     pub elastic: Vec<Check>,
     /// The mean cluster size grows as r falls.
     pub grows: Vec<Check>,
-}
-
-impl Clusters {
-    /// The elastic joined probability p of a pair at threshold c.
-    pub fn elastic_joined(&self, p: &Params) -> f64 {
-        clusters::joined_fraction_ring(self.threshold, p.n, p.free_length())
-    }
 }
 
 impl FigureChecks for Clusters {
