@@ -20,26 +20,33 @@
 //! - `pressure_com_frame` = rho m <c^2> + (sigma/(L t_obs)) sum of impulses
 //!   (the collisional part depends on relative velocities only, so it is
 //!   the lab-frame `pressure_collisional`), and `pressure_kinetic_com_frame`;
-//! - table `velocity_pdf_com_frame`: P(c) with the Gaussian of the same
-//!   variance, as [`super::VelocityPdf`] does in the lab frame.
+//! - table `velocity_pdf_com_frame`: P(c) with the Gaussian of mean 0 and
+//!   variance <c^2>, as [`super::VelocityPdf`] does in the lab frame.
+//!
+//! The snapshot columns and the estimators are Thermo's
+//! ([`super::thermo::kinetic_snapshot`], [`super::thermo::KineticColumns`])
+//! and the table is the velocity pdf's ([`super::pdf::velocity_pdf_table`]),
+//! applied to the c_i.
 //!
 //! S_v(k) needs no frame: v~(k) at k = 2 pi n/N, n != 0, does not change
 //! when the same V is subtracted from every v_j.
 
-use super::pdf::bin_average;
+use super::pdf::velocity_pdf_table;
+use super::thermo::{kinetic_snapshot, KineticColumns};
 use super::{Layout, Observer, StepInfo};
 use crate::params::Params;
-use crate::results::{Observable, Report, Table, TableKind};
+use crate::results::{Observable, Report, TableKind};
 use crate::state::State;
 use crate::stats::{BlockAverager, BlockedHistogram};
 
-const C2: usize = 0; // (1/N) sum c^2
-const C4: usize = 1; // (1/N) sum c^4
-const E: usize = 2; // E' = m sum c^2 / 2
-const E2: usize = 3; // E'^2
+const C2: usize = 0; // kinetic snapshot: (1/N) sum c^2, (1/N) sum c^4, E', E'^2
 const V2: usize = 4; // V^2
 const IMPULSE_RATE: usize = 5; // sum of impulses / dt
 const WIDTH: usize = 6;
+const KINETIC: KineticColumns = KineticColumns {
+    first: C2,
+    impulse_rate: IMPULSE_RATE,
+};
 
 /// Centre-of-mass frame scalars and P(c) (see the module documentation).
 #[derive(Debug, Clone)]
@@ -84,24 +91,18 @@ impl Observer for ComFrame {
     fn observe(&mut self, state: &State, step: &StepInfo) {
         let n = state.n() as f64;
         let vcm = peculiar_velocities(&state.v, &mut self.peculiar);
+        // Summed in rod order, one chain per sum.
         let (mut s2, mut s4) = (0.0, 0.0);
         for &c in &self.peculiar {
             let c2 = c * c;
             s2 += c2;
             s4 += c2 * c2;
         }
-        let e = 0.5 * state.mass * s2;
+        let [c2, c4, e, e2] = kinetic_snapshot(s2, s4, n, state.mass);
         self.blocks.push(
             step.block,
             step.step,
-            &[
-                s2 / n,
-                s4 / n,
-                e,
-                e * e,
-                vcm * vcm,
-                step.impulse_sum / step.dt,
-            ],
+            &[c2, c4, e, e2, vcm * vcm, step.impulse_sum / step.dt],
         );
         if step.step.is_multiple_of(self.every) {
             for &c in &self.peculiar {
@@ -111,50 +112,32 @@ impl Observer for ComFrame {
     }
 
     fn report(&self, p: &Params, _layout: &Layout) -> Report {
-        let (rho, mass, n) = (p.density(), p.mass, p.n as f64);
-        let coll = p.sigma / p.length;
+        let (mass, n) = (p.mass, p.n as f64);
         let b = &self.blocks;
+        let kinetic = KINETIC.estimates(b, p);
         let mut r = Report::default();
-        r.push_checked(
-            Observable::TemperatureComFrame,
-            b.jackknife_checked(|m| mass * m[C2]),
-        );
+        r.push_checked(Observable::TemperatureComFrame, kinetic.temperature);
         r.push_checked(
             Observable::CentreOfMassTemperature,
             b.jackknife_checked(|m| n * mass * m[V2]),
         );
-        r.push_checked(
-            Observable::PressureComFrame,
-            b.jackknife_checked(|m| rho * mass * m[C2] + coll * m[IMPULSE_RATE]),
-        );
+        r.push_checked(Observable::PressureComFrame, kinetic.pressure);
         r.push_checked(
             Observable::PressureKineticComFrame,
-            b.jackknife_checked(|m| rho * mass * m[C2]),
+            kinetic.pressure_kinetic,
         );
-        r.push_checked(
-            Observable::KurtosisComFrame,
-            b.jackknife_checked(|m| m[C4] / (m[C2] * m[C2])),
-        );
+        r.push_checked(Observable::KurtosisComFrame, kinetic.kurtosis);
         r.push_checked(
             Observable::EnergyFluctuationComFrame,
-            b.jackknife_checked(|m| (m[E2] - m[E] * m[E]) / (m[E] * m[E])),
+            kinetic.energy_fluctuation,
         );
-        let d = self.hist.finish();
-        let var = b.mean(C2).mean;
-        let w = 2.0 * self.max_speed / d.centers.len() as f64;
-        let norm = 1.0 / (2.0 * std::f64::consts::PI * var).sqrt();
-        let gaussian = d
-            .centers
-            .iter()
-            .map(|&c| {
-                bin_average(c - 0.5 * w, c + 0.5 * w, |v| {
-                    norm * (-v * v / (2.0 * var)).exp()
-                })
-            })
-            .collect();
-        r.push_table(Table::new(
+        // P(c): the Gaussian of mean 0 and variance <c^2>.
+        r.push_table(velocity_pdf_table(
             TableKind::VelocityPdfComFrame,
-            vec![d.centers, d.density, d.stderr, gaussian],
+            &self.hist,
+            self.max_speed,
+            0.0,
+            b.mean(C2).mean,
         ));
         r
     }

@@ -1,34 +1,48 @@
 //! An exact multiple-tau time correlator with block-resolved sums, shared
-//! by the velocity autocorrelation ([`super::Vacf`]) and the intermediate
-//! scattering function ([`super::Scattering`]).
+//! by the mean-square displacement ([`super::Msd`]), the velocity
+//! autocorrelation ([`super::Vacf`]) and the intermediate scattering
+//! function ([`super::Scattering`]).
 //!
-//! Each sample is a vector of `width` numbers (the N velocities, or the
-//! real and imaginary parts of a few density modes). A pair function maps
-//! (sample now, sample at a time origin) to `channels` numbers (for the
-//! VACF one: (1/N) sum_i v_i(t) v_i(0); for F(k,t) one per mode:
+//! Each sample is a vector of `width` numbers (the N unwrapped positions,
+//! the N velocities, or the real and imaginary parts of a few density
+//! modes). A pair function maps (sample now, sample at a time origin) to
+//! `channels` numbers (for the MSD one: (1/N) sum_i (x_i(t) - x_i(0))^2;
+//! for the VACF one: (1/N) sum_i v_i(t) v_i(0); for F(k,t) one per mode:
 //! Re rho_k(t) rho_k(0)^* / N); the correlator sums them per lag and per
 //! block of the run.
 //!
-//! Lags and origins are those of the MSD ([`super::Msd`], the "order-n"
-//! scheme of Frenkel & Smit, Understanding Molecular Simulation, 2nd ed.,
-//! §4.4.2, kept exact): level l works on every m^l-th sample and gives the
-//! lags j m^l samples, j = 1..m-1, pairing each new level-l sample with the
-//! stored level-l origins (multiples of m^l ceil(s/m^l) samples for an
-//! origin spacing of s samples). Nothing is coarse-grained, so every lag's
-//! sum equals the O(T^2) sum over its origins. Lag 0 pairs every sample
-//! with itself. Memory: `width` ceil(J_l/ceil(s/m^l)) numbers at level l,
-//! J_l = min(m-1, (T-1)/m^l) for T samples.
+//! Scheme: the "order-n" algorithm of Frenkel & Smit (Understanding
+//! Molecular Simulation, 2nd ed., §4.4.2, Algorithm 9), kept exact: level
+//! l works on every m^l-th sample and gives the lags j m^l samples,
+//! j = 1..m-1, pairing each new level-l sample with the stored level-l
+//! samples that are time origins. Nothing is coarse-grained (no
+//! block-averaged samples), so every lag's sum equals the O(T^2) sum over
+//! its origins. With lag 0 ([`MultipleTau::new`]) every sample is also
+//! paired with itself; [`MultipleTau::without_lag_zero`] leaves that out.
 //!
-//! Errors (as for the MSD): a pair belongs to the block where it ends; for
-//! lag t the blocks are merged, from the end of the run backwards, into
-//! groups of g = ceil(t/t_block) consecutive blocks, and an estimate's
-//! error is the delete-one-group jackknife over the groups that hold
-//! pairs; NaN with fewer than [`super::msd::MIN_ERROR_GROUPS`] groups.
+//! Origins: with an origin spacing of s samples, the origins of level l
+//! are the multiples of m^l ceil(s / m^l) samples, i.e. every level-l
+//! sample once m^l >= s (the plain scheme, s = 1), and every
+//! ceil(s/m^l)-th below. The lags do not depend on s. Memory: `width`
+//! ceil(J_l / ceil(s/m^l)) numbers at level l, J_l = min(m-1, (T-1)/m^l)
+//! for T samples (no lag longer than the run is stored), so `width` (m-1)
+//! more per factor m of run length; work about (m-1) sum_l 1/max(m^l, s)
+//! pairs per sample.
+//!
+//! Errors: a pair belongs to the block of the run where it ends; for lag
+//! t the blocks are merged, from the end of the run backwards, into
+//! groups of g = ceil(t/t_block) consecutive blocks (each group at least
+//! as long as the lag, so that different groups share little of the
+//! trajectory), and an estimate's error is the delete-one-group jackknife
+//! over the groups that hold pairs; NaN with fewer than
+//! [`MIN_ERROR_GROUPS`] groups (with so few the error of the error is
+//! itself of order one).
 
-use super::msd::MIN_ERROR_GROUPS;
-use super::Layout;
+use super::{Layout, RestoreError};
 use crate::stats::{jackknife, Estimate};
-use serde::{Deserialize, Serialize};
+
+/// Fewest groups of blocks behind a reported standard error.
+pub const MIN_ERROR_GROUPS: usize = 4;
 
 /// One lag of a [`MultipleTau`]: its length in samples and the index of
 /// its sums.
@@ -40,9 +54,9 @@ pub struct Lag {
     row: usize,
 }
 
-/// Exact multiple-tau correlator (see the module documentation). Its
-/// serde form (every field) is what an observer's checkpoint saves.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+/// Exact multiple-tau correlator (see the module documentation). An
+/// observer's checkpoint holds what [`MultipleTau::save`] writes.
+#[derive(Debug, Clone)]
 pub struct MultipleTau {
     width: usize,
     channels: usize,
@@ -52,15 +66,20 @@ pub struct MultipleTau {
     dt: f64,
     blocks: usize,
     steps_per_block: u64,
+    /// Row of lag m^0 = 1 sample: 1 with a lag-0 row, 0 without.
+    first: usize,
     /// Per level: level-l samples between origins, ceil(s / m^l).
     stride: Vec<u64>,
-    /// Per level: ring of the last stored origins, slot-major.
+    /// Per level: ring of the last stored origins, slot-major (slot *
+    /// width + element).
     hist: Vec<Vec<f64>>,
+    /// Per level: next slot to write and number of filled slots.
     head: Vec<usize>,
     filled: Vec<usize>,
+    /// Samples taken so far.
     samples: u64,
-    /// (row * channels + channel) * blocks + block; row 0 is lag 0, row
-    /// 1 + l (m-1) + j - 1 is lag j m^l.
+    /// (row * channels + channel) * blocks + block; row 0 is lag 0 (if
+    /// kept), row first + l (m-1) + j - 1 is lag j m^l.
     sums: Vec<f64>,
     /// row * blocks + block: pairs summed.
     counts: Vec<u64>,
@@ -70,8 +89,8 @@ pub struct MultipleTau {
 impl MultipleTau {
     /// Samples of `width` numbers, `channels` outputs per pair, level base
     /// `base` (>= 2), a sample every `every` bath steps, time origins at
-    /// least `spacing` (>= 1) samples apart. Enough levels are made to reach
-    /// the run's length.
+    /// least `spacing` (>= 1) samples apart, lag 0 included. Enough levels
+    /// are made to reach the run's length.
     pub fn new(
         layout: &Layout,
         width: usize,
@@ -80,8 +99,35 @@ impl MultipleTau {
         every: u64,
         spacing: u64,
     ) -> Self {
+        Self::build(layout, width, channels, base, every, spacing, true)
+    }
+
+    /// As [`MultipleTau::new`] without lag 0 (a sample is not paired with
+    /// itself): the lags start at one sample.
+    pub fn without_lag_zero(
+        layout: &Layout,
+        width: usize,
+        channels: usize,
+        base: usize,
+        every: u64,
+        spacing: u64,
+    ) -> Self {
+        Self::build(layout, width, channels, base, every, spacing, false)
+    }
+
+    fn build(
+        layout: &Layout,
+        width: usize,
+        channels: usize,
+        base: usize,
+        every: u64,
+        spacing: u64,
+        lag_zero: bool,
+    ) -> Self {
         assert!(base >= 2 && every > 0 && width > 0 && channels > 0 && spacing > 0);
         let samples = layout.production_steps().div_ceil(every);
+        // Smallest number of levels whose longest lag (m-1) m^(L-1) covers
+        // samples - 1.
         let mut levels = 1;
         let mut longest = (base - 1) as u64;
         while longest < samples.saturating_sub(1) {
@@ -92,13 +138,16 @@ impl MultipleTau {
         let mut hist = Vec::with_capacity(levels);
         let mut scale = 1u64;
         for _ in 0..levels {
+            // Level l stores the origins of its lags j m^l, j <= J_l: with
+            // origins k apart, ceil(J_l/k) of them (at least 1).
             let k = spacing.div_ceil(scale);
             let longest = ((base - 1) as u64).min(samples.saturating_sub(1) / scale);
             stride.push(k);
             hist.push(vec![0.0; width * longest.div_ceil(k).max(1) as usize]);
             scale = scale.saturating_mul(base as u64);
         }
-        let rows = 1 + levels * (base - 1);
+        let first = usize::from(lag_zero);
+        let rows = first + levels * (base - 1);
         Self {
             width,
             channels,
@@ -108,6 +157,7 @@ impl MultipleTau {
             dt: layout.dt,
             blocks: layout.blocks,
             steps_per_block: layout.steps_per_block,
+            first,
             stride,
             hist,
             head: vec![0; levels],
@@ -122,6 +172,62 @@ impl MultipleTau {
     /// Bath steps between samples (the shortest non-zero lag).
     pub fn every(&self) -> u64 {
         self.every
+    }
+
+    /// Requested spacing of the time origins \[samples\] (the level-0
+    /// stride).
+    pub fn origin_spacing(&self) -> u64 {
+        self.stride[0]
+    }
+
+    /// Number of levels.
+    pub fn levels(&self) -> usize {
+        self.levels
+    }
+
+    /// The run's accumulators as bytes ([`super::save_state`]): the stored
+    /// origins with their ring positions, the number of samples, the sums
+    /// and the pair counts. The configuration is the constructor's.
+    pub fn save(&self) -> Vec<u8> {
+        super::save_state(&(
+            &self.hist,
+            &self.head,
+            &self.filled,
+            &self.samples,
+            &self.sums,
+            &self.counts,
+        ))
+    }
+
+    /// Take back what [`MultipleTau::save`] wrote, into a correlator built
+    /// by the same constructor with the same arguments; accumulators of
+    /// another shape are refused.
+    pub fn restore(&mut self, bytes: &[u8]) -> Result<(), RestoreError> {
+        type Saved = (
+            Vec<Vec<f64>>,
+            Vec<usize>,
+            Vec<usize>,
+            u64,
+            Vec<f64>,
+            Vec<u64>,
+        );
+        let (hist, head, filled, samples, sums, counts): Saved = super::restore_state(bytes)?;
+        let same_rings = hist.len() == self.levels
+            && head.len() == self.levels
+            && filled.len() == self.levels
+            && hist.iter().zip(&self.hist).all(|(a, b)| a.len() == b.len())
+            && hist
+                .iter()
+                .zip(head.iter().zip(&filled))
+                .all(|(h, (&at, &n))| at < h.len() / self.width && n <= h.len() / self.width);
+        if !same_rings || sums.len() != self.sums.len() || counts.len() != self.counts.len() {
+            return Err(RestoreError(
+                "correlator accumulators of another shape (lags, origins or blocks)".into(),
+            ));
+        }
+        (self.hist, self.head, self.filled) = (hist, head, filled);
+        (self.samples, self.sums, self.counts) = (samples, sums, counts);
+        Ok(())
     }
 
     /// Whether production step `step` is a sampling step.
@@ -150,14 +256,19 @@ impl MultipleTau {
             }
             counts[row * nb + block] += 1;
         };
-        scratch.fill(0.0);
-        pair(sample, sample, &mut scratch);
-        add(&mut self.sums, &mut self.counts, 0, &scratch);
+        if self.first == 1 {
+            scratch.fill(0.0);
+            pair(sample, sample, &mut scratch);
+            add(&mut self.sums, &mut self.counts, 0, &scratch);
+        }
         let mut scale = 1u64;
         for l in 0..self.levels {
             if !c.is_multiple_of(scale) {
                 break;
             }
+            // Level-l sample q; origins are the level-l samples that are
+            // multiples of k, the newest `filled` of them stored, newest
+            // last.
             let q = c / scale;
             let k = self.stride[l];
             let hist = &mut self.hist[l];
@@ -177,7 +288,7 @@ impl MultipleTau {
                     add(
                         &mut self.sums,
                         &mut self.counts,
-                        1 + l * slots + j - 1,
+                        self.first + l * slots + j - 1,
                         &scratch,
                     );
                     j = j.saturating_add(k as usize);
@@ -193,16 +304,19 @@ impl MultipleTau {
         self.scratch = scratch;
     }
 
-    /// The lags that hold pairs, lag 0 first, in increasing order.
+    /// The lags that hold pairs in increasing order (lag 0 first, if
+    /// kept).
     pub fn lags(&self) -> Vec<Lag> {
-        let mut out = Vec::with_capacity(1 + self.levels * (self.base - 1));
-        out.push(Lag { samples: 0, row: 0 });
+        let mut out = Vec::with_capacity(self.first + self.levels * (self.base - 1));
+        if self.first == 1 {
+            out.push(Lag { samples: 0, row: 0 });
+        }
         let mut scale = 1u64;
         for l in 0..self.levels {
             for j in 1..self.base {
                 out.push(Lag {
                     samples: j as u64 * scale,
-                    row: 1 + l * (self.base - 1) + j - 1,
+                    row: self.first + l * (self.base - 1) + j - 1,
                 });
             }
             scale = scale.saturating_mul(self.base as u64);

@@ -2,27 +2,23 @@
 //! (paper Eq. msd) from unwrapped positions, averaged over rods and time
 //! origins, on log-spaced lags, with memory independent of the run length.
 //!
-//! Scheme: the "order-n" algorithm of Frenkel & Smit (Understanding
-//! Molecular Simulation, 2nd ed., §4.4.2, Algorithm 9), kept exact for
-//! displacements: level l works on every m^l-th sample and gives the
-//! exact displacements at lags j m^l samples, j = 1..m-1, each new level-l
-//! sample being paired with the stored positions (per rod) of the earlier
-//! level-l samples that are time origins. No coarse-graining
-//! (block-averaged positions) is used, so there is no bias: the result at
-//! each lag equals the O(T^2) average over its origins.
+//! Estimator: the exact multiple-tau correlator of [`super::correlator`]
+//! (the "order-n" scheme of Frenkel & Smit, Understanding Molecular
+//! Simulation, 2nd ed., §4.4.2, without coarse-graining), on samples of the
+//! N unwrapped positions with the pair statistic (1/N) sum_i (x_i(t) -
+//! x_i(0))^2 and no lag 0: the result at each lag j m^l equals the O(T^2)
+//! average over its origins. Memory N ceil(J_l / ceil(s/m^l)) at level l,
+//! J_l = min(m-1, (T-1)/m^l) for T samples, N (m-1) at most, so N (m-1)
+//! more per factor m of run length; work about N (m-1) sum_l 1/max(m^l, s)
+//! per sample.
 //!
-//! Origins: with an origin spacing of s samples, the origins of level l
-//! are the multiples of m^l ceil(s / m^l) samples, i.e. every level-l
-//! sample once m^l >= s (the plain scheme, s = 1), and every ceil(s/m^l)-th
-//! below. Consecutive origins much closer than the velocity correlation
-//! time (the mean free time, or the bath's time if shorter) carry nearly
-//! the same information, so a spacing of a small fraction of it costs no
-//! statistics worth having but removes most of the work: the finest
-//! levels, which dominate it, pair every sample with m - 1 stored ones.
-//! Memory N ceil(J_l / ceil(s/m^l)) at level l, J_l = min(m-1, (T-1)/m^l)
-//! for T samples (no lag longer than the run is stored), N (m-1) at most,
-//! so N (m-1) more per factor m of run length; work
-//! about N (m-1) sum_l 1/max(m^l, s) per sample.
+//! Origins: with an origin spacing of s samples, level l takes its origins
+//! every m^l ceil(s / m^l) samples (every level-l sample once m^l >= s).
+//! Consecutive origins much closer than the velocity correlation time (the
+//! mean free time, or the bath's time if shorter) carry nearly the same
+//! information, so a spacing of a small fraction of it costs no statistics
+//! worth having but removes most of the work: the finest levels, which
+//! dominate it, pair every sample with m - 1 stored ones.
 //!
 //! Errors: a (origin, end) pair belongs to the block of the run where it
 //! ends. For lag t the blocks are merged into groups of g = ceil(t / t_block)
@@ -41,14 +37,13 @@
 //! long lags low until the warm-up exceeds the lag (see
 //! [`super::StructureFactor`]).
 
-use super::{Layout, Observer, StepInfo};
+use super::correlator::MultipleTau;
+use super::{Layout, Observer, RestoreError, StepInfo};
 use crate::params::Params;
 use crate::results::{Report, Table, TableKind};
 use crate::state::State;
-use crate::stats::jackknife;
 
-/// Fewest groups of blocks behind a reported MSD standard error.
-pub const MIN_ERROR_GROUPS: usize = 4;
+pub use super::correlator::MIN_ERROR_GROUPS;
 
 /// Multiple-tau ("order-n", exact) mean-square displacement.
 ///
@@ -57,27 +52,7 @@ pub const MIN_ERROR_GROUPS: usize = 4;
 /// (groups of blocks behind the stderr).
 #[derive(Debug, Clone)]
 pub struct Msd {
-    n: usize,
-    base: usize,
-    levels: usize,
-    every: u64,
-    /// Requested origin spacing s [samples].
-    spacing: u64,
-    dt: f64,
-    blocks: usize,
-    steps_per_block: u64,
-    /// Per level: level-l samples between origins, ceil(s / m^l).
-    stride: Vec<u64>,
-    /// Per level: ring of the last stored origins, slot-major (slot * N + rod).
-    hist: Vec<Vec<f64>>,
-    /// Per level: next slot to write and number of filled slots.
-    head: Vec<usize>,
-    filled: Vec<usize>,
-    /// Samples taken so far.
-    samples: u64,
-    /// Per (level, j) and block: sum of (1/N) sum_i dx_i^2, and origins.
-    sums: Vec<f64>,
-    counts: Vec<u64>,
+    corr: MultipleTau,
 }
 
 /// sum_i (a_i - b_i)^2, eight rods at a time into eight independent
@@ -122,179 +97,67 @@ impl Msd {
         every: u64,
         spacing: u64,
     ) -> Self {
-        assert!(base >= 2 && every > 0 && n > 0 && spacing > 0);
-        let samples = layout.production_steps().div_ceil(every);
-        // Smallest number of levels whose longest lag (m-1) m^(L-1) covers
-        // samples - 1.
-        let mut levels = 1;
-        let mut longest = (base - 1) as u64;
-        while longest < samples.saturating_sub(1) {
-            levels += 1;
-            longest = longest.saturating_mul(base as u64);
-        }
-        let mut stride = Vec::with_capacity(levels);
-        let mut scale = 1u64;
-        for _ in 0..levels {
-            stride.push(spacing.div_ceil(scale));
-            scale = scale.saturating_mul(base as u64);
-        }
-        // Level l stores the origins of its lags j m^l, j <= J_l, where
-        // J_l = min(m - 1, (samples - 1)/m^l) (no longer lag fits in the
-        // run): with origins k apart, ceil(J_l/k) of them (at least 1).
-        // Only the top levels of a run hold fewer than m - 1.
-        let mut scale = 1u64;
-        let hist = stride
-            .iter()
-            .map(|&k| {
-                let longest = ((base - 1) as u64).min(samples.saturating_sub(1) / scale);
-                scale = scale.saturating_mul(base as u64);
-                vec![0.0; n * longest.div_ceil(k).max(1) as usize]
-            })
-            .collect();
-        let width = levels * (base - 1);
         Self {
-            n,
-            base,
-            levels,
-            every,
-            spacing,
-            dt: layout.dt,
-            blocks: layout.blocks,
-            steps_per_block: layout.steps_per_block,
-            stride,
-            hist,
-            head: vec![0; levels],
-            filled: vec![0; levels],
-            samples: 0,
-            sums: vec![0.0; width * layout.blocks],
-            counts: vec![0; width * layout.blocks],
+            corr: MultipleTau::without_lag_zero(layout, n, 1, base, every, spacing),
         }
     }
 
     /// Bath steps between samples (the shortest lag).
     pub fn every(&self) -> u64 {
-        self.every
+        self.corr.every()
     }
 
     /// Requested spacing of the time origins \[samples\].
     pub fn origin_spacing(&self) -> u64 {
-        self.spacing
-    }
-
-    /// Lags j m^l (in samples) in increasing order, with their (level, j).
-    fn lags(&self) -> Vec<(usize, usize, u64)> {
-        let mut out = Vec::with_capacity(self.levels * (self.base - 1));
-        let mut scale = 1u64;
-        for l in 0..self.levels {
-            for j in 1..self.base {
-                out.push((l, j, j as u64 * scale));
-            }
-            scale = scale.saturating_mul(self.base as u64);
-        }
-        out
+        self.corr.origin_spacing()
     }
 
     /// Number of levels in use.
     pub fn levels(&self) -> usize {
-        self.levels
+        self.corr.levels()
     }
 }
 
 impl Observer for Msd {
-    crate::accumulators!(hist, head, filled, samples, sums, counts);
+    fn save(&self) -> Vec<u8> {
+        self.corr.save()
+    }
+
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), RestoreError> {
+        self.corr.restore(bytes)
+    }
 
     fn name(&self) -> &str {
         "msd"
     }
 
     fn observe(&mut self, state: &State, step: &StepInfo) {
-        if !step.step.is_multiple_of(self.every) {
+        if !self.corr.samples_at(step.step) {
             return;
         }
-        let c = self.samples;
-        self.samples += 1;
-        let n = self.n;
-        let slots = self.base - 1;
-        let inv_n = 1.0 / n as f64;
-        let mut scale = 1u64;
-        for l in 0..self.levels {
-            if !c.is_multiple_of(scale) {
-                break;
-            }
-            // Level-l sample q; origins are the level-l samples that are
-            // multiples of k, the newest `filled` of them stored, newest
-            // last. The newest stored one is j0 = (q-1) mod k + 1 level-l
-            // samples back, the next ones k, 2k, ... further.
-            let q = c / scale;
-            let k = self.stride[l];
-            let hist = &mut self.hist[l];
-            let cap = hist.len() / n;
-            let head = self.head[l];
-            if q > 0 {
-                let mut j = ((q - 1) % k + 1) as usize;
-                for i in 0..self.filled[l] {
-                    if j > slots {
-                        break;
-                    }
-                    let slot = (head + cap - 1 - i) % cap;
-                    let d2 = squared_distance(&state.x, &hist[slot * n..(slot + 1) * n]);
-                    let idx = (l * slots + j - 1) * self.blocks + step.block;
-                    self.sums[idx] += d2 * inv_n;
-                    self.counts[idx] += 1;
-                    j = j.saturating_add(k as usize);
-                }
-            }
-            if q.is_multiple_of(k) {
-                hist[head * n..(head + 1) * n].copy_from_slice(&state.x);
-                self.head[l] = (head + 1) % cap;
-                self.filled[l] = (self.filled[l] + 1).min(cap);
-            }
-            scale = scale.saturating_mul(self.base as u64);
-        }
+        let inv_n = 1.0 / state.x.len() as f64;
+        self.corr.push(&state.x, step.block, |now, origin, out| {
+            out[0] = squared_distance(now, origin) * inv_n;
+        });
     }
 
     fn report(&self, _p: &Params, _layout: &Layout) -> Report {
-        let slots = self.base - 1;
-        let (mut t, mut msd, mut err, mut origins, mut groups) =
-            (vec![], vec![], vec![], vec![], vec![]);
-        for (l, j, lag) in self.lags() {
-            let row = (l * slots + j - 1) * self.blocks;
-            let sums = &self.sums[row..row + self.blocks];
-            let counts = &self.counts[row..row + self.blocks];
-            let total: u64 = counts.iter().sum();
-            if total == 0 {
-                continue;
+        let mut cols: [Vec<f64>; 5] = Default::default();
+        for lag in self.corr.lags() {
+            let (e, groups) = self.corr.estimate(&[lag], &[0], |m| m[0]);
+            let row = [
+                self.corr.time(lag),
+                self.corr.mean(lag, 0),
+                e.stderr,
+                self.corr.pairs(lag) as f64,
+                groups as f64,
+            ];
+            for (col, x) in cols.iter_mut().zip(row) {
+                col.push(x);
             }
-            let lag_steps = lag * self.every;
-            let g = (lag_steps.div_ceil(self.steps_per_block) as usize).clamp(1, self.blocks);
-            let mut grouped: Vec<Vec<f64>> = Vec::new();
-            let mut end = self.blocks;
-            while end > 0 {
-                let start = end.saturating_sub(g);
-                let s: f64 = sums[start..end].iter().sum();
-                let c: u64 = counts[start..end].iter().sum();
-                if c > 0 {
-                    grouped.push(vec![s, c as f64]);
-                }
-                end = start;
-            }
-            let value = sums.iter().sum::<f64>() / total as f64;
-            let stderr = if grouped.len() >= MIN_ERROR_GROUPS {
-                jackknife(&grouped, |m| m[0] / m[1]).stderr
-            } else {
-                f64::NAN
-            };
-            t.push(lag_steps as f64 * self.dt);
-            msd.push(value);
-            err.push(stderr);
-            origins.push(total as f64);
-            groups.push(grouped.len() as f64);
         }
         let mut r = Report::default();
-        r.push_table(Table::new(
-            TableKind::Msd,
-            vec![t, msd, err, origins, groups],
-        ));
+        r.push_table(Table::new(TableKind::Msd, cols.into()));
         r
     }
 }

@@ -27,13 +27,40 @@ pub fn bin_average(a: f64, b: f64, f: impl Fn(f64) -> f64) -> f64 {
     0.5 * GL5.iter().map(|&(x, w)| w * f(c + h * x)).sum::<f64>()
 }
 
+/// The table of a velocity histogram on [-max_speed, max_speed): `v`
+/// (bin centre), `pdf`, `stderr` and `gaussian`, the Gaussian of mean
+/// `mean` and variance `var` averaged over each bin (5-point
+/// Gauss–Legendre), so that it compares with the histogram bin by bin.
+/// Shared by [`VelocityPdf`] and the centre-of-mass frame's P(c)
+/// ([`super::ComFrame`]).
+pub fn velocity_pdf_table(
+    kind: TableKind,
+    hist: &BlockedHistogram,
+    max_speed: f64,
+    mean: f64,
+    var: f64,
+) -> Table {
+    let d = hist.finish();
+    let w = 2.0 * max_speed / d.centers.len() as f64;
+    let norm = 1.0 / (2.0 * std::f64::consts::PI * var).sqrt();
+    let gaussian = d
+        .centers
+        .iter()
+        .map(|&c| {
+            bin_average(c - 0.5 * w, c + 0.5 * w, |v| {
+                norm * (-(v - mean) * (v - mean) / (2.0 * var)).exp()
+            })
+        })
+        .collect();
+    Table::new(kind, vec![d.centers, d.density, d.stderr, gaussian])
+}
+
 /// Velocity distribution P(v) [time/length] of single rods, sampled every
 /// `every` bath steps over all rods, and the moments <v^n>, n = 1..4.
 ///
-/// Table `velocity_pdf`: `v` (bin centre), `pdf`, `stderr`, `gaussian` =
-/// the Gaussian with the measured mean and variance, averaged over each bin
-/// (5-point Gauss–Legendre), so that it compares with the histogram bin by
-/// bin. Scalars `velocity_moment_1..4` and `velocity_pdf_outside_fraction`.
+/// Table `velocity_pdf` ([`velocity_pdf_table`]): `v` (bin centre), `pdf`,
+/// `stderr`, `gaussian` = the Gaussian with the measured mean and variance
+/// averaged over each bin. Scalars `velocity_moment_1..4` and `velocity_pdf_outside_fraction`.
 #[derive(Debug, Clone)]
 pub struct VelocityPdf {
     hist: BlockedHistogram,
@@ -103,23 +130,14 @@ impl Observer for VelocityPdf {
             Observable::VelocityPdfOutsideFraction,
             self.moments.mean_checked(4),
         );
-        let d = self.hist.finish();
         let mean = self.moments.mean(0).mean;
         let var = self.moments.mean(1).mean - mean * mean;
-        let w = 2.0 * self.max_speed / d.centers.len() as f64;
-        let norm = 1.0 / (2.0 * std::f64::consts::PI * var).sqrt();
-        let gaussian = d
-            .centers
-            .iter()
-            .map(|&c| {
-                bin_average(c - 0.5 * w, c + 0.5 * w, |v| {
-                    norm * (-(v - mean) * (v - mean) / (2.0 * var)).exp()
-                })
-            })
-            .collect();
-        r.push_table(Table::new(
+        r.push_table(velocity_pdf_table(
             TableKind::VelocityPdf,
-            vec![d.centers, d.density, d.stderr, gaussian],
+            &self.hist,
+            self.max_speed,
+            mean,
+            var,
         ));
         r
     }

@@ -14,7 +14,7 @@
 //! (default [`FIT_START`] times the larger of 1/gamma and tau_c, see
 //! [`Scattering::default_fit_start`]) to the last lag before
 //! F(k,t)/F(k,0) falls below e^{-[`FIT_END_DECAY`]} (means over the
-//! whole run), lags with at least [`super::msd::MIN_ERROR_GROUPS`] error
+//! whole run), lags with at least [`super::correlator::MIN_ERROR_GROUPS`] error
 //! groups only, and at least [`MIN_FIT_LAGS`] lags (NaN otherwise). The free
 //! intercept absorbs the weight 1 - A of the fast modes. Its error is the
 //! delete-one-group jackknife of the whole fit, groups at least as long as
@@ -26,7 +26,7 @@
 
 use super::correlator::{Lag, MultipleTau};
 use super::structure::{DensityModes, ModesMethod};
-use super::{Layout, Observer, StepInfo};
+use super::{Layout, Observer, RestoreError, StepInfo};
 use crate::params::Params;
 use crate::results::{Report, Table, TableKind};
 use crate::state::State;
@@ -112,7 +112,7 @@ impl Scattering {
                 .corr
                 .grouped(&[lag], &[q], self.corr.group_size(lag.samples));
             let ratio = self.corr.mean(lag, q) / f0;
-            if groups < super::msd::MIN_ERROR_GROUPS
+            if groups < super::correlator::MIN_ERROR_GROUPS
                 || ratio.is_nan()
                 || ratio < (-FIT_END_DECAY).exp()
             {
@@ -137,7 +137,13 @@ pub fn slope(t: &[f64], y: &[f64]) -> f64 {
 }
 
 impl Observer for Scattering {
-    crate::accumulators!(corr);
+    fn save(&self) -> Vec<u8> {
+        self.corr.save()
+    }
+
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), RestoreError> {
+        self.corr.restore(bytes)
+    }
 
     fn name(&self) -> &str {
         "intermediate_scattering"

@@ -1,5 +1,8 @@
 //! The scalar thermodynamics of DESIGN §3: temperature, pressure (kinetic
 //! and collisional), collision rates, kurtosis and energy fluctuation.
+//! The kinetic part ([`KineticColumns`]) is shared with the
+//! centre-of-mass frame ([`super::ComFrame`]), which applies it to the
+//! peculiar velocities.
 
 use super::{Layout, Observer, StepInfo};
 use crate::params::Params;
@@ -7,16 +10,67 @@ use crate::results::{Observable, Report};
 use crate::state::State;
 use crate::stats::{BlockAverager, Check, Checked, Estimate};
 
+/// Where the kinetic series of one frame sit in a [`BlockAverager`] row:
+/// the four snapshot columns of [`kinetic_snapshot`] from `first` on, and
+/// the impulse rate (sum of impulses / dt) at `impulse_rate`.
+#[derive(Debug, Clone, Copy)]
+pub struct KineticColumns {
+    pub first: usize,
+    pub impulse_rate: usize,
+}
+
+/// The kinetic estimates of one frame, each a jackknife over blocks
+/// checked by the blocking analysis, with <u^n> the time average of
+/// (1/N) sum_i u_i^n and E = m sum_i u_i^2 / 2:
+#[derive(Debug, Clone, Copy)]
+pub struct KineticEstimates {
+    /// m <u^2>.
+    pub temperature: Checked,
+    /// rho m <u^2> + (sigma/L) <sum of impulses / dt>.
+    pub pressure: Checked,
+    /// rho m <u^2>.
+    pub pressure_kinetic: Checked,
+    /// <u^4> / <u^2>^2.
+    pub kurtosis: Checked,
+    /// (<E^2> - <E>^2) / <E>^2.
+    pub energy_fluctuation: Checked,
+}
+
+/// The snapshot columns from s2 = sum_i u_i^2 and s4 = sum_i u_i^4 over
+/// `n` rods of mass `mass`: [s2/n, s4/n, E, E^2], E = mass s2 / 2.
+#[inline]
+pub fn kinetic_snapshot(s2: f64, s4: f64, n: f64, mass: f64) -> [f64; 4] {
+    let e = 0.5 * mass * s2;
+    [s2 / n, s4 / n, e, e * e]
+}
+
+impl KineticColumns {
+    /// The estimates of [`KineticEstimates`] from the series in `b`.
+    pub fn estimates(self, b: &BlockAverager, p: &Params) -> KineticEstimates {
+        let (rho, mass, coll) = (p.density(), p.mass, p.sigma / p.length);
+        let (u2, u4, e, e2) = (self.first, self.first + 1, self.first + 2, self.first + 3);
+        let impulse = self.impulse_rate;
+        KineticEstimates {
+            temperature: b.jackknife_checked(|m| mass * m[u2]),
+            pressure: b.jackknife_checked(|m| rho * mass * m[u2] + coll * m[impulse]),
+            pressure_kinetic: b.jackknife_checked(|m| rho * mass * m[u2]),
+            kurtosis: b.jackknife_checked(|m| m[u4] / (m[u2] * m[u2])),
+            energy_fluctuation: b.jackknife_checked(|m| (m[e2] - m[e] * m[e]) / (m[e] * m[e])),
+        }
+    }
+}
+
 // Series sampled once per bath step.
 const T_TIME: usize = 0; // kinetic_integral / (N dt) = time average of m v^2 over the step
-const V2: usize = 1; // snapshot (1/N) sum v^2
-const V4: usize = 2; // snapshot (1/N) sum v^4
-const E: usize = 3; // snapshot E = m sum v^2 / 2
-const E2: usize = 4; // E^2
+const V2: usize = 1; // kinetic snapshot: (1/N) sum v^2, (1/N) sum v^4, E, E^2
 const RATE: usize = 5; // collisions / (N dt), each collision once
 const FAST_RATE: usize = 6; // fast collisions / (N dt)
 const IMPULSE_RATE: usize = 7; // sum of impulses / dt
 const WIDTH: usize = 8;
+const KINETIC: KineticColumns = KineticColumns {
+    first: V2,
+    impulse_rate: IMPULSE_RATE,
+};
 
 /// Block-averaged scalars, from snapshots after every bath step (after the
 /// kick: for rods that do not collide the piecewise-exact OU scheme samples
@@ -66,13 +120,13 @@ impl Observer for Thermo {
         }
         let s2 = (a2[0] + a2[1]) + (a2[2] + a2[3]);
         let s4 = (a4[0] + a4[1]) + (a4[2] + a4[3]);
-        let e = 0.5 * state.mass * s2;
+        let [u2, u4, e, e2] = kinetic_snapshot(s2, s4, n, state.mass);
         self.row = [
             step.kinetic_integral / (n * step.dt),
-            s2 / n,
-            s4 / n,
+            u2,
+            u4,
             e,
-            e * e,
+            e2,
             step.n_collisions as f64 / (n * step.dt),
             step.n_fast_collisions as f64 / (n * step.dt),
             step.impulse_sum / step.dt,
@@ -81,23 +135,13 @@ impl Observer for Thermo {
     }
 
     fn report(&self, p: &Params, _layout: &Layout) -> Report {
-        let rho = p.density();
         let coll = p.sigma / p.length;
         let b = &self.blocks;
         let mut r = Report::default();
-        let mass = p.mass;
-        r.push_checked(
-            Observable::Temperature,
-            b.jackknife_checked(|m| mass * m[V2]),
-        );
-        r.push_checked(
-            Observable::Pressure,
-            b.jackknife_checked(|m| rho * mass * m[V2] + coll * m[IMPULSE_RATE]),
-        );
-        r.push_checked(
-            Observable::PressureKinetic,
-            b.jackknife_checked(|m| rho * mass * m[V2]),
-        );
+        let kinetic = KINETIC.estimates(b, p);
+        r.push_checked(Observable::Temperature, kinetic.temperature);
+        r.push_checked(Observable::Pressure, kinetic.pressure);
+        r.push_checked(Observable::PressureKinetic, kinetic.pressure_kinetic);
         r.push_checked(
             Observable::PressureCollisional,
             b.jackknife_checked(|m| coll * m[IMPULSE_RATE]),
@@ -119,14 +163,8 @@ impl Observer for Thermo {
             },
         );
         r.push_checked(Observable::CollisionRateFast, b.mean_checked(FAST_RATE));
-        r.push_checked(
-            Observable::Kurtosis,
-            b.jackknife_checked(|m| m[V4] / (m[V2] * m[V2])),
-        );
-        r.push_checked(
-            Observable::EnergyFluctuation,
-            b.jackknife_checked(|m| (m[E2] - m[E] * m[E]) / (m[E] * m[E])),
-        );
+        r.push_checked(Observable::Kurtosis, kinetic.kurtosis);
+        r.push_checked(Observable::EnergyFluctuation, kinetic.energy_fluctuation);
         // Diagnostic: time average of m v^2 along the in-step trajectory
         // (below `temperature` by O(gamma dt) T_b: noise arrives at step ends).
         r.push_checked(Observable::TemperatureInStepAverage, b.mean_checked(T_TIME));

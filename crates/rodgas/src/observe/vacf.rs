@@ -18,7 +18,7 @@
 //! C(t).
 
 use super::correlator::MultipleTau;
-use super::{Layout, Observer, StepInfo};
+use super::{Layout, Observer, RestoreError, StepInfo};
 use crate::params::Params;
 use crate::results::{Report, Table, TableKind};
 use crate::state::State;
@@ -69,7 +69,13 @@ impl Vacf {
 }
 
 impl Observer for Vacf {
-    crate::accumulators!(corr);
+    fn save(&self) -> Vec<u8> {
+        self.corr.save()
+    }
+
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), RestoreError> {
+        self.corr.restore(bytes)
+    }
 
     fn name(&self) -> &str {
         "vacf"
