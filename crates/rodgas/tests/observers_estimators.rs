@@ -1,7 +1,8 @@
 //! Tier 1 of STYLE.md: every observer's estimator against a naive reference
 //! on seeded synthetic data (no engine): NUFFT S(k) vs the direct sum, S_v
 //! FFT vs the direct sum, multiple-tau MSD vs the O(T^2) sum over origins,
-//! histograms vs direct counts, block errors vs a direct computation.
+//! histograms vs direct counts, block errors vs a direct computation, the
+//! centre-of-mass frame vs peculiar velocities taken by hand.
 
 // Reference computations index several parallel arrays by bin or lag.
 #![allow(clippy::needless_range_loop)]
@@ -13,8 +14,8 @@ use rodgas::observe::msd::MIN_ERROR_GROUPS;
 use rodgas::observe::structure::ModesMethod;
 use rodgas::observe::Scales;
 use rodgas::observe::{
-    build, Collision, CollisionTimePdf, DensityModes, Layout, Msd, Observer, ObserverConfig,
-    SpacingPdf, StepInfo, StructureFactor, VelocityPdf, VelocityStructure,
+    build, Collision, CollisionTimePdf, ComFrame, DensityModes, Layout, Msd, Observer,
+    ObserverConfig, SpacingPdf, StepInfo, StructureFactor, VelocityPdf, VelocityStructure,
 };
 use rodgas::results::{Observable, Report, Table, TableKind};
 use rodgas::stats::{jackknife, Estimate};
@@ -592,6 +593,175 @@ fn velocity_pdf_matches_direct_counts() {
             .sum::<f64>()
     };
     assert!((mass - erf_mass).abs() < 1e-8, "{mass} vs {erf_mass}");
+}
+
+/// `got` is `want` where the blocking analysis finds the blocks long
+/// enough; where it flags them as too short (rodgas::stats::blocking) the
+/// reported error is its checked one, never below the block error.
+fn assert_block_error(r: &Report, name: Observable, want: Estimate) {
+    let got = scalar(r, name);
+    assert!(
+        (got.mean - want.mean).abs() < 1e-12 * want.mean.abs().max(1.0),
+        "{name}: {} vs {}",
+        got.mean,
+        want.mean
+    );
+    let check = r
+        .scalars
+        .iter()
+        .find(|s| s.observable == name)
+        .unwrap()
+        .check;
+    match check {
+        Some(c) if !c.reliable => {
+            assert_eq!(got.stderr, c.stderr, "{name}");
+            assert!(got.stderr >= want.stderr * (1.0 - 1e-12), "{name}");
+        }
+        _ => assert!(
+            (got.stderr - want.stderr).abs() < 1e-12 * want.stderr,
+            "{name}: {} vs {}",
+            got.stderr,
+            want.stderr
+        ),
+    }
+}
+
+#[test]
+fn com_frame_matches_peculiar_velocities_by_hand() {
+    // Velocities with a drifting centre of mass (V = 2 + 0.01 s plus
+    // noise) and a spread that varies from step to step, impulses at
+    // random: every scalar is the block jackknife of the direct
+    // per-step peculiar sums, P(c) the direct counts of c_i = v_i - V.
+    let mut rng = StdRng::seed_from_u64(23);
+    let lay = layout(6, 40);
+    let (n, mass, a, bins, every) = (30usize, 1.5, 4.0, 16usize, 3u64);
+    let p = Params {
+        n,
+        length: 60.0,
+        sigma: 0.5,
+        mass,
+        ..Params::default()
+    };
+    let mut obs = ComFrame::new(&lay, a, bins, every);
+    let w = 2.0 * a / bins as f64;
+    // Per block: sums of (1/N) sum c^2, (1/N) sum c^4, E', E'^2, V^2,
+    // impulse rate; steps; P(c) counts and entries.
+    let mut rows = vec![[0.0; 6]; lay.blocks];
+    let mut steps = vec![0.0; lay.blocks];
+    let mut counts = vec![vec![0.0; bins]; lay.blocks];
+    let mut totals = vec![0.0; lay.blocks];
+    for s in 0..lay.production_steps() {
+        let spread = 0.5 + rng.random::<f64>();
+        let drift = 2.0 + 0.01 * s as f64 + 0.3 * rng.random::<f64>();
+        let v: Vec<f64> = (0..n)
+            .map(|_| drift + spread * Normal::new(0.0, 1.0).unwrap().sample(&mut rng))
+            .collect();
+        let impulse = rng.random::<f64>();
+        let st = State {
+            mass,
+            ..state(
+                (0..n).map(|i| 2.0 * i as f64).collect(),
+                v.clone(),
+                60.0,
+                0.5,
+            )
+        };
+        let step = StepInfo {
+            impulse_sum: impulse,
+            ..info(&lay, s, &[])
+        };
+        obs.observe(&st, &step);
+        let b = lay.block_of(s);
+        let vcm = v.iter().sum::<f64>() / n as f64;
+        let c: Vec<f64> = v.iter().map(|x| x - vcm).collect();
+        let c2 = c.iter().map(|x| x * x).sum::<f64>();
+        let c4 = c.iter().map(|x| x.powi(4)).sum::<f64>();
+        let e = 0.5 * mass * c2;
+        let row = [
+            c2 / n as f64,
+            c4 / n as f64,
+            e,
+            e * e,
+            vcm * vcm,
+            impulse / lay.dt,
+        ];
+        for (acc, x) in rows[b].iter_mut().zip(row) {
+            *acc += x;
+        }
+        steps[b] += 1.0;
+        if s % every == 0 {
+            for &x in &c {
+                totals[b] += 1.0;
+                let k = ((x + a) / w).floor();
+                if k >= 0.0 && (k as usize) < bins {
+                    counts[b][k as usize] += 1.0;
+                }
+            }
+        }
+    }
+    let r = obs.report(&p, &lay);
+    let means: Vec<Vec<f64>> = rows
+        .iter()
+        .zip(&steps)
+        .map(|(row, k)| row.iter().map(|x| x / k).collect())
+        .collect();
+    let (rho, coll) = (n as f64 / 60.0, 0.5 / 60.0);
+    let cases: [(Observable, &dyn Fn(&[f64]) -> f64); 6] = [
+        (Observable::TemperatureComFrame, &|m| mass * m[0]),
+        (Observable::CentreOfMassTemperature, &|m| {
+            n as f64 * mass * m[4]
+        }),
+        (Observable::PressureComFrame, &|m| {
+            rho * mass * m[0] + coll * m[5]
+        }),
+        (Observable::PressureKineticComFrame, &|m| rho * mass * m[0]),
+        (Observable::KurtosisComFrame, &|m| m[1] / (m[0] * m[0])),
+        (Observable::EnergyFluctuationComFrame, &|m| {
+            (m[3] - m[2] * m[2]) / (m[2] * m[2])
+        }),
+    ];
+    for (name, f) in cases {
+        assert_block_error(&r, name, jackknife(&means, f));
+    }
+    // The drift is gone: the temperature is that of the spread, about
+    // m <spread^2> (N-1)/N = 1.5 (1/12 + 1) 29/30 (a sanity bound only).
+    let t = scalar(&r, Observable::TemperatureComFrame).mean;
+    assert!((t - mass * (13.0 / 12.0) * 29.0 / 30.0).abs() < 0.1, "{t}");
+    let tab = table(&r, TableKind::VelocityPdfComFrame);
+    for k in 0..bins {
+        let vals: Vec<f64> = (0..lay.blocks)
+            .map(|b| counts[b][k] / (totals[b] * w))
+            .collect();
+        let want = Estimate::of_samples(&vals);
+        assert!((col(tab, "v")[k] - (-a + (k as f64 + 0.5) * w)).abs() < 1e-12);
+        assert!((col(tab, "pdf")[k] - want.mean).abs() < 1e-12, "bin {k}");
+        assert!(
+            (col(tab, "stderr")[k] - want.stderr).abs() < 1e-12,
+            "bin {k}"
+        );
+    }
+    // The Gaussian column: bin averages of N(0, <c^2>), <c^2> the mean
+    // over blocks of the block means.
+    let var = Estimate::of_samples(&means.iter().map(|m| m[0]).collect::<Vec<_>>()).mean;
+    let g = col(tab, "gaussian");
+    for k in 0..bins {
+        let (lo, hi) = (-a + k as f64 * w, -a + (k + 1) as f64 * w);
+        // Fine midpoint rule over the bin.
+        let m = 20_000;
+        let h = (hi - lo) / m as f64;
+        let avg = (0..m)
+            .map(|i| {
+                let x = lo + (i as f64 + 0.5) * h;
+                (-x * x / (2.0 * var)).exp() / (2.0 * PI * var).sqrt()
+            })
+            .sum::<f64>()
+            / m as f64;
+        assert!(
+            (g[k] - avg).abs() < 1e-9 * avg.max(1e-3),
+            "bin {k}: {} vs {avg}",
+            g[k]
+        );
+    }
 }
 
 #[test]

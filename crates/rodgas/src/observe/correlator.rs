@@ -417,3 +417,107 @@ impl MultipleTau {
         (Estimate::new(est.mean, stderr), full)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::rngs::StdRng;
+    use rand::{Rng, SeedableRng};
+
+    const WIDTH: usize = 7;
+
+    fn layout() -> Layout {
+        Layout {
+            dt: 0.01,
+            warmup_steps: 0,
+            blocks: 5,
+            steps_per_block: 37,
+        }
+    }
+
+    /// Two channels: (1/W) sum (a - b)^2 and (1/W) sum a b.
+    fn pair(a: &[f64], b: &[f64], out: &mut [f64]) {
+        for (x, y) in a.iter().zip(b) {
+            out[0] += (x - y) * (x - y) / WIDTH as f64;
+            out[1] += x * y / WIDTH as f64;
+        }
+    }
+
+    /// A random sample for every production step.
+    fn samples(seed: u64) -> Vec<Vec<f64>> {
+        let mut rng = StdRng::seed_from_u64(seed);
+        (0..layout().production_steps())
+            .map(|_| (0..WIDTH).map(|_| rng.random::<f64>()).collect())
+            .collect()
+    }
+
+    fn feed(c: &mut MultipleTau, samples: &[Vec<f64>], steps: std::ops::Range<usize>) {
+        let lay = layout();
+        for s in steps {
+            if c.samples_at(s as u64) {
+                c.push(&samples[s], lay.block_of(s as u64), pair);
+            }
+        }
+    }
+
+    /// Every reported number of `c` at each of its lags, as bits.
+    fn fingerprint(c: &MultipleTau) -> Vec<(u64, u64, u64, u64, u64)> {
+        c.lags()
+            .into_iter()
+            .map(|lag| {
+                let (e, groups) = c.estimate(&[lag], &[0, 1], |m| m[0] / m[1]);
+                (
+                    c.time(lag).to_bits(),
+                    c.pairs(lag),
+                    c.mean(lag, 1).to_bits(),
+                    e.stderr.to_bits(),
+                    groups as u64,
+                )
+            })
+            .collect()
+    }
+
+    #[test]
+    fn without_lag_zero_keeps_every_other_lag_bit_for_bit() {
+        let (lay, x) = (layout(), samples(1));
+        let mut with = MultipleTau::new(&lay, WIDTH, 2, 3, 2, 5);
+        let mut without = MultipleTau::without_lag_zero(&lay, WIDTH, 2, 3, 2, 5);
+        feed(&mut with, &x, 0..x.len());
+        feed(&mut without, &x, 0..x.len());
+        assert_eq!(with.lags()[0].samples, 0);
+        assert_eq!(without.lags()[0].samples, 1);
+        let (a, b) = (fingerprint(&with), fingerprint(&without));
+        assert!(b.len() > 5);
+        assert_eq!(a[1..], b[..]);
+    }
+
+    #[test]
+    fn restore_continues_bit_for_bit_and_refuses_other_shapes() {
+        let (lay, x) = (layout(), samples(2));
+        for lag_zero in [true, false] {
+            let make = |base| {
+                if lag_zero {
+                    MultipleTau::new(&lay, WIDTH, 2, base, 1, 3)
+                } else {
+                    MultipleTau::without_lag_zero(&lay, WIDTH, 2, base, 1, 3)
+                }
+            };
+            let mut whole = make(4);
+            feed(&mut whole, &x, 0..x.len());
+            let mut first = make(4);
+            feed(&mut first, &x, 0..70);
+            let bytes = first.save();
+            let mut resumed = make(4);
+            resumed.restore(&bytes).unwrap();
+            feed(&mut resumed, &x, 70..x.len());
+            assert_eq!(fingerprint(&whole), fingerprint(&resumed));
+            assert!(make(3).restore(&bytes).is_err());
+            let mut other = if lag_zero {
+                MultipleTau::without_lag_zero(&lay, WIDTH, 2, 4, 1, 3)
+            } else {
+                MultipleTau::new(&lay, WIDTH, 2, 4, 1, 3)
+            };
+            assert!(other.restore(&bytes).is_err());
+        }
+    }
+}

@@ -56,8 +56,12 @@ pub struct Msd {
 }
 
 /// sum_i (a_i - b_i)^2, eight rods at a time into eight independent
-/// accumulators (vectorises and hides the latency of the additions).
-#[inline]
+/// accumulators (vectorises and hides the latency of the additions). Kept
+/// out of line: compiled on its own the loop takes about 10% fewer
+/// instructions than inlined into the correlator's walk (cachegrind, N =
+/// 1000), and one call per pair of N-rod samples costs nothing in
+/// comparison.
+#[inline(never)]
 fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
     let mut acc = [0.0f64; 8];
     let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
