@@ -706,7 +706,8 @@ fn com_frame_matches_peculiar_velocities_by_hand() {
         .map(|(row, k)| row.iter().map(|x| x / k).collect())
         .collect();
     let (rho, coll) = (n as f64 / 60.0, 0.5 / 60.0);
-    let cases: [(Observable, &dyn Fn(&[f64]) -> f64); 6] = [
+    type Estimator<'a> = &'a dyn Fn(&[f64]) -> f64;
+    let cases: [(Observable, Estimator); 6] = [
         (Observable::TemperatureComFrame, &|m| mass * m[0]),
         (Observable::CentreOfMassTemperature, &|m| {
             n as f64 * mass * m[4]
