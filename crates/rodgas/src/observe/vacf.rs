@@ -20,7 +20,7 @@
 use super::correlator::MultipleTau;
 use super::msd::MsdOptions;
 use super::{Context, Describe, MemoryTerm, NoOptions};
-use super::{Layout, Observer, StepInfo};
+use super::{Layout, Observer, RestoreError, StepInfo};
 use crate::observables::TableKind;
 use crate::params::Params;
 use crate::report::{Report, Table};
@@ -72,7 +72,13 @@ impl Vacf {
 }
 
 impl Observer for Vacf {
-    crate::accumulators!(corr);
+    fn save(&self) -> Vec<u8> {
+        self.corr.save()
+    }
+
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), RestoreError> {
+        self.corr.restore(bytes)
+    }
 
     fn name(&self) -> &str {
         "vacf"
