@@ -22,8 +22,10 @@ pub struct Plan {
     pub warnings: Vec<String>,
 }
 
-/// Check a planned run's memory, and say what it will cost and deserve.
+/// Check a planned run's step limit and memory, and say what it will cost
+/// and deserve.
 pub fn plan(run: &rodgas::Plan) -> Result<Plan> {
+    run.check_steps()?;
     run.check_memory(None)?;
     Ok(Plan {
         cost: run.cost(),

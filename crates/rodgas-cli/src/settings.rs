@@ -176,7 +176,8 @@ struct Raw {
 }
 
 /// A validated single state point with its run controls and observers:
-/// the library's plan of the run ([`rodgas::Plan`], validated once).
+/// the library's plan of the run ([`rodgas::Plan`], every rule checked
+/// once; its step limit is checked by [`crate::preflight::plan`]).
 pub type Spec = rodgas::Plan;
 
 /// Settings gathered from a config file and the flags, not yet checked.
@@ -342,7 +343,7 @@ impl Settings {
         let params = Params::with_values(&self.given(overrides, Section::Physics)?)?;
         let controls = Controls::with_values(&self.given(overrides, Section::Controls)?, &params)?;
         let observers = self.observers(default_observers)?;
-        Ok(rodgas::Plan::new(&params, &controls, &observers)?)
+        Ok(rodgas::Plan::within_rules(&params, &controls, &observers)?)
     }
 
     /// The single values of one section's keys, `overrides` replacing them.

@@ -47,6 +47,9 @@ pub const RODGAS_VERSION: &str = env!("CARGO_PKG_VERSION");
 pub struct Checkpoint {
     pub params: Params,
     pub controls: Controls,
+    /// The observer options, kept as their JSON text (a map of keys, which
+    /// the compact binary form cannot describe; f64 values round-trip).
+    #[serde(with = "options_as_json")]
     pub observers: ObserverConfig,
     /// Bath steps done, warm-up included.
     pub steps_done: u64,
@@ -59,6 +62,22 @@ pub struct Checkpoint {
     /// Wall-clock interval between checkpoints the run was started with
     /// \[s\] (the caller's setting, for a resume to keep it).
     pub checkpoint_every_s: Option<f64>,
+}
+
+/// [`ObserverConfig`] as a JSON string inside the binary checkpoint.
+mod options_as_json {
+    use crate::observe::ObserverConfig;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(cfg: &ObserverConfig, s: S) -> Result<S::Ok, S::Error> {
+        let text = serde_json::to_string(cfg).map_err(serde::ser::Error::custom)?;
+        s.serialize_str(&text)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<ObserverConfig, D::Error> {
+        let text = String::deserialize(d)?;
+        serde_json::from_str(&text).map_err(serde::de::Error::custom)
+    }
 }
 
 /// Why a checkpoint cannot be read or resumed. Each message is one line.

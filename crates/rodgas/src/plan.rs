@@ -34,11 +34,25 @@ impl Plan {
     /// observer option named `observers.KEY`), lay the run out and check
     /// its step count against `c.max_steps`.
     pub fn new(p: &Params, c: &Controls, cfg: &ObserverConfig) -> Result<Self, ParamError> {
+        let plan = Self::within_rules(p, c, cfg)?;
+        plan.check_steps()?;
+        Ok(plan)
+    }
+
+    /// [`Plan::new`] without the step limit: every rule of `p`, `c` and
+    /// `cfg` checked, the run laid out. The command line plans a sweep's
+    /// points this way and checks each one's limit before the first starts
+    /// ([`Plan::check_steps`]; [`crate::run::Runner::from_plan`] checks it
+    /// too).
+    pub fn within_rules(
+        p: &Params,
+        c: &Controls,
+        cfg: &ObserverConfig,
+    ) -> Result<Self, ParamError> {
         p.validate()?;
         c.validate(p)?;
         cfg.validate().map_err(|e| e.within("observers"))?;
         let layout = Layout::of(c, c.resolved_dt(p));
-        check_steps(&layout, c.max_steps)?;
         let mut model = p.model();
         model.law = model.law.with_guard(c.resolved_tc(p));
         Ok(Self {
@@ -66,6 +80,11 @@ impl Plan {
     }
     pub fn layout(&self) -> &Layout {
         &self.layout
+    }
+
+    /// Refuse the run when it takes more than `max_steps` bath steps.
+    pub fn check_steps(&self) -> Result<(), ParamError> {
+        check_steps(&self.layout, self.controls.max_steps)
     }
 }
 

@@ -254,9 +254,11 @@ impl Runner {
         Self::from_plan(&Plan::new(p, c, cfg)?)
     }
 
-    /// The run of a plan at its start; refused when its memory cannot fit
-    /// ([`Plan::check_memory`]). Nothing is checked again.
+    /// The run of a plan at its start; refused beyond its step limit or
+    /// when its memory cannot fit ([`Plan::check_steps`],
+    /// [`Plan::check_memory`]). No rule is checked again.
     pub fn from_plan(plan: &Plan) -> Result<Self, EngineError> {
+        plan.check_steps()?;
         plan.check_memory(None)?;
         Ok(Self {
             engine: plan.engine(),

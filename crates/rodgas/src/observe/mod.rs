@@ -425,8 +425,8 @@ impl ObserverConfig {
     /// The serde error of the first value of the wrong type, if any.
     fn check_types(&self) -> Result<(), String> {
         for (k, v) in &self.entries {
-            if Self::switch_names().iter().any(|n| n == k) && !v.is_boolean() {
-                return Err(format!("invalid type: {v}, expected a boolean"));
+            if Self::switch_names().iter().any(|n| n == k) {
+                bool::deserialize(v).map_err(|e| e.to_string())?;
             }
         }
         for e in REGISTRY {

@@ -40,8 +40,8 @@
 use super::correlator::MultipleTau;
 use super::{correlator_levels, positive_steps, Context, Describe, MemoryTerm, Options};
 use super::{Layout, Observer, RestoreError, StepInfo};
-use crate::params::Params;
 use crate::observables::TableKind;
+use crate::params::Params;
 use crate::report::{Report, Table};
 use crate::rules::ParamError;
 use crate::state::State;
