@@ -649,8 +649,9 @@ fn paper_point_dynamics() {
 /// r = 0.8, injection Omega = gamma T_b = 1; prints the centre-of-mass
 /// frame T_g, kurtosis and P next to the lab-frame T_g, Eq. (Tg) at this
 /// point and the Williams–MacKintosh law T_WM (sigma -> 0, gamma -> 0,
-/// injection Omega (N-1)/N into the internal motion).
-fn wm_point(label: &str, p: &Params, time: f64, seed: u64) {
+/// injection Omega (N-1)/N into the internal motion). Returns the
+/// centre-of-mass frame T_g and T_WM.
+fn wm_point(label: &str, p: &Params, time: f64, seed: u64) -> (Estimate, f64) {
     use rodgas::observe::Thermo;
     let omega = p.gamma * p.bath_temperature;
     let n = p.n as f64;
@@ -704,12 +705,62 @@ fn wm_point(label: &str, p: &Params, time: f64, seed: u64) {
         out.counters.guard_triggers,
         started.elapsed().as_secs_f64()
     );
+    (tc, t_wm)
+}
+
+/// The centre-of-mass frame T_g of kicked rods against T_WM: within 5
+/// standard errors and within `rel`.
+fn assert_wm(label: &str, (t_com, t_wm): (Estimate, f64), rel: f64) {
+    let z = t_com.z(t_wm);
+    assert!(t_com.stderr > 0.0, "{label}: {t_com:?}");
+    assert!(
+        z.abs() < 5.0,
+        "{label}: T_com = {t_com:?} vs T_WM = {t_wm}, z = {z}"
+    );
+    assert!(
+        (t_com.mean / t_wm - 1.0).abs() < rel,
+        "{label}: T_com = {t_com:?} vs T_WM = {t_wm} beyond {rel} relative"
+    );
+}
+
+/// The Williams–MacKintosh point (N = L = 100, r = 0.8, Omega =
+/// gamma T_b = 1, kicks without friction) at sigma = 0.01 and 0.001: the
+/// centre-of-mass frame T_g agrees with T_WM (paper §III.B: Eq. (Tg)
+/// coincides with it as sigma -> 0, gamma -> 0 at fixed Omega). The
+/// relative bound, 5%: T_WM is a mean-field law (it assumes no velocity
+/// correlations, while the kurtosis here is 3.5), so it is not exact:
+/// this test (time 1600, seed 2) measures T_com/T_WM = 1.021 +- 0.010 and
+/// 1.026 +- 0.010, `williams_mackintosh_limit` (time 400, seed 1)
+/// 0.998 +- 0.023 and 0.990 +- 0.023; 5% is twice the largest deviation
+/// seen, and a kick variance 10% off moves T_g by 6.6% (T_WM ~
+/// Omega^{2/3}).
+#[test]
+fn williams_mackintosh_temperature_of_kicked_point_rods() {
+    use rodgas::BathKind;
+    for sigma in [0.01, 0.001] {
+        let p = Params {
+            n: 100,
+            length: 100.0,
+            sigma,
+            restitution: 0.8,
+            gamma: 0.001,
+            bath_temperature: 1000.0,
+            bath: BathKind::Kicks,
+            ..Params::default()
+        };
+        let label = format!("kicks sigma = {sigma}");
+        assert_wm(&label, wm_point(&label, &p, 1600.0, 2), 0.05);
+    }
 }
 
 /// The Williams–MacKintosh limit (paper §III.B): kicks without friction at
 /// decreasing sigma, and the Kramers bath at decreasing gamma with
-/// gamma T_b = 1. A measurement:
-/// `cargo test --release -p rodgas --test dynamics williams -- --ignored --nocapture`.
+/// gamma T_b = 1. Asserts, as `williams_mackintosh_temperature_of_kicked_point_rods`,
+/// T_com = T_WM within 5 standard errors and 5% for the kicks at
+/// sigma <= 0.01 and the Kramers bath at gamma = 0.003 (at larger sigma
+/// the excluded volume and at larger gamma the friction lower T_g: printed,
+/// not asserted):
+/// `cargo test --release -p rodgas --test dynamics williams_mackintosh_limit -- --ignored --nocapture`.
 #[test]
 #[ignore]
 fn williams_mackintosh_limit() {
@@ -739,7 +790,11 @@ fn williams_mackintosh_limit() {
             } else {
                 "kicks"
             };
-            wm_point(&format!("{label} sigma = {sigma}"), &p, time, 1);
+            let label = format!("{label} sigma = {sigma}");
+            let point = wm_point(&label, &p, time, 1);
+            if sigma <= 0.01 {
+                assert_wm(&label, point, 0.05);
+            }
         }
     }
     for gamma in [0.3, 0.1, 0.03, 0.01, 0.003] {
@@ -749,12 +804,11 @@ fn williams_mackintosh_limit() {
             bath_temperature: 1.0 / gamma,
             ..base.clone()
         };
-        wm_point(
-            &format!("kramers sigma = 0.001 gamma = {gamma}"),
-            &p,
-            time,
-            1,
-        );
+        let label = format!("kramers sigma = 0.001 gamma = {gamma}");
+        let point = wm_point(&label, &p, time, 1);
+        if gamma <= 0.003 {
+            assert_wm(&label, point, 0.05);
+        }
     }
 }
 
