@@ -20,6 +20,25 @@ const FIGURES: [&str; 10] = [
     "fig10_msd",
 ];
 
+/// Exact checks per figure of `reproduce --preset quick` (30 in all).
+const QUICK_EXACT_CHECKS: [(&str, usize); 15] = [
+    ("fig1", 4),
+    ("fig10", 2),
+    ("fig11", 2),
+    ("fig12", 2),
+    ("fig13", 2),
+    ("fig14", 1),
+    ("fig16", 1),
+    ("fig2", 4),
+    ("fig3", 2),
+    ("fig4", 2),
+    ("fig5", 3),
+    ("fig6", 1),
+    ("fig7", 1),
+    ("fig8", 1),
+    ("fig9", 2),
+];
+
 fn rodgas() -> Command {
     Command::cargo_bin("rodgas").unwrap()
 }
@@ -71,7 +90,18 @@ fn quick_preset_pipeline() {
         serde_json::from_slice(&read(&out.join("checks.json"))).unwrap();
     assert!(checks.len() > 30, "{} checks", checks.len());
     let exact: Vec<&serde_json::Value> = checks.iter().filter(|c| c["kind"] == "exact").collect();
-    assert!(exact.len() >= 15, "{} exact checks", exact.len());
+    // The exact checks of the quick preset, per figure: none may vanish
+    // (a check that cannot be computed is a failed row, not a missing one).
+    let mut per_figure = std::collections::BTreeMap::new();
+    for c in &exact {
+        *per_figure.entry(c["figure"].as_str().unwrap()).or_insert(0) += 1;
+    }
+    assert_eq!(
+        per_figure,
+        QUICK_EXACT_CHECKS.into_iter().collect(),
+        "exact checks per figure"
+    );
+    assert_eq!(exact.len(), 30);
     for c in &exact {
         assert_eq!(c["pass"], true, "exact check failed: {c}");
     }

@@ -2,7 +2,7 @@
 //! inelastic gas at r = 0.6 (the paper's N = L = 40, sigma = gamma = 0.2,
 //! T_b = 1) at three bath steps lie on one straight line in tau, so the
 //! pairs of steps extrapolate to the same tau -> 0 value within errors,
-//! and that value agrees with the run at the default step (0.2% of the
+//! and that value agrees with the run at the default step (0.3% of the
 //! largest step here), each run 20000 time units. The scheme is exact between kicks, and the kicks
 //! are the exact Ornstein–Uhlenbeck increments, so its error comes from
 //! collisions seeing the noise only at step ends: first order in tau.
@@ -76,15 +76,19 @@ fn temperature_and_pressure_converge_linearly_in_the_bath_step() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(20000.0);
-    let dts = [0.08, 0.04, 0.02];
+    let seed: u64 = std::env::var("RODGAS_CONVERGENCE_SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(40);
+    let dts = [0.04, 0.02, 0.01];
     let (mut ts, mut ps) = (Vec::new(), Vec::new());
     for (k, &dt) in dts.iter().enumerate() {
-        let (t, pr, _) = measure(&p, Some(dt), time, 40 + k as u64);
+        let (t, pr, _) = measure(&p, Some(dt), time, seed + k as u64);
         eprintln!("tau = {dt}: T_g = {t:?}, P = {pr:?}");
         ts.push(t);
         ps.push(pr);
     }
-    let (t0, p0, dt0) = measure(&p, None, time, 44);
+    let (t0, p0, dt0) = measure(&p, None, time, seed + 4);
     eprintln!("default tau = {dt0:.5}: T_g = {t0:?}, P = {p0:?}");
     for (name, ys, def) in [("T_g", &ts, t0), ("P", &ps, p0)] {
         let (a, se_a, b, chi2) = fit_line(&dts, ys);

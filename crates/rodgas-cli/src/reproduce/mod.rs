@@ -255,6 +255,15 @@ pub fn reproduce(args: &ReproduceArgs, stop: &AtomicBool) -> Result<Outcome> {
             c.figure, c.name, c.value, c.stderr, c.theory, c.z, c.note
         );
     }
+    // An exact check is a closed form the simulation must meet: a failure
+    // is an error of the command (exit status 2), after the report is
+    // written. Approximate checks only report.
+    if exact_fail > 0 {
+        bail!(
+            "reproduce: {exact_fail} exact checks failed (see {})",
+            out.join("checks.json").display()
+        );
+    }
     Ok(Outcome::Done)
 }
 

@@ -1,7 +1,10 @@
 //! Fig. 10: mean-square displacement R(t) of free rods (exact), elastic
 //! rods in single file (Harris law) and inelastic rods (larger R).
 
-use super::{approx, exact, exceeds, max_z_check, ratio, Check, Checked, FigureChecks};
+use super::{
+    approx, exact, exceeds, max_z_check, not_computed, ratio, Check, CheckKind, Checked,
+    FigureChecks,
+};
 use crate::reproduce::data::Data;
 use crate::reproduce::{paper, plan};
 use anyhow::Result;
@@ -197,8 +200,29 @@ impl FigureChecks for Msd {
 impl Checked for MsdOutcome {
     fn checks(&self) -> Vec<Check> {
         let mut v = vec![self.free.clone()];
-        v.extend(self.harris.iter().cloned());
-        v.extend(self.ratio.iter().map(|r| r.2.clone()));
+        // A comparison without a usable lag is a failed check with its reason.
+        v.push(self.harris.clone().unwrap_or_else(|| {
+            not_computed(
+                "elastic R(t) vs Harris 2λ(D₀t/π)^{1/2}",
+                <Msd as FigureChecks>::FIGURE,
+                CheckKind::Approximate,
+                &format!(
+                    "no lag after the first seen from {MIN_ORIGINS_HARRIS} origins at t ≤ {RING_FRACTION} L²/(4π²D) = {:.0}",
+                    self.t_ring
+                ),
+            )
+        }));
+        v.push(self.ratio.as_ref().map_or_else(
+            || {
+                not_computed(
+                    "R(t) inelastic over elastic",
+                    <Msd as FigureChecks>::FIGURE,
+                    CheckKind::Approximate,
+                    "the elastic or the inelastic R(t) shows no lag",
+                )
+            },
+            |r| r.2.clone(),
+        ));
         v.push(self.free_temperature.clone());
         v
     }

@@ -5,7 +5,9 @@
 //! (Percus' S(k) rises with k), c2 > 0 for inelastic ones (the small-k
 //! peak).
 
-use super::{approximate, below, exact, exceeds, Check, Checked, FigureChecks};
+use super::{
+    approximate, below, exact, exceeds, not_computed, Check, CheckKind, Checked, FigureChecks,
+};
 use crate::reproduce::data::Data;
 use crate::reproduce::{paper, plan};
 use anyhow::Result;
@@ -87,6 +89,17 @@ impl FigureChecks for OrnsteinZernike {
                         false,
                         &format!("no fit: {e}"),
                     ));
+                    // The exact checks of r = 1 need the fit: they fail.
+                    if c.r == 1.0 {
+                        for what in ["S(0)", "c2"] {
+                            o.percus.push(not_computed(
+                                &format!("OZ {what} vs Percus, r = 1"),
+                                fig,
+                                CheckKind::Exact,
+                                &format!("no Ornstein-Zernike fit of the simulated S(k): {e}"),
+                            ));
+                        }
+                    }
                     continue;
                 }
             };
@@ -113,29 +126,45 @@ impl FigureChecks for OrnsteinZernike {
                     .zip(&percus)
                     .map(|((e, s), p)| e * (p / s).powi(2))
                     .collect();
-                if let Ok(p) = ornstein_zernike_fit(&c.k, &percus, &weights, f.k_min, f.k_max) {
-                    o.percus.push(
-                        exact(
-                            &format!("OZ S(0) vs Percus, r = 1, {window}"),
-                            fig,
-                            f.structure_factor_zero,
-                            p.structure_factor_zero.mean,
-                        )
-                        .note("reference: the same weighted fit of 1/S vs k² to Percus' S(k), Eq. (sk_elastic), on the same modes; Percus is the N → ∞ form"),
-                    );
-                    o.percus.push(
-                        exact(
-                            &format!("OZ c2 vs Percus, r = 1, {window}"),
-                            fig,
-                            f.c2,
-                            p.c2.mean,
-                        )
-                        .note(&format!(
-                            "c2 in length²; Percus' k² coefficient -σ²(a/3 + a²/12) = {:.5}, a = ρσ/(1-ρσ); the reference is the same fit to Percus' S(k)",
-                            -sigma * sigma * (rho * sigma / (1.0 - rho * sigma) / 3.0
-                                + (rho * sigma / (1.0 - rho * sigma)).powi(2) / 12.0)
-                        )),
-                    );
+                match ornstein_zernike_fit(&c.k, &percus, &weights, f.k_min, f.k_max) {
+                    Ok(p) => {
+                        o.percus.push(
+                            exact(
+                                &format!("OZ S(0) vs Percus, r = 1, {window}"),
+                                fig,
+                                f.structure_factor_zero,
+                                p.structure_factor_zero.mean,
+                            )
+                            .note("reference: the same weighted fit of 1/S vs k² to Percus' S(k), Eq. (sk_elastic), on the same modes; Percus is the N → ∞ form"),
+                        );
+                        o.percus.push(
+                            exact(
+                                &format!("OZ c2 vs Percus, r = 1, {window}"),
+                                fig,
+                                f.c2,
+                                p.c2.mean,
+                            )
+                            .note(&format!(
+                                "c2 in length²; Percus' k² coefficient -σ²(a/3 + a²/12) = {:.5}, a = ρσ/(1-ρσ); the reference is the same fit to Percus' S(k)",
+                                -sigma * sigma * (rho * sigma / (1.0 - rho * sigma) / 3.0
+                                    + (rho * sigma / (1.0 - rho * sigma)).powi(2) / 12.0)
+                            )),
+                        );
+                    }
+                    // The reference cannot be computed: both exact checks
+                    // fail, with the reason.
+                    Err(e) => {
+                        for what in ["S(0)", "c2"] {
+                            o.percus.push(
+                                not_computed(
+                                    &format!("OZ {what} vs Percus, r = 1, {window}"),
+                                    fig,
+                                    CheckKind::Exact,
+                                    &format!("the fit to Percus' S(k) failed: {e}"),
+                                ),
+                            );
+                        }
+                    }
                 }
                 o.sign.push(below(
                     &format!("OZ c2 < 0, r = 1, {window}"),

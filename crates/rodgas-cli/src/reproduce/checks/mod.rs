@@ -88,6 +88,15 @@ pub fn exact(name: &str, fig: &str, e: Estimate, theory: f64) -> Check {
     )
 }
 
+/// A check that could not be computed from the saved data: it fails,
+/// with `reason` as its note, so that it neither vanishes from
+/// `checks.json` nor passes.
+pub fn not_computed(name: &str, fig: &str, kind: CheckKind, reason: &str) -> Check {
+    Check::new(name, fig, kind, f64::NAN, f64::NAN, f64::NAN, EXACT_Z)
+        .pass(false)
+        .note(&format!("not computed: {reason}"))
+}
+
 /// An approximate check: passes when the relative deviation is within `rel`.
 pub fn approx(name: &str, fig: &str, e: Estimate, theory: f64, rel: f64, note: &str) -> Check {
     let pass = ((e.mean - theory) / theory).abs() <= rel;
@@ -287,14 +296,11 @@ pub fn max_z_check(
                 m.count, m.threshold, m.dof, m.max_abs_z
             ))
         }
-        None => Check::new(
+        None => not_computed(
             &format!("{name}: no {row} with an error from {MIN_ERROR_GROUPS} groups"),
             fig,
             CheckKind::Exact,
-            f64::NAN,
-            f64::NAN,
-            f64::NAN,
-            EXACT_Z,
+            &format!("no {row} has an error from {MIN_ERROR_GROUPS} groups of blocks"),
         ),
     }
 }
