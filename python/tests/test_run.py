@@ -147,8 +147,12 @@ def test_elastic_exact_checks():
             continue
         o = res.observables[name]
         assert o.unit == t["unit"], name
-        z = (o.mean - t["value"]) / o.stderr if o.stderr > 0 else 0.0
-        assert abs(z) < 5, (name, o, t)
+        if o.stderr > 0:
+            z = (o.mean - t["value"]) / o.stderr
+            assert abs(z) < 5, (name, o, t)
+        else:
+            # No spread to compare with: only the exact value itself passes.
+            assert o.mean == t["value"], (name, o, t)
         if t["value"] != 0:
             assert abs(o.mean / t["value"] - 1) < 0.05, (name, o, t)
         checked.append(name)

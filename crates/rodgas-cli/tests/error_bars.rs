@@ -24,6 +24,38 @@ fn run(args: &str, dir: &std::path::Path) -> (String, Value) {
     (String::from_utf8(out.stdout).unwrap(), summary)
 }
 
+/// T_g of `run --n 1 --length 10 --time 50 --seed 2` from an engine
+/// stepped through the same run (the library's defaults are the CLI's):
+/// the mean, and the plain standard error of its 32 block means.
+fn plain_block_temperature() -> rodgas::Estimate {
+    let p = rodgas::Params {
+        n: 1,
+        length: 10.0,
+        ..rodgas::Params::default()
+    };
+    let c = rodgas::Controls {
+        time: 50.0,
+        seed: 2,
+        ..rodgas::Controls::default()
+    };
+    let layout = rodgas::run::layout(&p, &c).unwrap();
+    let mut e = rodgas::Engine::new(&p, &c).unwrap();
+    for _ in 0..layout.warmup_steps {
+        e.step().unwrap();
+    }
+    let means: Vec<f64> = (0..layout.blocks)
+        .map(|_| {
+            let mut sum = 0.0;
+            for _ in 0..layout.steps_per_block {
+                e.step().unwrap();
+                sum += p.mass * e.state().v[0].powi(2);
+            }
+            sum / layout.steps_per_block as f64
+        })
+        .collect();
+    rodgas::Estimate::of_samples(&means)
+}
+
 #[test]
 fn a_short_single_rod_run_flags_its_temperature_and_warns_once() {
     let tmp = tempfile::tempdir().unwrap();
@@ -42,8 +74,12 @@ fn a_short_single_rod_run_flags_its_temperature_and_warns_once() {
         (dof - (t_obs / (2.0 * tau) - 1.0).max(1.0)).abs() < 1e-9,
         "{t}"
     );
-    // Its error is larger than the 32-block one (0.077 before the check).
-    assert!(t["stderr"].as_f64().unwrap() > 0.077, "{t}");
+    // Its error is larger than the plain 32-block one, computed here from
+    // the same run stepped by the library (the same mean to rounding).
+    let plain = plain_block_temperature();
+    let (mean, checked) = (t["mean"].as_f64().unwrap(), t["stderr"].as_f64().unwrap());
+    assert!((mean - plain.mean).abs() < 1e-12 * mean, "{t} vs {plain:?}");
+    assert!(checked > plain.stderr, "checked {checked} vs 32 blocks {plain:?}");
     let warnings: Vec<&str> = stdout
         .lines()
         .filter(|l| l.starts_with("warning:"))

@@ -294,9 +294,10 @@ fn kramers_energy_balance() {
         "bath power {bath:?}, collisional loss {loss:?} per rod; gamma (T_b - T_g) = {:.5} with T_g (time average) = {t_cont:.5}",
         p.gamma * (p.bath_temperature - t_cont)
     );
-    // The relative bound: 2% of the loss, 5 times the statistical error
-    // the balance has at this length (measured 0.3%).
-    assert_balance("bath power - collisional loss", diff, 0.0, loss.mean, 0.02);
+    // The relative bound: 3% of the loss, 5 times the standard error the
+    // balance has at this length (measured 0.6%); a kick variance 10% off
+    // moves it by 24%.
+    assert_balance("bath power - collisional loss", diff, 0.0, loss.mean, 0.03);
     // The kicks delivered are the bath's.
     let t_ratio = b.m_v2.iter().sum::<f64>() / (n * p.bath_temperature * b.m_v2.len() as f64);
     assert_unit_kicks("kramers kicks", &b, t_ratio);
@@ -325,6 +326,7 @@ fn kicks_energy_balance_in_the_centre_of_mass_frame() {
     let loss: Vec<f64> = b.collisions.iter().map(|d| d / (n * dt)).collect();
     let loss = block_estimate(&loss, BLOCKS);
     let expected = (n - 1.0) / n * p.gamma * p.bath_temperature;
+    // 2%: 5.7 standard errors at this length (measured 0.35%).
     assert_balance("kicks: collisional loss", loss, expected, expected, 0.02);
     // Kicks are independent of the velocities: the lab-frame velocity
     // (centre-of-mass walk included) enters only the correlation test.
@@ -361,6 +363,7 @@ fn andersen_energy_balance() {
         block_estimate(&diff, BLOCKS),
     );
     eprintln!("bath power {bath:?}, collisional loss {loss:?} per rod");
+    // 3%: 5 standard errors at this length (measured 0.6%).
     assert_balance(
         "andersen: bath power - collisional loss",
         diff,

@@ -407,14 +407,14 @@ fn elastic_compressibility_is_tonks_derivative() {
 // Collision rates
 // ---------------------------------------------------------------------------
 
-/// (39/32) sqrt(1/pi) = 1.21875 * 0.5641895835 = 0.6876060549; the
-/// simulation measures 0.6866 +- 0.0018 here (z = -0.56).
+/// (39/32) sqrt(1/pi) = 1.21875 * 0.5641895835 = 0.6876060549 (the
+/// simulation is compared with this closed form in `tests/elastic.rs`,
+/// `check_equilibrium`).
 #[test]
 fn elastic_collision_rate_at_the_paper_point() {
     let p = paper(1.0);
     let rate = elastic_collision_rate(&p);
     assert!((rate - 0.687_606_054_9).abs() < 1e-10, "{rate}");
-    assert!(((rate - 0.6866) / 0.0018).abs() < 1.0);
     // Thermodynamic limit: sqrt(T/(pi m))/lambda, lambda = 0.8.
     let limit = elastic_collision_rate_limit(0.8, 1.0, 1.0);
     assert!(rel(limit, 0.705_236_979_4) < 1e-10);

@@ -206,9 +206,11 @@ pub fn reproduce(args: &ReproduceArgs, stop: &AtomicBool) -> Result<Outcome> {
         )
     });
     let wall = t0.elapsed().as_secs_f64();
-    let (pass, fail) = (
-        checks.iter().filter(|c| c.pass).count(),
+    let measured = |c: &&rodgas_plot::Check| c.note.starts_with(checks::MEASUREMENT_NOTE);
+    let (pass, fail, measurements) = (
+        checks.iter().filter(|c| c.pass && !measured(c)).count(),
         checks.iter().filter(|c| !c.pass).count(),
+        checks.iter().filter(measured).count(),
     );
     let exact_fail = checks
         .iter()
@@ -218,7 +220,7 @@ pub fn reproduce(args: &ReproduceArgs, stop: &AtomicBool) -> Result<Outcome> {
         title: "rodgas: Fluid-like behavior of a one-dimensional granular gas — reproduction".into(),
         description: format!(
             "Cecconi, Diotallevi, Marini Bettolo Marconi & Puglisi, inelastic hard rods on a ring in a Kramers bath ({}). \
-             Preset \"{}\", master seed {}; {} state points, simulated in {:.0} s, total {:.0} s. Checks: {pass} passed, {fail} failed ({exact_fail} exact failures). \
+             Preset \"{}\", master seed {}; {} state points, simulated in {:.0} s, total {:.0} s. Checks: {pass} passed, {fail} failed ({exact_fail} exact failures), {measurements} measurements without a bound. \
              Every number is a block average with its standard error; units: lengths in σ-units as labelled, T in T_b, m = 1.",
             paper::describe(), preset.name, args.seed, specs.len(), sim_time, wall
         ),
@@ -245,7 +247,7 @@ pub fn reproduce(args: &ReproduceArgs, stop: &AtomicBool) -> Result<Outcome> {
         rendered.len(),
         out.display()
     );
-    println!("checks: {pass} passed, {fail} failed ({exact_fail} of the exact ones); wall time {wall:.0} s");
+    println!("checks: {pass} passed, {fail} failed ({exact_fail} of the exact ones), {measurements} measurements without a bound; wall time {wall:.0} s");
     if let Some(l) = &flagged_line {
         println!("warning: {l}");
     }

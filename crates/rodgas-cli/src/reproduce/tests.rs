@@ -115,6 +115,9 @@ fn quick_checks_run_on_saved_data_without_drawing() {
     let exact: Vec<_> = all.iter().filter(|c| c.kind == CheckKind::Exact).collect();
     // Every exact check of the quick preset is there (30; per figure in
     // tests/reproduce.rs) and passes.
-    assert!(exact.len() == 30 && exact.iter().all(|c| c.pass), "{exact:?}");
+    assert!(
+        exact.len() == 30 && exact.iter().all(|c| c.pass),
+        "{exact:?}"
+    );
     assert_eq!(catalog::readers(&figs, plan::Group::Free), vec![10, 16]);
 }

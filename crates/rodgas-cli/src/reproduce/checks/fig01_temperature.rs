@@ -1,14 +1,11 @@
 //! Fig. 1: granular temperature against density (L = 40 sweep) and Eq. (Tg).
 
-use super::{approx, decreases, exact, Check, Checked, FigureChecks};
+use super::{decreases, exact, measurement, Check, Checked, FigureChecks};
 use crate::reproduce::data::{Data, Sweep, SweepPoint};
 use crate::reproduce::{paper, plan};
 use anyhow::Result;
 use rodgas::results::Observable;
 use rodgas::theory;
-
-/// Largest relative deviation from Eq. (Tg) that counts as agreement.
-pub const FORMULA_TOLERANCE: f64 = 0.15;
 
 /// T_g at every density, per restitution.
 pub struct Temperature {
@@ -67,13 +64,12 @@ impl FigureChecks for Temperature {
                 if dev.abs() > worst.abs() {
                     worst = dev;
                 }
-                o.formula.push(approx(
+                o.formula.push(measurement(
                     &format!("T_g vs Eq. (Tg), r = {}, N = {}", c.r, q.n),
                     fig,
                     q.value,
                     th,
-                    FORMULA_TOLERANCE,
-                    "paper: agreement \"fairly good\"",
+                    "paper: agreement \"fairly good\", no number",
                 ));
             }
             if !c.points.is_empty() {

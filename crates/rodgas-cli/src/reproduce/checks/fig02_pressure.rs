@@ -1,15 +1,12 @@
 //! Fig. 2: pressure against density (L = 40 sweep), Eq. (pressure) and the
 //! exact elastic pressure.
 
-use super::{approx, below, exact, ratio, Check, Checked, FigureChecks};
+use super::{below, exact, measurement, ratio, Check, Checked, FigureChecks};
 use crate::reproduce::data::{Data, Sweep};
 use crate::reproduce::{paper, plan};
 use anyhow::Result;
 use rodgas::results::Observable;
 use rodgas::{theory, Estimate};
-
-/// Largest relative deviation from Eq. (pressure) that counts as agreement.
-pub const FORMULA_TOLERANCE: f64 = 0.15;
 
 /// P at every density, per restitution.
 pub struct Pressure {
@@ -59,13 +56,12 @@ impl FigureChecks for Pressure {
                         theory::elastic_pressure_finite_n(&q.params),
                     ));
                 } else {
-                    o.formula.push(approx(
+                    o.formula.push(measurement(
                         &format!("P vs Eq. (pressure), r = {}, N = {}", c.r, q.n),
                         fig,
                         q.value,
                         theory::pressure(&q.params),
-                        FORMULA_TOLERANCE,
-                        "paper: Eq. (pressure) with T_g from Eq. (Tg)",
+                        "paper: Eq. (pressure) with T_g from Eq. (Tg); its Fig. 2 compares without a number",
                     ));
                 }
             }

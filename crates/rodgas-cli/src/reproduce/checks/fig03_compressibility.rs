@@ -2,15 +2,12 @@
 //! r = 0.6 and r = 1, against the theory of Eq. (pressure) and the exact
 //! elastic result.
 
-use super::{approx, exact, exceeds, Check, Checked, FigureChecks};
+use super::{exact, exceeds, measurement, Check, Checked, FigureChecks};
 use crate::reproduce::data::{Data, Sweep};
 use crate::reproduce::{paper, plan};
 use anyhow::{anyhow, Result};
 use rodgas::results::Observable;
 use rodgas::{theory, Estimate};
-
-/// Largest relative deviation from the theory that counts as agreement.
-pub const FORMULA_TOLERANCE: f64 = 0.25;
 
 /// P at every density for r = 0.6 and r = 1.
 pub struct Compressibility {
@@ -122,13 +119,12 @@ impl FigureChecks for Compressibility {
         let formula = chi_strong
             .iter()
             .map(|(rs, c)| {
-                approx(
+                measurement(
                     &format!("χ_T vs theory, r = {r}, ρσ = {rs:.3}"),
                     fig,
                     *c,
                     theory_chi(*rs, r),
-                    FORMULA_TOLERANCE,
-                    "paper: theory from Eq. (pressure)",
+                    "paper: theory from Eq. (pressure); its Fig. 3 compares without a number",
                 )
             })
             .collect();

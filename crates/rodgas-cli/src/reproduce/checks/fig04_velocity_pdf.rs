@@ -8,8 +8,11 @@ use anyhow::Result;
 use rodgas::results::{Observable, TableKind};
 use rodgas::Estimate;
 
-/// Largest relative deviation from the paper's kurtosis that counts as agreement.
-pub const KURTOSIS_TOLERANCE: f64 = 0.05;
+/// Largest relative deviation from the paper's kurtosis that counts as
+/// agreement: the paper quotes "≈ 3.3" (text of Fig. 4), two significant
+/// digits, so its value lies within 3.3 ± 0.05 (1.5%); the check allows
+/// the measurement's 2 standard errors beyond that ([`super::approx`]).
+pub const KURTOSIS_TOLERANCE: f64 = 0.05 / paper::KURTOSIS_STRONG;
 
 /// P(v) of one restitution.
 pub struct VelocityCurve {

@@ -155,14 +155,12 @@ impl FigureChecks for OrnsteinZernike {
                     // fail, with the reason.
                     Err(e) => {
                         for what in ["S(0)", "c2"] {
-                            o.percus.push(
-                                not_computed(
-                                    &format!("OZ {what} vs Percus, r = 1, {window}"),
-                                    fig,
-                                    CheckKind::Exact,
-                                    &format!("the fit to Percus' S(k) failed: {e}"),
-                                ),
-                            );
+                            o.percus.push(not_computed(
+                                &format!("OZ {what} vs Percus, r = 1, {window}"),
+                                fig,
+                                CheckKind::Exact,
+                                &format!("the fit to Percus' S(k) failed: {e}"),
+                            ));
                         }
                     }
                 }

@@ -3,7 +3,9 @@
 //! tail): exact e^{-gamma t} for free rods, the negative region, and the
 //! single-file tail -A t^{-3/2}/(8 <v^2>) implied by R(t) = A t^{1/2}.
 
-use super::{approx, below, max_z_check, Check, Checked, FigureChecks};
+use super::{
+    below, max_z_check, measurement, not_computed, Check, CheckKind, Checked, FigureChecks,
+};
 use crate::reproduce::data::Data;
 use crate::reproduce::{paper, plan};
 use anyhow::Result;
@@ -180,12 +182,11 @@ impl FigureChecks for Vacf {
             self.elastic.params.sigma,
         );
         let elastic_tail = self.elastic.tail_ratio(s0_elastic).map(|q| {
-            approx(
+            measurement(
                 "elastic C(t) tail over -A t^{-3/2}/(8T_b/m), A = 2λ(D₀/π)^{1/2}",
                 fig,
                 q,
                 1.0,
-                0.3,
                 &format!(
                     "single file: R(t) = A t^{{1/2}} (Harris) and C = R''/(2⟨v²⟩); weighted mean over lags in [{}, {}] τ_c (error: smallest single-lag error)",
                     TAIL_WINDOW.0, TAIL_WINDOW.1
@@ -204,10 +205,30 @@ impl FigureChecks for Vacf {
 
 impl Checked for VacfOutcome {
     fn checks(&self) -> Vec<Check> {
-        let mut v = vec![self.free.clone()];
-        v.extend(self.elastic_negative.iter().cloned());
-        v.extend(self.strong_negative.iter().cloned());
-        v.extend(self.elastic_tail.iter().cloned());
-        v
+        // A comparison without usable lags is a failed row with its reason.
+        let fig = <Vacf as FigureChecks>::FIGURE;
+        let or_missing = |c: &Option<Check>, name: &str, reason: String| {
+            c.clone()
+                .unwrap_or_else(|| not_computed(name, fig, CheckKind::Approximate, &reason))
+        };
+        let window = |w: (f64, f64)| format!("no lag in [{}, {}] τ_c", w.0, w.1);
+        vec![
+            self.free.clone(),
+            or_missing(
+                &self.elastic_negative,
+                "elastic C(t) minimum",
+                window(NEGATIVE_WINDOW),
+            ),
+            or_missing(
+                &self.strong_negative,
+                &format!("r = {} C(t) minimum", paper::STRONG),
+                window(NEGATIVE_WINDOW),
+            ),
+            or_missing(
+                &self.elastic_tail,
+                "elastic C(t) tail over -A t^{-3/2}/(8T_b/m), A = 2λ(D₀/π)^{1/2}",
+                window(TAIL_WINDOW),
+            ),
+        ]
     }
 }

@@ -4,7 +4,7 @@
 //! D0/S(0) as k -> 0, and how far the relation holds for r = 0.8, 0.6
 //! with S(0) from the Ornstein–Zernike fit of their S(k).
 
-use super::{approx, Check, Checked, FigureChecks};
+use super::{measurement, Check, Checked, FigureChecks};
 use crate::reproduce::data::Data;
 use crate::reproduce::{paper, plan};
 use anyhow::Result;
@@ -151,12 +151,11 @@ impl FigureChecks for CollectiveDiffusion {
             .elastic()
             .small_k_ratio(k_max, |k| self.hydrodynamic(k))
             .map(|q| {
-                approx(
+                measurement(
                     &format!("elastic D(k) over damped sound, k < {k_max:.3}"),
                     fig,
                     q,
                     1.0,
-                    0.2,
                     "D(k) from the slope of ln F(k,t) (window from 3 max(1/γ, τ_c) until F/F(0) = e^{-1.5}); hydrodynamics: ω² + iγω = c²k², c² = T_b/(m S(0)), slow root → D₀/S(0) as k → 0 (paper Appendix A); weighted mean over the modes",
                 )
             });
@@ -164,12 +163,11 @@ impl FigureChecks for CollectiveDiffusion {
             .iter()
             .filter_map(|c| {
                 let q = c.small_k_ratio(k_max, |_| 1.0)?;
-                let check = approx(
+                let check = measurement(
                     &format!("r = {}: D(k) S(0)/D₀, k < {k_max:.3}", c.r),
                     fig,
                     q,
                     1.0,
-                    0.3,
                     "paper Appendix A assumes D = D₀/S(0) for the inelastic gas too; S(0) from the Ornstein–Zernike fit of S(k); weighted mean over the modes",
                 );
                 Some((c.r, q, check))

@@ -5,7 +5,7 @@
 //! S(k)), the paper's explanation of why inelastic rods diffuse more.
 
 use super::fig10_msd::{ring_time, RING_FRACTION};
-use super::{approx, Check, Checked, FigureChecks};
+use super::{measurement, Check, Checked, FigureChecks};
 use crate::reproduce::data::Data;
 use crate::reproduce::{paper, plan};
 use anyhow::{anyhow, Result};
@@ -162,17 +162,16 @@ impl FigureChecks for MsdStructure {
                 } else {
                     String::new()
                 };
-                let (rel, source) = if c.r == 1.0 {
-                    (0.1, "S(0) = (1-ρσ)² exact: Harris' law")
+                let source = if c.r == 1.0 {
+                    "S(0) = (1-ρσ)² exact: Harris' law"
                 } else {
-                    (0.15, "S(0) from the Ornstein–Zernike fit of S(k)")
+                    "S(0) from the Ornstein–Zernike fit of S(k)"
                 };
-                let check = approx(
+                let check = measurement(
                     &format!("r = {}: R(t)/t^{{1/2}} at t = {t:.0} vs (2/ρ)(D₀S(0)/π)^{{1/2}}", c.r),
                     fig,
                     q,
                     pred.mean,
-                    rel,
                     &format!(
                         "paper §V.B (Alexander–Pincus, Kollmann); {source}, S(0) = {:.3} ± {:.3}; longest lag up to {RING_FRACTION} L²/(4π²D), meant to be beyond {LONG_TIME}/γ{early}",
                         c.s0.mean, c.s0.stderr

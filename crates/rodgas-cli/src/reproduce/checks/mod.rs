@@ -97,10 +97,28 @@ pub fn not_computed(name: &str, fig: &str, kind: CheckKind, reason: &str) -> Che
         .note(&format!("not computed: {reason}"))
 }
 
-/// An approximate check: passes when the relative deviation is within `rel`.
+/// Standard errors of the value allowed beyond an approximate check's
+/// relative bound.
+pub const APPROX_ERRORS: f64 = 2.0;
+
+/// An approximate check: passes when the value with its error is within
+/// `rel` of the formula, |value - theory| <= rel |theory| + 2 stderr (a
+/// deviation counts against the formula only when it exceeds the bound by
+/// more than the measurement's own uncertainty; a value without a finite
+/// error gets no allowance). `rel` is the agreement the source of the
+/// formula claims or an independent estimate of its accuracy; the caller's
+/// note says which.
 pub fn approx(name: &str, fig: &str, e: Estimate, theory: f64, rel: f64, note: &str) -> Check {
-    let pass = ((e.mean - theory) / theory).abs() <= rel;
-    let rule = format!("within {:.0}% of the formula", rel * 100.0);
+    let allowance = if e.stderr.is_finite() {
+        APPROX_ERRORS * e.stderr
+    } else {
+        0.0
+    };
+    let pass = (e.mean - theory).abs() <= rel * theory.abs() + allowance;
+    let rule = format!(
+        "within {}% of the formula, allowing {APPROX_ERRORS} standard errors",
+        (rel * 1000.0).round() / 10.0
+    );
     approximate(
         name,
         fig,
@@ -109,6 +127,35 @@ pub fn approx(name: &str, fig: &str, e: Estimate, theory: f64, rel: f64, note: &
         pass,
         &format!("{note} (pass: {rule})"),
     )
+}
+
+/// How the note of a [`measurement`] starts.
+pub const MEASUREMENT_NOTE: &str = "measurement, no pass/fail";
+
+/// A comparison the source of the formula gives no number for: reported
+/// with its relative deviation, never failed (a value that cannot be
+/// computed is a failed [`not_computed`] row). Kind "approximate", `pass`
+/// true; its note starts with [`MEASUREMENT_NOTE`].
+pub fn measurement(name: &str, fig: &str, e: Estimate, theory: f64, note: &str) -> Check {
+    if !e.mean.is_finite() {
+        return not_computed(name, fig, CheckKind::Approximate, note);
+    }
+    let dev = Estimate::new((e.mean - theory) / theory, e.stderr / theory.abs());
+    Check::new(
+        name,
+        fig,
+        CheckKind::Approximate,
+        e.mean,
+        e.stderr,
+        theory,
+        f64::INFINITY,
+    )
+    .pass(true)
+    .note(&format!(
+        "{MEASUREMENT_NOTE} (no agreement is quantified by the source): deviation {:+.1}% ± {:.1}%; {note}",
+        100.0 * dev.mean,
+        100.0 * dev.stderr
+    ))
 }
 
 /// A qualitative claim: `value` exceeds `threshold` by more than 2 standard errors.

@@ -62,7 +62,21 @@ fn bounds_and_ratios() {
     assert!(!exceeds("a", "f", Estimate::new(1.1, 0.06), 1.0, "").pass);
     assert!(below("b", "f", Estimate::new(0.9, 0.04), 1.0, "").pass);
     assert!(!below("b", "f", Estimate::new(0.9, 0.06), 1.0, "").pass);
-    assert!(approx("c", "f", e, 1.0, 0.11, "").pass && !approx("c", "f", e, 1.0, 0.09, "").pass);
+    // 1.1 ± 0.04 against 1: within 11%, and within 3% + 2 errors (0.11),
+    // but not within 1.5% + 2 errors (0.095).
+    assert!(approx("c", "f", e, 1.0, 0.11, "").pass && approx("c", "f", e, 1.0, 0.03, "").pass);
+    let c = approx("c", "f", e, 1.0, 0.015, "");
+    assert!(
+        !c.pass
+            && c.note
+                .contains("within 1.5% of the formula, allowing 2 standard errors"),
+        "{c:?}"
+    );
+    // No finite error: no allowance.
+    let bare = Estimate::new(1.1, f64::NAN);
+    assert!(
+        approx("c", "f", bare, 1.0, 0.11, "").pass && !approx("c", "f", bare, 1.0, 0.09, "").pass
+    );
     // Relative errors 3% and 4% add to 5%.
     let q = ratio(Estimate::new(3.0, 0.09), Estimate::new(2.0, 0.08));
     assert!(

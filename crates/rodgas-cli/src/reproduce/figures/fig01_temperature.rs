@@ -3,9 +3,7 @@
 use super::caption::conclusion;
 use super::style::{color_of, r_label, RestitutionStyle};
 use super::{list, Draw};
-use crate::reproduce::checks::fig01_temperature::{
-    Temperature, TemperatureOutcome, FORMULA_TOLERANCE,
-};
+use crate::reproduce::checks::fig01_temperature::{Temperature, TemperatureOutcome};
 use crate::reproduce::data::SweepPoint;
 use crate::reproduce::paper;
 use rodgas::theory;
@@ -76,7 +74,6 @@ impl Draw for Temperature {
             .iter()
             .map(|(r, dev)| format!("{:+.1}% (r = {r})", 100.0 * dev))
             .collect();
-        let tolerance = 100.0 * FORMULA_TOLERANCE;
         let caption = format!(
             "Paper (Fig. 1): T_g falls with density and with inelasticity, and Eq. (Tg) agrees \"fairly well\". \
              Measured{setting}: {}; largest relative deviation from Eq. (Tg): {}. {}. {}.",
@@ -86,11 +83,7 @@ impl Draw for Temperature {
                 "a monotonic decrease of T_g with ρσ",
             ),
             worst.join(", "),
-            conclusion(
-                &o.formula,
-                &format!("Eq. (Tg) is within {tolerance:.0}% of every inelastic point"),
-                &format!("Agreement with Eq. (Tg) within {tolerance:.0}%"),
-            ),
+            "The deviations from Eq. (Tg) are measurements: the paper gives no number for the agreement",
             conclusion(
                 &o.elastic,
                 "Elastic runs give T_g = T_b within errors (exact checks)",

@@ -3,7 +3,7 @@
 use super::caption::conclusion;
 use super::style::{color_of, fit_log_y, r_label, RestitutionStyle};
 use super::{list, Draw};
-use crate::reproduce::checks::fig02_pressure::{Pressure, PressureOutcome, FORMULA_TOLERANCE};
+use crate::reproduce::checks::fig02_pressure::{Pressure, PressureOutcome};
 use crate::reproduce::data::SweepPoint;
 use crate::reproduce::paper;
 use rodgas::theory;
@@ -83,7 +83,6 @@ impl Draw for Pressure {
             .filter(|c| c.r < 1.0)
             .map(|c| c.r)
             .collect();
-        let tolerance = 100.0 * FORMULA_TOLERANCE;
         let caption = format!(
             "Paper (Fig. 2): the pressure grows more slowly with density than the elastic pressure at the same bath, because T_g falls with ρ; Eq. (pressure) follows the data. \
              {ratio}{}. {}. {}.",
@@ -95,11 +94,7 @@ impl Draw for Pressure {
                 ),
                 "a pressure below the elastic one",
             ),
-            conclusion(
-                &o.formula,
-                &format!("Eq. (pressure) is within {tolerance:.0}% of every inelastic point"),
-                &format!("Agreement with Eq. (pressure) within {tolerance:.0}%"),
-            ),
+            "The deviations from Eq. (pressure) are measurements: the paper gives no number for the agreement",
             conclusion(
                 &o.elastic,
                 "Elastic points match the exact finite-N pressure (exact checks)",

@@ -5,7 +5,7 @@ use super::caption::conclusion;
 use super::style::{color_of, fit_log_y, RestitutionStyle};
 use super::Draw;
 use crate::reproduce::checks::fig03_compressibility::{
-    elastic_chi, theory_chi, Compressibility, CompressibilityOutcome, FORMULA_TOLERANCE,
+    elastic_chi, theory_chi, Compressibility, CompressibilityOutcome,
 };
 use crate::reproduce::paper;
 use rodgas::Estimate;
@@ -94,7 +94,6 @@ impl Draw for Compressibility {
             .color(color_of(1.0)),
         );
         let best = &o.larger;
-        let tolerance = 100.0 * FORMULA_TOLERANCE;
         let caption = format!(
             "Paper (Fig. 3): the inelastic system (r = {r}) responds to compression much more than the elastic one; the right panel (the paper's inset) shows the ratio to the elastic χ_T. \
              Measured by central differences of the pressure sweep (errors propagated): χ_T({r})/χ_T^el exceeds 1 by more than 2σ at {} of {} densities, \
@@ -108,11 +107,7 @@ impl Draw for Compressibility {
                 "The inelastic gas is more compressible than the elastic one",
                 "A larger compressibility of the inelastic gas",
             ),
-            conclusion(
-                &o.formula,
-                &format!("The theory is within {tolerance:.0}% of every point"),
-                &format!("Agreement with the theory within {tolerance:.0}%"),
-            ),
+            "The deviations from the theory are measurements: the paper gives no number for the agreement",
             conclusion(
                 &o.elastic,
                 "The elastic χ_T matches the same differences of the exact finite-N pressure (exact checks)",

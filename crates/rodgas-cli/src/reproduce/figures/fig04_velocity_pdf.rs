@@ -93,8 +93,8 @@ impl Draw for VelocityPdf {
             ),
             conclusion(
                 [&o.quoted],
-                &format!("the kurtosis is within {tolerance:.0}% of the paper's {}", paper::KURTOSIS_STRONG),
-                &format!("the paper's kurtosis {} (within {tolerance:.0}%)", paper::KURTOSIS_STRONG),
+                &format!("the kurtosis agrees with the paper's {} (its rounding, ±{tolerance:.1}%, plus 2 standard errors)", paper::KURTOSIS_STRONG),
+                &format!("the paper's kurtosis {} (within its rounding, ±{tolerance:.1}%, plus 2 standard errors)", paper::KURTOSIS_STRONG),
             ),
             conclusion(
                 &o.maxwellian,

@@ -5,6 +5,7 @@ use super::caption::conclusion;
 use super::style::{color_of, fit_log_y, RestitutionStyle, FREE, LIMIT, REFERENCE};
 use super::Draw;
 use crate::reproduce::checks::fig10_msd::{Msd, MsdOutcome, RING_FRACTION};
+use crate::reproduce::checks::Checked;
 use rodgas::theory;
 use rodgas_plot::{Axis, FigureSpec, Legend, Marker, Panel, Scale, Series, SeriesKind};
 
@@ -111,6 +112,9 @@ impl Draw for Msd {
                 .color(LIMIT),
             );
         }
+        // The rows of checks.json: [free, Harris, ratio, free T_g], a
+        // missing comparison as a failed row.
+        let rows = o.checks();
         let mut caption = "Paper (Fig. 10): R(t) is ballistic at short times, then free rods diffuse (2D₀t) while rods in single file become sub-diffusive, R ∝ t^{1/2}; the inelastic gas has a larger R(t) than the elastic one. ".to_string();
         if let Some((lag, q, c)) = &o.ratio {
             caption.push_str(&format!(
@@ -123,11 +127,16 @@ impl Draw for Msd {
                     "a larger R(t) of the inelastic gas",
                 )
             ));
+        } else {
+            caption.push_str(&format!(
+                "{}. ",
+                conclusion([&rows[2]], "", "a larger R(t) of the inelastic gas")
+            ));
         }
         caption.push_str(&format!(
             "{}. {}. ",
             conclusion(
-                &o.harris,
+                [&rows[1]],
                 "The elastic R(t) approaches the Harris law (dashed)",
                 "The Harris law for the elastic R(t)",
             ),

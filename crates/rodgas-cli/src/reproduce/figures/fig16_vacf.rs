@@ -5,6 +5,7 @@ use super::caption::conclusion;
 use super::style::{color_of, RestitutionStyle, FREE, REFERENCE};
 use super::Draw;
 use crate::reproduce::checks::fig16_vacf::{Vacf, VacfCurve, VacfOutcome};
+use crate::reproduce::checks::Checked;
 use rodgas::theory;
 use rodgas_plot::{Axis, FigureSpec, Legend, Marker, Panel, Scale, Series, SeriesKind};
 
@@ -127,24 +128,31 @@ impl Draw for Vacf {
             ),
             _ => "no negative region found".into(),
         };
+        // The rows of checks.json: [free, elastic minimum, strong minimum,
+        // elastic tail], a missing comparison as a failed row.
+        let rows = o.checks();
         let mut caption = format!(
             "Paper (§V.A): in single file the cage effect gives the velocity autocorrelation a negative region and a slow tail. {}. Elastic: {}; r = {strong}: {}. ",
             conclusion(
-                o.elastic_negative.iter().chain(o.strong_negative.iter()),
+                &rows[1..3],
                 "Both the elastic and the inelastic C(t) turn negative",
                 "A negative region of C(t)",
             ),
             describe(el),
             describe(st),
         );
-        caption.push_str(&format!(
-            "{}. ",
-            conclusion(
-                &o.elastic_tail,
-                "The elastic tail follows −A t^{-3/2}/(8T_b/m) with Harris' A = 2λ(D₀/π)^{1/2} (dashed; C = R''/(2⟨v²⟩) for R = A t^{1/2})",
-                "The single-file tail of the elastic C(t)",
+        let tail = &rows[3];
+        caption.push_str(&if tail.pass {
+            format!(
+                "The elastic tail over −A t^{{-3/2}}/(8T_b/m) with Harris' A = 2λ(D₀/π)^{{1/2}} (dashed; C = R''/(2⟨v²⟩) for R = A t^{{1/2}}) is {:.2} ± {:.2} (a measurement: the paper gives no number). ",
+                tail.value, tail.stderr
             )
-        ));
+        } else {
+            format!(
+                "{}. ",
+                conclusion([tail], "", "The single-file tail of the elastic C(t)")
+            )
+        });
         if let Some(q) = o.strong_tail {
             caption.push_str(&format!(
                 "At r = {strong} the tail over the same form with A = (2/ρ)(D₀S(0)/π)^{{1/2}}, S(0) = {:.2} from the Ornstein–Zernike fit, is {:.2} ± {:.2} (not a check). ",

@@ -1,7 +1,6 @@
 //! Fig. 17: D(k) S(0)/D0 against k for r = 1, 0.8, 0.6, with 1 (paper
 //! Appendix A) and the elastic damped-sound curve.
 
-use super::caption::conclusion;
 use super::style::{color_of, r_label, RestitutionStyle, REFERENCE};
 use super::Draw;
 use crate::reproduce::checks::fig17_collective_diffusion::{
@@ -63,23 +62,25 @@ impl Draw for CollectiveDiffusion {
         let mut caption = format!(
             "Paper (Appendix A): in the overdamped regime density modes relax with D = D₀/S(0), D₀ = T_b/(mγ). D(k) is the decay rate of F(k,t) = ⟨ρ_k(t)ρ_{{-k}}(0)⟩/N over k², from a fit of ln F(k,t) (γ = {}). {}. ",
             e.params.gamma,
-            conclusion(
-                &o.elastic,
-                "The elastic gas follows damped-sound hydrodynamics (solid: ω² + iγω = c²k², c² = T_b/(mS(0))), which tends to D₀/S(0) as k → 0",
-                "D → D₀/S(0) for the elastic gas",
+            o.elastic.as_ref().map_or(
+                "The elastic D(k) could not be compared".to_string(),
+                |c| format!(
+                    "The elastic gas against damped-sound hydrodynamics (solid: ω² + iγω = c²k², c² = T_b/(mS(0))), which tends to D₀/S(0) as k → 0: D/D_hydro = {:.2} ± {:.2} (a measurement)",
+                    c.value, c.stderr
+                ),
             )
         );
         for (r, q, c) in &o.inelastic {
             caption.push_str(&format!(
-                "r = {r}: D S(0)/D₀ = {:.2} ± {:.2} at k < {:.3}: {}. ",
+                "r = {r}: D S(0)/D₀ = {:.2} ± {:.2} at k < {:.3}{}. ",
                 q.mean,
                 q.stderr,
                 o.k_max,
-                conclusion(
-                    [c],
-                    "the relation holds within 30%",
-                    "D = D₀/S(0) within 30%"
-                )
+                if c.pass {
+                    " (a measurement: the paper gives no number)"
+                } else {
+                    ": not computed"
+                }
             ));
         }
         caption.push_str("S(0) is (1-ρσ)² for r = 1 and the Ornstein–Zernike extrapolation of S(k) for r < 1; the slowest modes relax in S(0)L²/(4π²D₀), longer than the run, so their points scatter.");

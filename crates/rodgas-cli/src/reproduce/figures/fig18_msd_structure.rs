@@ -1,7 +1,6 @@
 //! Fig. 18: R(t)/t^{1/2} for r = 1, 0.8, 0.6 with the long-time prefactor
 //! (2/rho) sqrt(D0 S(0)/pi) of each (paper §V.B).
 
-use super::caption::conclusion;
 use super::style::{color_of, r_label, RestitutionStyle, LIMIT};
 use super::Draw;
 use crate::reproduce::checks::fig18_msd_structure::{MsdStructure, MsdStructureOutcome};
@@ -70,7 +69,7 @@ impl Draw for MsdStructure {
                     q.stderr,
                     pred.mean,
                     pred.stderr,
-                    conclusion([c], "agrees", "the prefactor")
+                    if c.pass { "a measurement: the paper gives no number" } else { "not computed" }
                 ));
             }
         }
