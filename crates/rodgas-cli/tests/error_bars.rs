@@ -79,7 +79,10 @@ fn a_short_single_rod_run_flags_its_temperature_and_warns_once() {
     let plain = plain_block_temperature();
     let (mean, checked) = (t["mean"].as_f64().unwrap(), t["stderr"].as_f64().unwrap());
     assert!((mean - plain.mean).abs() < 1e-12 * mean, "{t} vs {plain:?}");
-    assert!(checked > plain.stderr, "checked {checked} vs 32 blocks {plain:?}");
+    assert!(
+        checked > plain.stderr,
+        "checked {checked} vs 32 blocks {plain:?}"
+    );
     let warnings: Vec<&str> = stdout
         .lines()
         .filter(|l| l.starts_with("warning:"))
