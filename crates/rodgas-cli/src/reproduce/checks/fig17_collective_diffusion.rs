@@ -4,7 +4,7 @@
 //! D0/S(0) as k -> 0, and how far the relation holds for r = 0.8, 0.6
 //! with S(0) from the Ornstein–Zernike fit of their S(k).
 
-use super::{measurement, Check, Checked, FigureChecks};
+use super::{measurement, not_computed, Check, CheckKind, Checked, FigureChecks};
 use crate::reproduce::data::Data;
 use crate::reproduce::{paper, plan};
 use anyhow::Result;
@@ -105,6 +105,8 @@ pub struct CollectiveDiffusionOutcome {
     pub elastic: Option<Check>,
     /// (r, D(k) S(0)/D0 at small k) for r < 1, and its check.
     pub inelastic: Vec<(f64, Estimate, Check)>,
+    /// The comparisons without a mode below k_max: failed rows.
+    pub missing: Vec<Check>,
     pub k_max: f64,
 }
 
@@ -159,6 +161,26 @@ impl FigureChecks for CollectiveDiffusion {
                     "D(k) from the slope of ln F(k,t) (window from 3 max(1/γ, τ_c) until F/F(0) = e^{-1.5}); hydrodynamics: ω² + iγω = c²k², c² = T_b/(m S(0)), slow root → D₀/S(0) as k → 0 (paper Appendix A); weighted mean over the modes",
                 )
             });
+        let no_mode = format!("no mode with a D(k) fit at k < {k_max:.3}");
+        let mut missing = Vec::new();
+        if elastic.is_none() {
+            missing.push(not_computed(
+                "elastic D(k) over damped sound",
+                fig,
+                CheckKind::Approximate,
+                &no_mode,
+            ));
+        }
+        for c in &self.curves[1..] {
+            if c.small_k_ratio(k_max, |_| 1.0).is_none() {
+                missing.push(not_computed(
+                    &format!("r = {}: D(k) S(0)/D₀", c.r),
+                    fig,
+                    CheckKind::Approximate,
+                    &no_mode,
+                ));
+            }
+        }
         let inelastic = self.curves[1..]
             .iter()
             .filter_map(|c| {
@@ -176,6 +198,7 @@ impl FigureChecks for CollectiveDiffusion {
         CollectiveDiffusionOutcome {
             elastic,
             inelastic,
+            missing,
             k_max,
         }
     }
@@ -185,6 +208,7 @@ impl Checked for CollectiveDiffusionOutcome {
     fn checks(&self) -> Vec<Check> {
         let mut v: Vec<Check> = self.elastic.iter().cloned().collect();
         v.extend(self.inelastic.iter().map(|x| x.2.clone()));
+        v.extend(self.missing.iter().cloned());
         v
     }
 }

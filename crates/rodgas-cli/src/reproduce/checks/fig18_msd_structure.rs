@@ -5,7 +5,7 @@
 //! S(k)), the paper's explanation of why inelastic rods diffuse more.
 
 use super::fig10_msd::{ring_time, RING_FRACTION};
-use super::{measurement, Check, Checked, FigureChecks};
+use super::{measurement, not_computed, Check, CheckKind, Checked, FigureChecks};
 use crate::reproduce::data::Data;
 use crate::reproduce::{paper, plan};
 use anyhow::{anyhow, Result};
@@ -109,6 +109,8 @@ pub struct MsdStructure {
 pub struct MsdStructureOutcome {
     /// (r, lag, measured prefactor, its check against the S(0) formula).
     pub prefactors: Vec<(f64, f64, Estimate, Check)>,
+    /// The restitutions without a lag to compare at: failed rows.
+    pub missing: Vec<Check>,
     /// RING_FRACTION L^2/(4 pi^2 D): the longest lag compared.
     pub t_max: f64,
 }
@@ -180,12 +182,33 @@ impl FigureChecks for MsdStructure {
                 Some((c.r, t, q, check))
             })
             .collect();
-        MsdStructureOutcome { prefactors, t_max }
+        let missing = self
+            .curves
+            .iter()
+            .filter(|c| c.long_time(t_max).is_none())
+            .map(|c| {
+                not_computed(
+                    &format!("r = {}: R(t)/t^{{1/2}} vs (2/ρ)(D₀S(0)/π)^{{1/2}}", c.r),
+                    fig,
+                    CheckKind::Approximate,
+                    &format!("no lag at t ≤ {RING_FRACTION} L²/(4π²D) = {t_max:.0}"),
+                )
+            })
+            .collect();
+        MsdStructureOutcome {
+            prefactors,
+            missing,
+            t_max,
+        }
     }
 }
 
 impl Checked for MsdStructureOutcome {
     fn checks(&self) -> Vec<Check> {
-        self.prefactors.iter().map(|x| x.3.clone()).collect()
+        self.prefactors
+            .iter()
+            .map(|x| x.3.clone())
+            .chain(self.missing.iter().cloned())
+            .collect()
     }
 }

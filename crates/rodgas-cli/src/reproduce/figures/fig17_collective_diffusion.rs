@@ -1,6 +1,7 @@
 //! Fig. 17: D(k) S(0)/D0 against k for r = 1, 0.8, 0.6, with 1 (paper
 //! Appendix A) and the elastic damped-sound curve.
 
+use super::caption::conclusion;
 use super::style::{color_of, r_label, RestitutionStyle, REFERENCE};
 use super::Draw;
 use crate::reproduce::checks::fig17_collective_diffusion::{
@@ -82,6 +83,9 @@ impl Draw for CollectiveDiffusion {
                     ": not computed"
                 }
             ));
+        }
+        for c in &o.missing {
+            caption.push_str(&format!("{}. ", conclusion([c], "", &c.name)));
         }
         caption.push_str("S(0) is (1-ρσ)² for r = 1 and the Ornstein–Zernike extrapolation of S(k) for r < 1; the slowest modes relax in S(0)L²/(4π²D₀), longer than the run, so their points scatter.");
         FigureSpec::new(Self::NAME, "Collective diffusion", panel).caption(&caption)

@@ -1,6 +1,7 @@
 //! Fig. 18: R(t)/t^{1/2} for r = 1, 0.8, 0.6 with the long-time prefactor
 //! (2/rho) sqrt(D0 S(0)/pi) of each (paper §V.B).
 
+use super::caption::conclusion;
 use super::style::{color_of, r_label, RestitutionStyle, LIMIT};
 use super::Draw;
 use crate::reproduce::checks::fig18_msd_structure::{MsdStructure, MsdStructureOutcome};
@@ -72,6 +73,9 @@ impl Draw for MsdStructure {
                     if c.pass { "a measurement: the paper gives no number" } else { "not computed" }
                 ));
             }
+        }
+        for c in &o.missing {
+            caption.push_str(&format!("{}. ", conclusion([c], "", &c.name)));
         }
         caption.push_str("S(0) = (1-ρσ)² for r = 1 (Harris' law) and from the Ornstein–Zernike fit of S(k) for r < 1; lags beyond the vertical line feel the finite ring.");
         FigureSpec::new(Self::NAME, "Self-diffusion and structure", panel).caption(&caption)
