@@ -70,9 +70,12 @@ impl Draw for MsdStructure {
                     q.stderr,
                     pred.mean,
                     pred.stderr,
-                    conclusion([c], "agrees", "the prefactor")
+                    if c.pass { "a measurement: the paper gives no number" } else { "not computed" }
                 ));
             }
+        }
+        for c in &o.missing {
+            caption.push_str(&format!("{}. ", conclusion([c], "", &c.name)));
         }
         caption.push_str("S(0) = (1-ρσ)² for r = 1 (Harris' law) and from the Ornstein–Zernike fit of S(k) for r < 1; lags beyond the vertical line feel the finite ring.");
         FigureSpec::new(Self::NAME, "Self-diffusion and structure", panel).caption(&caption)
