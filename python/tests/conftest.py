@@ -5,6 +5,7 @@ as RODGAS_BIN; otherwise target/release/rodgas is used."""
 from __future__ import annotations
 
 import os
+import signal
 import subprocess
 import threading
 import time
@@ -32,6 +33,27 @@ def cli():
         return p.returncode, p.stdout, p.stderr
 
     return run
+
+
+@pytest.fixture
+def default_sigint():
+    """Python's own SIGINT handler (it raises KeyboardInterrupt) for the
+    test's duration, the previous handler restored afterwards. A Ctrl-C test
+    needs it: where the test command runs with SIGINT ignored (a background
+    job, nohup, some CI runners) Python starts without its handler, and
+    `_thread.interrupt_main()` and `pthread_kill(SIGINT)` then do nothing.
+    Skips where no handler can be installed (not the main thread)."""
+    if threading.current_thread() is not threading.main_thread():
+        pytest.skip("SIGINT's handler can only be set from the main thread")
+    try:
+        previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    except (ValueError, OSError) as e:
+        pytest.skip(f"cannot install Python's SIGINT handler: {e}")
+    try:
+        yield
+    finally:
+        # None: a handler set outside Python, which Python cannot restore.
+        signal.signal(signal.SIGINT, signal.SIG_DFL if previous is None else previous)
 
 
 def flags(**kwargs) -> List[str]:

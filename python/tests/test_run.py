@@ -202,7 +202,7 @@ def test_run_raises_the_cli_message(cli, kwargs, start):
     assert str(e.value) == expected
 
 
-def test_ctrl_c_interrupts_a_long_run_within_a_second():
+def test_ctrl_c_interrupts_a_long_run_within_a_second(default_sigint):
     sent = {}
 
     def interrupt():

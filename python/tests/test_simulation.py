@@ -73,7 +73,7 @@ def test_elastic_rods_equilibrate_at_the_bath_temperature():
     assert stderr < 0.02  # the check has teeth
 
 
-def test_ctrl_c_interrupts_a_long_step_within_a_second():
+def test_ctrl_c_interrupts_a_long_step_within_a_second(default_sigint):
     sim = rodgas.Simulation(n=1000, length=1000, seed=2)
     sent = {}
 
