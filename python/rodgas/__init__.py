@@ -4,15 +4,18 @@ by a stochastic bath (Cecconi, Diotallevi, Marini Bettolo Marconi & Puglisi,
 
 The functions call the Rust library directly (no command line in between):
 
-- ``run(**kwargs)``: one state point, warm-up and production, -> ``Result``;
+- ``run(**kwargs)``: one state point, warm-up and production, -> ``Result``
+  (``out=DIR`` also writes its run folder, ``checkpoint_every`` checkpoints it);
+- ``resume(dir)``: continue a stopped run from the checkpoint in its folder;
 - ``sweep(restitution=[...], ...)``: one parameter over a list, points in parallel;
 - ``load(dir)``: a run folder written by ``rodgas run --out`` or ``Result.save``;
 - ``theory(**state_point)``: the closed forms, each with its source;
 - ``Simulation(**kwargs)``: step a system yourself for custom observables.
 
 Keyword arguments are the command-line flags in snake_case with the same
-defaults and the same validation (``ValueError`` with the CLI's message);
-``parameters()`` lists them with their units. Long calls release the GIL
+defaults and the same validation (``ValueError`` with the CLI's message),
+and for ``run`` and ``sweep`` the keys of a config file's ``[observers]``
+table (``velocity_pdf_bins=17``); ``parameters()`` lists them with their units. Long calls release the GIL
 and raise ``KeyboardInterrupt`` promptly on Ctrl-C.
 """
 
@@ -30,6 +33,7 @@ from ._rodgas import __version__, point_seed
 
 __all__ = [
     "run",
+    "resume",
     "sweep",
     "sweep_table",
     "load",
@@ -49,11 +53,15 @@ _SCOPES = {"physics": 0, "engine": 1, "run": 2}
 
 def parameters() -> List[Dict[str, Any]]:
     """Every keyword argument, from the library's parameter table (the one
-    behind the CLI's flags): dicts with ``name`` (the flag in snake_case),
-    ``kind`` (int, float, str, bool, observers), ``scope`` (physics: every
-    function; engine: also ``Simulation``; run: ``run`` and ``sweep``),
-    ``sweepable``, ``unit``, ``help``, ``default`` (None: chosen
-    automatically, as ``automatic`` says)."""
+    behind the CLI's flags) and the observer settings (the keys of a config
+    file's ``[observers]`` table): dicts with ``name`` (the flag in
+    snake_case, or the ``[observers]`` key), ``kind`` (int, float, str,
+    bool, observers), ``scope`` (physics: every function; engine: also
+    ``Simulation``; run: ``run`` and ``sweep``), ``sweepable``, ``unit``,
+    ``help``, ``default`` (None: chosen automatically, as ``automatic``
+    says), ``flag`` (the option of ``rodgas run``; None for an observer
+    setting) and ``config`` (the key of a config file, e.g. ``guard.tc`` or
+    ``observers.msd_base``; None for the observer switches)."""
     return [dict(p) for p in _PARAMETERS]
 
 
@@ -64,7 +72,8 @@ def _keys(scope: str) -> List[Dict[str, Any]]:
 _PROGRESS_HELP = (
     "progress : bool or callable, default False\n"
     "    True: a progress bar (tqdm if installed, else a text line on stderr); a\n"
-    "    callable f(done, total) is called with the steps done every 50 ms or so."
+    "    callable f(done, total) is called with the steps done every 50 ms or so\n"
+    "    (returning False stops the work early)."
 )
 
 
@@ -110,6 +119,23 @@ def _document(
 
 
 _PROGRESS = inspect.Parameter("progress", inspect.Parameter.KEYWORD_ONLY, default=False)
+_RUN_FOLDER = tuple(
+    inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=None)
+    for name in ("out", "checkpoint_every", "trajectory")
+)
+_RUN_FOLDER_HELP = (
+    "out : path, default None\n"
+    "    Also write the run folder there (summary.json, NAME.csv, NAME.npy), as\n"
+    "    ``rodgas run --out DIR``; when the run is stopped (Ctrl-C, an exception in\n"
+    "    the progress callback, or the callback returning False) a checkpoint\n"
+    "    and the results so far are written there, for ``resume(DIR)``.\n"
+    "checkpoint_every : str or float, default None\n"
+    "    Also write a checkpoint into ``out`` every DURATION of wall-clock time:\n"
+    "    \"30s\", \"10m\", \"1h\" or a number of seconds (``--checkpoint-every``).\n"
+    "trajectory : bool or int, default None\n"
+    "    Record a trajectory window (``--trajectory [FRAMES]``): True for 500 frames\n"
+    "    or a number of frames; sets the observer setting trajectory_frames."
+)
 
 
 class Simulation(_rodgas.Simulation):
@@ -177,7 +203,17 @@ def run(**kwargs: Any) -> Result:
     a fraction of a second. ``progress``: False (default), True (a tqdm bar
     if tqdm is installed, else a text line on stderr) or a callable
     ``f(steps_done, steps_total)`` called every 50 ms or so from the run.
-    Bad input raises ``ValueError`` with the CLI's one-line message.
+    A callable ``progress`` returning False stops the run: the ``Result``
+    then covers the steps done (``complete`` False). Bad input raises
+    ``ValueError`` with the CLI's one-line message.
+
+    ``out=DIR`` writes the run folder as ``rodgas run --out DIR`` does, and
+    a checkpoint there every ``checkpoint_every`` and when the run is
+    stopped; ``resume(DIR)`` continues it to the numbers of the same run
+    uninterrupted. The observer settings (``velocity_pdf_bins``,
+    ``msd_base``, ``structure_factor_modes``, ...) are the keys of a config
+    file's ``[observers]`` table; None (their default) keeps the library's
+    default, automatic from the state point where it says so.
 
     Example::
 
@@ -186,14 +222,39 @@ def run(**kwargs: Any) -> Result:
         pandas.DataFrame(res.tables["structure_factor"])
     """
     progress = kwargs.pop("progress", False)
+    out = kwargs.pop("out", None)
     cb, close = _progress.make(progress, "rodgas: run")
     try:
-        return Result(_rodgas.run(progress=cb, **kwargs))
+        return Result(_rodgas.run(progress=cb, out=None if out is None else os.fspath(out), **kwargs))
     finally:
         close()
 
 
-_document(run, "run", extra=(_PROGRESS,), extra_help=_PROGRESS_HELP)
+_document(
+    run,
+    "run",
+    extra=_RUN_FOLDER + (_PROGRESS,),
+    extra_help=_RUN_FOLDER_HELP + "\n" + _PROGRESS_HELP,
+)
+
+
+def resume(
+    dir: "os.PathLike[str] | str", checkpoint_every: Any = None, progress: Any = False
+) -> Result:
+    """Continue the stopped run in the run folder ``dir`` (written by
+    ``run(out=DIR)`` or ``rodgas run --out DIR``) from its checkpoint, as
+    ``rodgas resume DIR``: the results are written there and returned, the
+    same numbers, bit for bit, as the run uninterrupted (only the wall time
+    differs). Checkpoints go on every ``checkpoint_every`` (default: the
+    interval the run was started with); a stop writes a new one, as in
+    ``run``. ``ValueError`` when there is nothing to resume (no checkpoint,
+    a finished run) or the checkpoint is no rodgas checkpoint of this
+    version; ``OSError`` when it cannot be read."""
+    cb, close = _progress.make(progress, "rodgas: resume")
+    try:
+        return Result(_rodgas.resume(os.fspath(dir), checkpoint_every=checkpoint_every, progress=cb))
+    finally:
+        close()
 
 
 def sweep(threads: Optional[int] = None, progress: Any = False, **kwargs: Any) -> List[Result]:

@@ -40,7 +40,36 @@ class EngineArgs(PhysicsArgs, total=False):
     guard_tc: Optional[float]
     max_events_per_step: int
 
-class RunArgs(EngineArgs, total=False):
+class ObserverArgs(TypedDict, total=False):
+    """The observer settings: the keys of a config file's [observers] table
+    (run, sweep). None keeps the default."""
+
+    cluster_threshold: Optional[float]
+    collision_time_pdf_bins: Optional[int]
+    collision_time_pdf_range: Optional[float]
+    intermediate_scattering_every: Optional[int]
+    intermediate_scattering_modes: Optional[int]
+    msd_base: Optional[int]
+    msd_every: Optional[int]
+    msd_origin_every: Optional[int]
+    pair_correlation_bin_width: Optional[float]
+    pair_correlation_every: Optional[int]
+    pair_correlation_fit_from: Optional[float]
+    pair_correlation_fit_to: Optional[float]
+    pair_correlation_range: Optional[float]
+    snapshot_every: Optional[int]
+    spacing_pdf_bins: Optional[int]
+    spacing_pdf_range: Optional[float]
+    structure_factor_every: Optional[int]
+    structure_factor_max_modes: Optional[int]
+    structure_factor_modes: Optional[int]
+    trajectory_every: Optional[int]
+    trajectory_frames: Optional[int]
+    trajectory_rods: Optional[int]
+    velocity_pdf_bins: Optional[int]
+    velocity_pdf_range: Optional[float]
+
+class RunArgs(EngineArgs, ObserverArgs, total=False):
     """Everything `rodgas run` takes (run, sweep)."""
 
     warmup: float
@@ -86,7 +115,17 @@ class Result:
     def save(self, dir: PathLike) -> PathLike: ...
     def __eq__(self, other: object) -> bool: ...
 
-def run(*, progress: Progress = False, **kwargs: Unpack[RunArgs]) -> Result: ...
+def run(
+    *,
+    out: Optional[PathLike] = None,
+    checkpoint_every: Union[str, float, None] = None,
+    trajectory: Union[bool, int, None] = None,
+    progress: Progress = False,
+    **kwargs: Unpack[RunArgs],
+) -> Result: ...
+def resume(
+    dir: PathLike, checkpoint_every: Union[str, float, None] = None, progress: Progress = False
+) -> Result: ...
 
 def sweep(
     *, threads: Optional[int] = None, progress: Progress = False, **kwargs: Any

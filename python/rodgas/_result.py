@@ -179,27 +179,23 @@ def _from_parts(summary_json: str, tables: Dict[str, Dict[str, np.ndarray]]) -> 
     return Result(_rodgas.Folder.from_parts(summary_json, tables))
 
 
-_PARAM_COLUMNS = [
-    ("n", lambda r: r.params["n"]),
-    ("length", lambda r: r.params["length"]),
-    ("density", lambda r: r.derived["density"]),
-    ("packing_fraction", lambda r: r.derived["packing_fraction"]),
-    ("sigma", lambda r: r.params["sigma"]),
-    ("mass", lambda r: r.params["mass"]),
-    ("restitution", lambda r: r.params["restitution"]),
-    ("gamma", lambda r: r.params["gamma"]),
-    ("bath_temperature", lambda r: r.params["bath_temperature"]),
-    ("bath", lambda r: r.params["bath"]),
-    ("andersen_rate", lambda r: r.params["andersen_rate"]),
-    ("collisions", lambda r: r.params["collisions"]),
-    ("dt", lambda r: r.run["dt"]),
-    ("warmup", lambda r: r.run["warmup_time"]),
-    ("time", lambda r: r.run["production_time"]),
-    ("blocks", lambda r: r.run["blocks"]),
-    ("seed", lambda r: r.run["seed"]),
-    ("n_collisions", lambda r: r.counters["collisions"]),
-    ("guard_triggers", lambda r: r.counters["guard_triggers"]),
-]
+# (column, section of summary.json, key): sweep.csv's parameter columns,
+# from the library (rodgas::params::ParamSpec::sweep_columns).
+_PARAM_COLUMNS = _rodgas.sweep_columns()
+
+
+def _column(name: str, values: List[Any]) -> np.ndarray:
+    """A column of the sweep table: bool, str, int64 (seeds uint64) or
+    float64 (None, a non-finite number in summary.json, as NaN)."""
+    if name == "seed":
+        return np.array(values, dtype=np.uint64)
+    if all(isinstance(v, bool) for v in values):
+        return np.array(values, dtype=bool)
+    if all(isinstance(v, str) for v in values):
+        return np.array(values, dtype=str)
+    if all(isinstance(v, int) and not isinstance(v, bool) for v in values):
+        return np.array(values, dtype=np.int64)
+    return np.array([np.nan if v is None else v for v in values], dtype=np.float64)
 
 
 def sweep_table(results: Sequence[Result], swept: Optional[str] = None) -> Dict[str, np.ndarray]:
@@ -208,7 +204,7 @@ def sweep_table(results: Sequence[Result], swept: Optional[str] = None) -> Dict[
     parameters and run facts, then ``NAME`` and ``NAME_stderr`` for every
     scalar. A dict of 1-D numpy arrays, so ``pandas.DataFrame(table)`` is
     one row per point. Numbers are float64 (counts int64, seeds uint64); ``bath`` is an
-    array of str, ``collisions`` of bool."""
+    array of str, ``collisions`` and ``momentum_conserving`` of bool."""
     cols = list(_PARAM_COLUMNS)
     if swept is not None:
         i = next((i for i, c in enumerate(cols) if c[0] == swept), None)
@@ -221,18 +217,8 @@ def sweep_table(results: Sequence[Result], swept: Optional[str] = None) -> Dict[
             if name not in scalars:
                 scalars.append(name)
     out: Dict[str, np.ndarray] = {"point": np.arange(len(results), dtype=np.int64)}
-    for name, get in cols:
-        values = [get(r) for r in results]
-        if name == "bath":
-            out[name] = np.array(values, dtype=str)
-        elif name == "collisions":
-            out[name] = np.array(values, dtype=bool)
-        elif name == "seed":
-            out[name] = np.array(values, dtype=np.uint64)
-        elif name in ("n", "blocks", "n_collisions", "guard_triggers"):
-            out[name] = np.array(values, dtype=np.int64)
-        else:
-            out[name] = np.array(values, dtype=np.float64)
+    for name, section, key in cols:
+        out[name] = _column(name, [r.summary[section][key] for r in results])
     nan = Observable(float("nan"), float("nan"), "")
     for name in scalars:
         out[name] = np.array([r.observables.get(name, nan).mean for r in results], dtype=np.float64)

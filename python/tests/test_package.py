@@ -41,7 +41,11 @@ def test_keywords_are_the_cli_flags_with_the_cli_defaults(cli):
     assert code == 0
     helped = _help_defaults(out)
     for p in rodgas.parameters():
+        if p["flag"] is None:
+            assert p["config"] == f"observers.{p['name']}", p["name"]
+            continue
         flag = p["name"].replace("_", "-")
+        assert p["flag"] == f"--{flag}"
         assert flag in helped, f"{p['name']} is no flag of `rodgas run`"
         shown = helped[flag]
         if p["default"] is None or p["kind"] in ("bool", "observers"):
@@ -50,11 +54,32 @@ def test_keywords_are_the_cli_flags_with_the_cli_defaults(cli):
             assert shown == p["default"], p["name"]
         else:
             assert float(shown) == float(p["default"]), (p["name"], shown, p["default"])
-    # Every physics and control flag of `run` is a keyword. Not keywords: the
-    # config file, the output folder and what only the CLI writes into it
-    # (checkpoints, the trajectory recording; Python has no equivalent yet).
-    names = {p["name"].replace("_", "-") for p in rodgas.parameters()}
+    # Every physics and control flag of `run` is a keyword of the table; the
+    # output folder, checkpoints and the trajectory are keywords of `run`
+    # only; the config file is none.
+    names = {p["flag"][2:] for p in rodgas.parameters() if p["flag"]}
     assert set(helped) - names == {"config", "out", "checkpoint-every", "trajectory"}
+    run_only = {"out", "checkpoint_every", "trajectory"}
+    assert run_only <= set(inspect.signature(rodgas.run).parameters)
+    assert not run_only & set(inspect.signature(rodgas.sweep).parameters)
+
+
+def test_observer_settings_are_the_cli_observers_keys(cli, tmp_path):
+    """The observer keywords are exactly the keys of the [observers] table
+    the CLI accepts (it lists them when a config file gives an unknown
+    one) but the observer switches (true/false in summary.json; those go in
+    `observers`)."""
+    config = tmp_path / "c.toml"
+    config.write_text("[observers]\nnot_a_key = 1\n")
+    code, _, err = cli("run", "--config", str(config))
+    assert code == 2
+    known = re.search(r"known keys in \[observers\]: ([^)]*)\)", err).group(1).split(", ")
+    summary = rodgas.run(n=4, length=8, warmup=0, time=10, observers="none").observers
+    assert sorted(known) == sorted(summary)
+    switches = {k for k, v in summary.items() if isinstance(v, bool)}
+    settings = [p["name"] for p in rodgas.parameters() if (p["config"] or "").startswith("observers.")]
+    assert sorted(settings) == sorted(set(known) - switches)
+    assert len(settings) >= 20 and "velocity_pdf_bins" in settings and "msd" in switches
 
 
 def _stub_classes(tree: ast.Module) -> dict:
@@ -69,8 +94,14 @@ def _stub_classes(tree: ast.Module) -> dict:
 def test_stubs_list_every_keyword_of_the_table():
     classes = _stub_classes(ast.parse(STUB.read_text()))
     table = rodgas.parameters()
-    own = lambda scope: [p["name"] for p in table if p["scope"] == scope]
-    assert classes == {"PhysicsArgs": own("physics"), "EngineArgs": own("engine"), "RunArgs": own("run")}
+    setting = lambda p: (p["config"] or "").startswith("observers.")
+    own = lambda scope: [p["name"] for p in table if p["scope"] == scope and not setting(p)]
+    assert classes == {
+        "PhysicsArgs": own("physics"),
+        "EngineArgs": own("engine"),
+        "ObserverArgs": [p["name"] for p in table if setting(p)],
+        "RunArgs": own("run"),
+    }
 
 
 def test_signatures_have_the_table_keywords_and_defaults():
@@ -81,7 +112,7 @@ def test_signatures_have_the_table_keywords_and_defaults():
         (rodgas.theory, names("physics")),
         (rodgas.curve, names("physics")),
         (rodgas.Simulation, names("physics", "engine")),
-        (rodgas.run, names("physics", "engine", "run") + ["progress"]),
+        (rodgas.run, names("physics", "engine", "run") + ["out", "checkpoint_every", "trajectory", "progress"]),
         (rodgas.sweep, ["threads"] + names("physics", "engine", "run") + ["progress"]),
     ]:
         kw = {n: p.default for n, p in inspect.signature(f).parameters.items() if p.kind == p.KEYWORD_ONLY}

@@ -43,11 +43,24 @@ def test_sweep_is_the_cli_sweep_bit_for_bit(cli, swept, tmp_path):
         for v, row in zip(values, rows):
             if col == "bath":
                 assert v == row[col]
-            elif col == "collisions":
-                assert bool(v) == (row[col] == "true")
+            elif values.dtype == bool:
+                assert row[col] in ("true", "false") and bool(v) == (row[col] == "true"), col
             else:
                 expected = float(row[col])
                 assert (np.isnan(v) and np.isnan(expected)) or v == expected, col
+
+
+def test_the_table_has_every_physics_parameter(swept):
+    """The columns come from the library's parameter table: every physics
+    entry (its config key) is one, momentum_conserving included."""
+    t = rodgas.sweep_table(swept)
+    for p in rodgas.parameters():
+        if p["scope"] == "physics":
+            assert p["config"] in t, p["name"]
+    assert t["momentum_conserving"].dtype == bool and not t["momentum_conserving"].any()
+    on = rodgas.sweep(restitution=[0.6, 0.8], momentum_conserving=True, **BASE)
+    assert rodgas.sweep_table(on)["momentum_conserving"].all()
+    assert list(t)[1:6] == ["n", "length", "density", "packing_fraction", "sigma"]
 
 
 def test_point_seeds_do_not_depend_on_threads(swept):

@@ -302,37 +302,26 @@ impl Manifest {
     }
 }
 
-type Col = (&'static str, fn(&Summary) -> String);
+/// A column of sweep.csv: its name, section of summary.json and key there
+/// ([`rodgas::params::ParamSpec::sweep_columns`]).
+type Col = (&'static str, &'static str, &'static str);
 
-/// The fixed columns of sweep.csv (besides `point` and the scalars).
-fn base_columns() -> Vec<Col> {
-    vec![
-        ("n", |s| s.params.n.to_string()),
-        ("length", |s| fmt_csv(s.params.length)),
-        ("density", |s| fmt_csv(s.derived.density)),
-        ("packing_fraction", |s| fmt_csv(s.derived.packing_fraction)),
-        ("sigma", |s| fmt_csv(s.params.sigma)),
-        ("mass", |s| fmt_csv(s.params.mass)),
-        ("restitution", |s| fmt_csv(s.params.restitution)),
-        ("gamma", |s| fmt_csv(s.params.gamma)),
-        ("bath_temperature", |s| fmt_csv(s.params.bath_temperature)),
-        ("bath", |s| s.params.bath.name().to_string()),
-        ("andersen_rate", |s| fmt_csv(s.params.andersen_rate)),
-        ("collisions", |s| s.params.collisions.to_string()),
-        ("dt", |s| fmt_csv(s.run.info.dt)),
-        ("warmup", |s| fmt_csv(s.run.info.warmup_time)),
-        ("time", |s| fmt_csv(s.run.info.production_time)),
-        ("blocks", |s| s.run.info.blocks.to_string()),
-        ("seed", |s| s.run.info.seed.to_string()),
-        ("n_collisions", |s| s.counters.collisions.to_string()),
-        ("guard_triggers", |s| s.counters.guard_triggers.to_string()),
-    ]
+/// A value of summary.json as a cell of sweep.csv: whole numbers and true
+/// or false as written, other numbers by [`fmt_csv`], names as they are.
+fn cell(v: &serde_json::Value) -> String {
+    match v {
+        serde_json::Value::Number(x) if x.is_u64() || x.is_i64() => x.to_string(),
+        serde_json::Value::Number(x) => fmt_csv(x.as_f64().unwrap_or(f64::NAN)),
+        serde_json::Value::String(t) => t.clone(),
+        serde_json::Value::Bool(b) => b.to_string(),
+        _ => fmt_csv(f64::NAN),
+    }
 }
 
 /// sweep.csv: one row per point: `point`, the swept key, every other
 /// parameter and run fact, then each scalar `NAME` and `NAME_stderr`.
 pub fn sweep_csv(swept: &str, summaries: &[Summary]) -> Result<Vec<u8>> {
-    let mut cols = base_columns();
+    let mut cols: Vec<Col> = rodgas::params::ParamSpec::sweep_columns();
     if let Some(i) = cols.iter().position(|c| c.0 == swept) {
         let c = cols.remove(i);
         cols.insert(0, c);
@@ -355,7 +344,13 @@ pub fn sweep_csv(swept: &str, summaries: &[Summary]) -> Result<Vec<u8>> {
     w.write_record(&header)?;
     for (k, s) in summaries.iter().enumerate() {
         let mut row = vec![k.to_string()];
-        row.extend(cols.iter().map(|c| (c.1)(s)));
+        let json = serde_json::to_value(s)?;
+        for &(_, section, key) in &cols {
+            let v = json.get(section).and_then(|x| x.get(key));
+            row.push(cell(
+                v.ok_or_else(|| anyhow!("summary.json has no {section}.{key}"))?,
+            ));
+        }
         for name in &scalars {
             let (m, e) = s
                 .observables

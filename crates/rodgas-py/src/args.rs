@@ -3,10 +3,14 @@
 //! The keywords are the command-line flags in snake_case, taken from the
 //! library's parameter table ([`rodgas::params::PARAMETERS`]: `--bath-temperature`
 //! is `bath_temperature`, `--guard-tc` is `guard_tc`, the switch
-//! `--no-collisions` is `no_collisions=True`), plus `observers` and
-//! `no_observers`. Values go to `Params::from_values` and
-//! `Controls::from_values`, which validate them once: every error is a
-//! `ValueError` carrying the CLI's one-line message.
+//! `--no-collisions` is `no_collisions=True`), plus `observers`,
+//! `no_observers` and, for `run` and `sweep`, every setting of the
+//! `[observers]` table of a config file under its TOML key
+//! (`velocity_pdf_bins=17`; [`observer_settings`], read from
+//! `ObserverConfig`'s serde form). Values go to `Params::from_values`,
+//! `Controls::from_values` and `ObserverConfig`'s deserializer, which
+//! validate them once: every error is a `ValueError` carrying the CLI's
+//! one-line message.
 
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -65,7 +69,46 @@ fn in_scope(of: Scope, scope: Scope) -> bool {
     }
 }
 
-/// The keywords of `scope`, in the order of `rodgas run --help`.
+/// The observer settings (the keys of a config file's `[observers]` table
+/// other than the observer switches) with their defaults: the non-boolean
+/// fields of `ObserverConfig`'s serde form, in the alphabetical order of
+/// its map.
+pub fn observer_settings() -> Vec<(String, serde_json::Value)> {
+    let v = serde_json::to_value(ObserverConfig::all()).expect("ObserverConfig serialises");
+    v.as_object()
+        .expect("ObserverConfig is a struct")
+        .iter()
+        .filter(|(_, x)| !x.is_boolean())
+        .map(|(k, x)| (k.clone(), x.clone()))
+        .collect()
+}
+
+/// The help of an observer setting.
+pub const SETTING_HELP: &str =
+    "Observer setting: the key of the [observers] table of a config file";
+/// What an observer setting's default None means.
+pub const SETTING_AUTOMATIC: &str = "automatic from the state point";
+
+/// The kind of an observer setting, found by asking `ObserverConfig`'s
+/// deserializer: "float" if it takes 0.5, else "int" if it takes 1, else
+/// "str".
+pub fn setting_kind(key: &str) -> &'static str {
+    let takes = |x: serde_json::Value| {
+        let mut v = serde_json::to_value(ObserverConfig::all()).expect("ObserverConfig serialises");
+        v[key] = x;
+        serde_json::from_value::<ObserverConfig>(v).is_ok()
+    };
+    if takes(serde_json::json!(0.5)) {
+        "float"
+    } else if takes(serde_json::json!(1)) {
+        "int"
+    } else {
+        "str"
+    }
+}
+
+/// The keywords of `scope`, in the order of `rodgas run --help`, then the
+/// observer settings.
 pub fn keywords(scope: Scope) -> Vec<String> {
     let mut out: Vec<String> = PARAMETERS
         .iter()
@@ -74,6 +117,7 @@ pub fn keywords(scope: Scope) -> Vec<String> {
         .collect();
     if scope == Scope::Run {
         out.extend([OBSERVERS.to_string(), NO_OBSERVERS.to_string()]);
+        out.extend(observer_settings().into_iter().map(|(k, _)| k));
     }
     out
 }
@@ -188,6 +232,59 @@ fn observers(base: &ObserverConfig, v: &Bound<'_, PyAny>) -> PyResult<ObserverCo
     base.with_observers(&list).map_err(param_error)
 }
 
+/// A Python value as the JSON value `ObserverConfig`'s deserializer reads:
+/// True/False, whole numbers (numpy's too), other numbers, strings.
+fn json_value(key: &str, v: &Bound<'_, PyAny>) -> PyResult<serde_json::Value> {
+    use serde_json::Value;
+    if let Ok(b) = v.cast::<PyBool>() {
+        return Ok(Value::Bool(b.is_true()));
+    }
+    if let Ok(s) = v.cast::<PyString>() {
+        return Ok(Value::String(s.to_string_lossy().into_owned()));
+    }
+    if !v.is_instance_of::<PyFloat>() {
+        if let Ok(i) = v.extract::<i64>() {
+            return Ok(Value::from(i));
+        }
+        if let Ok(u) = v.extract::<u64>() {
+            return Ok(Value::from(u));
+        }
+    }
+    match v.extract::<f64>() {
+        // A non-finite number has no JSON form: null, which no setting takes.
+        Ok(x) => Ok(serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number)),
+        Err(_) => Err(bad(format!(
+            "observers.{key} must be a number, got {}",
+            shown(v)
+        ))),
+    }
+}
+
+/// Apply observer settings on top of `base`, as a config file's
+/// `[observers]` table: each value is read on its own first, so that the
+/// message names a wrong one.
+fn overlay_settings(
+    base: &ObserverConfig,
+    given: &[(String, serde_json::Value)],
+) -> PyResult<ObserverConfig> {
+    let to_value = |c: &ObserverConfig| serde_json::to_value(c).expect("ObserverConfig serialises");
+    let mut merged = to_value(base);
+    for (k, val) in given {
+        let mut one = to_value(base);
+        one[k.as_str()] = val.clone();
+        if let Err(e) = serde_json::from_value::<ObserverConfig>(one) {
+            return Err(bad(format!("observers {e} for observers.{k}")));
+        }
+        merged[k.as_str()] = val.clone();
+    }
+    serde_json::from_value(merged).map_err(|e| bad(format!("observers {e}")))
+}
+
+/// Check observer settings as the CLI does (`observers.<name> must ...`).
+pub fn validate_observers(cfg: &ObserverConfig) -> PyResult<()> {
+    cfg.validate().map_err(|e| bad(format!("observers.{e}")))
+}
+
 /// Read the keywords of `scope` from `kwargs` (missing ones keep the CLI's
 /// defaults) and validate them once. `default_observers` is the observer
 /// set when `observers` is not given.
@@ -198,9 +295,22 @@ pub fn spec(
 ) -> PyResult<Spec> {
     let mut values: Vec<(&'static str, ParamValue)> = Vec::new();
     let mut obs = default_observers.clone();
+    let settings = if scope == Scope::Run {
+        observer_settings()
+    } else {
+        Vec::new()
+    };
+    let mut given_settings = Vec::new();
     if let Some(kw) = kwargs {
         for (k, v) in kw.iter() {
             let name: String = k.extract()?;
+            if settings.iter().any(|(s, _)| *s == name) {
+                // None keeps the default (for an optional setting: automatic).
+                if !v.is_none() {
+                    given_settings.push((name.clone(), json_value(&name, &v)?));
+                }
+                continue;
+            }
             if scope == Scope::Run && name == OBSERVERS {
                 obs = observers(&obs, &v)?;
                 continue;
@@ -238,7 +348,10 @@ pub fn spec(
     let params = Params::from_values(&values).map_err(param_error)?;
     let controls = Controls::from_values(&values, &params).map_err(param_error)?;
     if scope == Scope::Run {
-        obs.validate().map_err(|e| bad(format!("observers.{e}")))?;
+        // The settings leave the switches alone (and `observers` the
+        // settings), so the order of the two does not matter.
+        obs = overlay_settings(&obs, &given_settings)?;
+        validate_observers(&obs)?;
     }
     Ok(Spec {
         params,

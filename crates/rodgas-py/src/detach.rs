@@ -1,8 +1,11 @@
 //! Long Rust work with the GIL released: other Python threads run meanwhile,
 //! and the work checks for Ctrl-C (and other signal handlers that raise)
-//! every [`CHECK_EVERY`], so that `KeyboardInterrupt` arrives promptly.
+//! every [`CHECK_EVERY`], so that `KeyboardInterrupt` arrives promptly. A
+//! progress callback that returns False stops the work too (without an
+//! exception).
 
 use pyo3::prelude::*;
+use pyo3::types::PyBool;
 use std::time::{Duration, Instant};
 
 /// How often detached work re-attaches to run Python's signal handlers and
@@ -18,6 +21,8 @@ pub struct Watch {
     /// The first Python exception seen (KeyboardInterrupt, or one raised by
     /// the callback): the work stops and it is raised afterwards.
     pub error: Option<PyErr>,
+    /// Whether the callback returned False: the work stops, no exception.
+    pub stopped: bool,
 }
 
 impl Watch {
@@ -26,6 +31,7 @@ impl Watch {
             last: Instant::now(),
             callback,
             error: None,
+            stopped: false,
         }
     }
 
@@ -33,7 +39,7 @@ impl Watch {
     /// Cheap when called often: it attaches to Python at most every
     /// [`CHECK_EVERY`].
     pub fn tick(&mut self, done: u64, total: u64) -> bool {
-        if self.error.is_some() {
+        if self.halted() {
             return false;
         }
         if self.last.elapsed() < CHECK_EVERY {
@@ -43,26 +49,39 @@ impl Watch {
         self.check(done, total)
     }
 
-    /// Check signals and call the callback now.
+    /// Check signals and call the callback now; whether to go on.
     pub fn check(&mut self, done: u64, total: u64) -> bool {
-        let res = Python::attach(|py| -> PyResult<()> {
+        let res = Python::attach(|py| -> PyResult<bool> {
             py.check_signals()?;
             if let Some(cb) = &self.callback {
-                cb.call1(py, (done, total))?;
+                let r = cb.call1(py, (done, total))?;
+                let r = r.bind(py);
+                let stop = r.is_instance_of::<PyBool>() && !r.is_truthy()?;
+                return Ok(!stop);
             }
-            Ok(())
+            Ok(true)
         });
-        if let Err(e) = res {
-            self.error = Some(e);
-            return false;
+        match res {
+            Ok(go_on) => {
+                self.stopped |= !go_on;
+                go_on
+            }
+            Err(e) => {
+                self.error = Some(e);
+                false
+            }
         }
-        true
+    }
+
+    /// Whether the work is to stop: an exception, or the callback returned False.
+    pub fn halted(&self) -> bool {
+        self.error.is_some() || self.stopped
     }
 
     /// The end of the work: the callback sees the final count once (a bar
-    /// reaches 100%) unless the work stopped on an exception.
+    /// reaches 100%) unless the work was stopped.
     pub fn finish(&mut self, done: u64, total: u64) {
-        if self.error.is_none() && self.callback.is_some() {
+        if !self.halted() && self.callback.is_some() {
             self.check(done, total);
         }
     }
@@ -76,7 +95,8 @@ impl Watch {
     }
 }
 
-/// A progress argument from Python: `None` or a callable `f(done, total)`.
+/// A progress argument from Python: `None` or a callable `f(done, total)`
+/// (returning False stops the work).
 pub fn callback(progress: Option<Bound<'_, PyAny>>) -> PyResult<Option<Py<PyAny>>> {
     match progress {
         None => Ok(None),

@@ -7,6 +7,7 @@
 //! library values reach Python through their summary.json form ([`convert`]).
 
 pub mod args;
+pub mod checkpointed;
 pub mod convert;
 pub mod detach;
 pub mod results;
@@ -36,9 +37,13 @@ fn default_of<'py>(py: Python<'py>, spec: &ParamSpec) -> PyResult<Bound<'py, PyA
 }
 
 /// The keyword arguments: a list of dicts {name, kind, scope, sweepable,
-/// unit, help, default, automatic} in the order of `rodgas run --help`,
-/// from the library's parameter table (docstrings, signatures and stubs
-/// are built from it).
+/// unit, help, default, automatic, flag, config} in the order of `rodgas
+/// run --help`, from the library's parameter table, then the observer
+/// settings from `ObserverConfig`'s serde form ([`args::observer_settings`];
+/// docstrings, signatures and stubs are built from the list). `flag` is
+/// the option of `rodgas run` (None for an observer setting), `config` the
+/// key of a config file (`guard.tc`, `observers.msd_base`; None for the
+/// observer switches).
 #[pyfunction]
 fn parameters(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
     let list = PyList::empty(py);
@@ -64,6 +69,8 @@ fn parameters(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
             ParamKind::Bool => "bool",
         };
         let d = entry(&args::keyword(spec), kind, args::scope_of(spec))?;
+        d.set_item("flag", format!("--{}", spec.flag))?;
+        d.set_item("config", spec.key)?;
         d.set_item("sweepable", spec.sweepable)?;
         d.set_item("unit", spec.unit)?;
         d.set_item("help", spec.help)?;
@@ -84,6 +91,8 @@ fn parameters(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
         ),
     ] {
         let d = entry(name, kind, Scope::Run)?;
+        d.set_item("flag", format!("--{}", name.replace('_', "-")))?;
+        d.set_item("config", py.None())?;
         d.set_item("sweepable", false)?;
         d.set_item("unit", "")?;
         d.set_item("help", help)?;
@@ -93,6 +102,17 @@ fn parameters(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
             d.set_item("default", default)?;
         }
         d.set_item("automatic", "")?;
+        list.append(d)?;
+    }
+    for (name, default) in args::observer_settings() {
+        let d = entry(&name, args::setting_kind(&name), Scope::Run)?;
+        d.set_item("flag", py.None())?;
+        d.set_item("config", format!("observers.{name}"))?;
+        d.set_item("sweepable", false)?;
+        d.set_item("unit", "")?;
+        d.set_item("help", args::SETTING_HELP)?;
+        d.set_item("default", convert::loads(py, &default.to_string())?)?;
+        d.set_item("automatic", args::SETTING_AUTOMATIC)?;
         list.append(d)?;
     }
     Ok(list)
@@ -174,5 +194,7 @@ fn _rodgas(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(results::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(results::load, m)?)?;
     m.add_function(wrap_pyfunction!(results::point_seed, m)?)?;
+    m.add_function(wrap_pyfunction!(results::resume, m)?)?;
+    m.add_function(wrap_pyfunction!(results::sweep_columns, m)?)?;
     Ok(())
 }

@@ -3,6 +3,7 @@
 //! nothing else, so the numbers are the CLI's.
 
 use crate::args::{self, Scope, Spec};
+use crate::checkpointed;
 use crate::detach::{self, Watch, CHECK_EVERY};
 use crate::simulation::engine_error;
 use numpy::{PyArray1, PyReadonlyArray1};
@@ -11,8 +12,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 use rodgas::observe::ObserverConfig;
-use rodgas::results::{self, Column, ResultsError, RunFolder, Summary, Table, TableKind};
-use rodgas::run::Progress;
+use rodgas::results::{self, Column, ResultsError, RunFolder, Staging, Summary, Table, TableKind};
+use rodgas::run::{Progress, Runner};
 use rodgas::EngineError;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -25,7 +26,7 @@ pub struct Folder {
     inner: RunFolder,
 }
 
-fn results_error(e: ResultsError) -> PyErr {
+pub fn results_error(e: ResultsError) -> PyErr {
     match e {
         ResultsError::Read { .. } | ResultsError::Write { .. } => PyOSError::new_err(e.to_string()),
         other => PyValueError::new_err(other.to_string()),
@@ -117,35 +118,128 @@ fn simulate(spec: &Spec, progress: impl FnMut(Progress) -> bool) -> Result<RunFo
     ))
 }
 
-/// One state point; see the Python wrapper `rodgas.run`.
+/// The trajectory frames of `rodgas run --trajectory` without a number.
+pub const TRAJECTORY_FRAMES: usize = 500;
+
+/// `trajectory`: None or False (no trajectory), True
+/// ([`TRAJECTORY_FRAMES`] frames) or a number of frames, as `rodgas run
+/// --trajectory [FRAMES]` sets `observers.trajectory_frames`.
+fn trajectory_frames(v: &Bound<'_, PyAny>) -> PyResult<Option<usize>> {
+    if v.is_none() {
+        return Ok(None);
+    }
+    if let Ok(b) = v.cast::<pyo3::types::PyBool>() {
+        return Ok(b.is_true().then_some(TRAJECTORY_FRAMES));
+    }
+    if v.is_instance_of::<pyo3::types::PyFloat>() {
+        return Err(bad_trajectory(v));
+    }
+    v.extract::<usize>()
+        .map(Some)
+        .map_err(|_| bad_trajectory(v))
+}
+
+fn bad_trajectory(v: &Bound<'_, PyAny>) -> PyErr {
+    let shown = v
+        .repr()
+        .map(|r| r.to_string_lossy().into_owned())
+        .unwrap_or_else(|_| "?".into());
+    PyValueError::new_err(format!(
+        "trajectory must be True, False or a whole number of frames >= 0, got {shown}"
+    ))
+}
+
+/// Drive `runner` with the GIL released ([`checkpointed::drive`]), then raise
+/// the exception that stopped it, if any (after the folder is written).
+fn drive_detached(
+    py: Python<'_>,
+    runner: Runner,
+    how: &checkpointed::Drive,
+    staging: Option<Staging>,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<Folder> {
+    let (res, watch) = py.detach(|| {
+        let mut watch = Watch::new(progress);
+        let res = checkpointed::drive(runner, how, staging, &mut watch);
+        (res, watch)
+    });
+    let folder = res.map_err(checkpointed::Failure::into_py)?;
+    watch.into_result()?;
+    Ok(Folder { inner: folder })
+}
+
+/// One state point; see the Python wrapper `rodgas.run`. With `out`, the
+/// run folder is written there (as `rodgas run --out`), with checkpoints
+/// every `checkpoint_every` and when the run is stopped.
 #[pyfunction]
-#[pyo3(signature = (progress = None, **kwargs))]
+#[pyo3(signature = (progress = None, out = None, checkpoint_every = None, trajectory = None, **kwargs))]
 pub fn run(
     py: Python<'_>,
     progress: Option<Bound<'_, PyAny>>,
+    out: Option<PathBuf>,
+    checkpoint_every: Option<Bound<'_, PyAny>>,
+    trajectory: Option<Bound<'_, PyAny>>,
     kwargs: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Folder> {
-    let spec = args::spec(kwargs, Scope::Run, &ObserverConfig::all())?;
+    let mut spec = args::spec(kwargs, Scope::Run, &ObserverConfig::all())?;
+    if let Some(frames) = trajectory
+        .as_ref()
+        .map(trajectory_frames)
+        .transpose()?
+        .flatten()
+    {
+        spec.observers.trajectory_frames = frames;
+        args::validate_observers(&spec.observers)?;
+    }
+    let every = checkpoint_every
+        .as_ref()
+        .filter(|v| !v.is_none())
+        .map(checkpointed::duration)
+        .transpose()?;
+    if every.is_some() && out.is_none() {
+        return Err(PyValueError::new_err(
+            "checkpoint_every needs out=DIR: checkpoints are written into the run folder",
+        ));
+    }
+    let runner =
+        Runner::new(&spec.params, &spec.controls, &spec.observers).map_err(engine_error)?;
+    // Fail fast: the output folder must be writable before the run starts.
+    let staging = out
+        .as_deref()
+        .map(Staging::new)
+        .transpose()
+        .map_err(results_error)?;
+    let how = checkpointed::Drive {
+        dir: out.as_deref(),
+        every,
+        wall_before: 0.0,
+    };
+    drive_detached(py, runner, &how, staging, detach::callback(progress)?)
+}
+
+/// Continue the stopped run in `dir`; see the Python wrapper `rodgas.resume`.
+#[pyfunction]
+#[pyo3(signature = (dir, checkpoint_every = None, progress = None))]
+pub fn resume(
+    py: Python<'_>,
+    dir: PathBuf,
+    checkpoint_every: Option<Bound<'_, PyAny>>,
+    progress: Option<Bound<'_, PyAny>>,
+) -> PyResult<Folder> {
+    let given = checkpoint_every
+        .as_ref()
+        .filter(|v| !v.is_none())
+        .map(checkpointed::duration)
+        .transpose()?;
     let cb = detach::callback(progress)?;
-    let (res, watch) = py.detach(|| {
-        let mut watch = Watch::new(cb);
-        let mut last = (0, 0);
-        let res = simulate(&spec, |p| {
-            last = (p.steps_done, p.steps_total);
-            watch.tick(p.steps_done, p.steps_total)
-        });
-        if let Ok(f) = &res {
-            let r = &f.summary.run.info;
-            let total = r.warmup_steps + r.production_steps;
-            let done = if r.complete { total } else { last.0 };
-            watch.finish(done, total);
-        }
-        (res, watch)
-    });
-    watch.into_result()?;
-    Ok(Folder {
-        inner: res.map_err(engine_error)?,
-    })
+    let (runner, wall, saved_every) = checkpointed::load(&dir)?;
+    let staging = Staging::new(&dir).map_err(results_error)?;
+    let how = checkpointed::Drive {
+        dir: Some(&dir),
+        every: given.or(saved_every),
+        wall_before: wall,
+    };
+    drive_detached(py, runner, &how, Some(staging), cb)
 }
 
 /// One parameter over a list of values, the points in parallel; see the
@@ -253,4 +347,12 @@ pub fn sweep(
 #[pyfunction]
 pub fn point_seed(seed: u64, k: u64) -> u64 {
     rodgas::run::point_seed(seed, k)
+}
+
+/// The parameter columns of a sweep's table, as in `rodgas sweep`'s
+/// sweep.csv: (column name, section of summary.json, key in it)
+/// ([`rodgas::params::ParamSpec::sweep_columns`]).
+#[pyfunction]
+pub fn sweep_columns() -> Vec<(&'static str, &'static str, &'static str)> {
+    rodgas::params::ParamSpec::sweep_columns()
 }

@@ -689,6 +689,41 @@ impl Controls {
     }
 }
 
+impl ParamSpec {
+    /// The parameter columns of a sweep's table (`rodgas sweep`'s sweep.csv,
+    /// the Python `sweep_table`), in order, each as (column name, section
+    /// of summary.json, key in that section): the state point, every
+    /// [`Section::Physics`] entry of [`PARAMETERS`] in table order from
+    /// `params` (an entry given instead of another, `density` for `length`,
+    /// from `derived`, followed by the packing fraction); then what the run
+    /// used, from `run` (the bath step, warm-up and production times, blocks,
+    /// seed); then its collision and guard-trigger counts, from `counters`.
+    pub fn sweep_columns() -> Vec<(&'static str, &'static str, &'static str)> {
+        let mut out = Vec::new();
+        for spec in PARAMETERS
+            .iter()
+            .filter(|s| s.section() == Section::Physics)
+        {
+            if spec.replaces.is_some() {
+                out.push((spec.key, "derived", spec.key));
+                out.push(("packing_fraction", "derived", "packing_fraction"));
+            } else {
+                out.push((spec.key, "params", spec.key));
+            }
+        }
+        out.extend([
+            ("dt", "run", "dt"),
+            ("warmup", "run", "warmup_time"),
+            ("time", "run", "production_time"),
+            ("blocks", "run", "blocks"),
+            ("seed", "run", "seed"),
+            ("n_collisions", "counters", "collisions"),
+            ("guard_triggers", "counters", "guard_triggers"),
+        ]);
+        out
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
