@@ -2,9 +2,11 @@
 //!
 //! The Python extension module `rodgas._rodgas`, wrapped by the pure-Python
 //! package `rodgas` (python/rodgas/). It only calls the `rodgas` library:
-//! keyword arguments become validated `Params`/`Controls` ([`args`]), long
-//! work runs with the GIL released and watches for Ctrl-C ([`detach`]),
-//! library values reach Python through their summary.json form ([`convert`]).
+//! keyword arguments become validated `Params`/`Controls`/`ObserverConfig`
+//! ([`args`]), long work runs with the GIL released and watches for Ctrl-C
+//! ([`detach`]), runs with a run folder checkpoint and resume as the CLI's
+//! ([`checkpointed`]), library values reach Python through their
+//! summary.json form ([`convert`]).
 
 pub mod args;
 pub mod checkpointed;
