@@ -160,7 +160,9 @@ class Simulation(_rodgas.Simulation):
 
     ``step(k, progress=False)`` takes k bath steps, ``advance(time,
     progress=False)`` round(time/dt) of them; both release the GIL and raise
-    ``KeyboardInterrupt`` on Ctrl-C (the steps taken so far stay taken).
+    ``KeyboardInterrupt`` on Ctrl-C (the steps taken so far stay taken); a
+    callable ``progress`` returning False stops them early (``advance``
+    returns the steps taken).
     """
 
     def step(self, k: int = 1, progress: Any = False) -> None:
