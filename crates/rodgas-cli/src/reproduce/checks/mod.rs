@@ -347,7 +347,7 @@ pub fn max_z_check(
             &format!("{name}: no {row} with an error from {MIN_GROUPS_FOR_MAX_Z} groups"),
             fig,
             CheckKind::Exact,
-            &format!("no {row} has an error from {MIN_ERROR_GROUPS} groups of blocks"),
+            &format!("no {row} has an error from {MIN_GROUPS_FOR_MAX_Z} groups of blocks"),
         ),
     }
 }
