@@ -413,29 +413,20 @@ fn overlay_observers(
     table: &toml::Table,
     origin: &str,
 ) -> Result<ObserverConfig> {
-    let mut v = serde_json::to_value(base)?;
-    let obj = v.as_object_mut().expect("ObserverConfig is a struct");
+    let mut cfg = base.clone();
     for (k, val) in table {
-        if !obj.contains_key(k) {
-            let known: Vec<&String> = obj.keys().collect();
+        if cfg.value(k).is_none() {
             bail!(
                 "config key `observers.{k}` is unknown{origin} (known keys in [observers]: {})",
-                known
-                    .iter()
-                    .map(|s| s.as_str())
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                base.keys().collect::<Vec<_>>().join(", ")
             );
         }
-        // Each value on its own first, so that a wrong one is named.
-        let mut one = serde_json::to_value(base)?;
-        one[k] = serde_json::to_value(val)?;
-        if let Err(e) = serde_json::from_value::<ObserverConfig>(one) {
-            bail!("observers {e} for observers.{k}{origin}");
+        // A value of the wrong type is named.
+        if let Err(e) = cfg.set(k, serde_json::to_value(val)?) {
+            bail!("observers {} for observers.{k}{origin}", e.rule);
         }
-        obj.insert(k.clone(), serde_json::to_value(val)?);
     }
-    serde_json::from_value(v).map_err(|e| anyhow!("observers {e}{origin}"))
+    Ok(cfg)
 }
 
 /// `--observers all|none|a,b,c`.

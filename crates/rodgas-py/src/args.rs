@@ -17,7 +17,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
 use rodgas::observe::ObserverConfig;
 use rodgas::params::{ParamError, ParamKind, ParamSpec, ParamValue, Section, PARAMETERS};
-use rodgas::{Controls, Params};
+use rodgas::{Controls, Params, Plan};
 
 /// Which keywords a function takes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -261,23 +261,18 @@ fn json_value(key: &str, v: &Bound<'_, PyAny>) -> PyResult<serde_json::Value> {
 }
 
 /// Apply observer settings on top of `base`, as a config file's
-/// `[observers]` table: each value is read on its own first, so that the
-/// message names a wrong one.
+/// `[observers]` table ([`ObserverConfig::set`]: a value of the wrong type
+/// is named).
 fn overlay_settings(
     base: &ObserverConfig,
     given: &[(String, serde_json::Value)],
 ) -> PyResult<ObserverConfig> {
-    let to_value = |c: &ObserverConfig| serde_json::to_value(c).expect("ObserverConfig serialises");
-    let mut merged = to_value(base);
+    let mut cfg = base.clone();
     for (k, val) in given {
-        let mut one = to_value(base);
-        one[k.as_str()] = val.clone();
-        if let Err(e) = serde_json::from_value::<ObserverConfig>(one) {
-            return Err(bad(format!("observers {e} for observers.{k}")));
-        }
-        merged[k.as_str()] = val.clone();
+        cfg.set(k, val.clone())
+            .map_err(|e| bad(format!("observers {} for observers.{k}", e.rule)))?;
     }
-    serde_json::from_value(merged).map_err(|e| bad(format!("observers {e}")))
+    Ok(cfg)
 }
 
 /// Check observer settings as the CLI does (`observers.<name> must ...`).
@@ -293,6 +288,47 @@ pub fn spec(
     scope: Scope,
     default_observers: &ObserverConfig,
 ) -> PyResult<Spec> {
+    let (values, observers) = gather(kwargs, scope, default_observers)?;
+    let params = Params::from_values(&values).map_err(param_error)?;
+    let controls = Controls::from_values(&values, &params).map_err(param_error)?;
+    if scope == Scope::Run {
+        validate_observers(&observers)?;
+    }
+    Ok(Spec {
+        params,
+        controls,
+        observers,
+    })
+}
+
+/// The plan of a run from the keywords of `run` and `sweep` (missing ones
+/// keep the CLI's defaults): every rule checked once, by
+/// [`rodgas::Plan::new`]. `trajectory` frames, when given, replace the
+/// `trajectory_frames` setting (as `rodgas run --trajectory` does the
+/// config file's).
+pub fn plan(
+    kwargs: Option<&Bound<'_, PyDict>>,
+    default_observers: &ObserverConfig,
+    trajectory: Option<usize>,
+) -> PyResult<Plan> {
+    let (values, mut observers) = gather(kwargs, Scope::Run, default_observers)?;
+    if let Some(frames) = trajectory {
+        observers
+            .set("trajectory_frames", frames.into())
+            .map_err(|e| param_error(e.within("observers")))?;
+    }
+    let params = Params::with_values(&values).map_err(param_error)?;
+    let controls = Controls::with_values(&values, &params).map_err(param_error)?;
+    Plan::new(&params, &controls, &observers).map_err(param_error)
+}
+
+/// The keywords of `scope` as parameter values (applied, not validated)
+/// and the observer options.
+fn gather(
+    kwargs: Option<&Bound<'_, PyDict>>,
+    scope: Scope,
+    default_observers: &ObserverConfig,
+) -> PyResult<(Vec<(&'static str, ParamValue)>, ObserverConfig)> {
     let mut values: Vec<(&'static str, ParamValue)> = Vec::new();
     let mut obs = default_observers.clone();
     let settings = if scope == Scope::Run {
@@ -345,17 +381,10 @@ pub fn spec(
             }
         }
     }
-    let params = Params::from_values(&values).map_err(param_error)?;
-    let controls = Controls::from_values(&values, &params).map_err(param_error)?;
     if scope == Scope::Run {
         // The settings leave the switches alone (and `observers` the
         // settings), so the order of the two does not matter.
         obs = overlay_settings(&obs, &given_settings)?;
-        validate_observers(&obs)?;
     }
-    Ok(Spec {
-        params,
-        controls,
-        observers: obs,
-    })
+    Ok((values, obs))
 }

@@ -2,7 +2,7 @@
 //! `Result` ([`Folder`]): the library's run loop and `rodgas::results`,
 //! nothing else, so the numbers are the CLI's.
 
-use crate::args::{self, Scope, Spec};
+use crate::args;
 use crate::checkpointed;
 use crate::detach::{self, Watch, CHECK_EVERY};
 use crate::simulation::engine_error;
@@ -14,10 +14,9 @@ use rayon::prelude::*;
 use rodgas::observe::ObserverConfig;
 use rodgas::results::{self, Column, ResultsError, RunFolder, Staging, Summary, Table, TableKind};
 use rodgas::run::{Progress, Runner};
-use rodgas::EngineError;
+use rodgas::{EngineError, Plan};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::time::Instant;
 
 /// A run folder in memory (summary.json and its tables): what a Python
 /// `rodgas.Result` holds.
@@ -102,20 +101,11 @@ pub fn load(py: Python<'_>, dir: PathBuf) -> PyResult<Folder> {
     Ok(Folder { inner })
 }
 
-/// Run one state point as the CLI does: the library's run loop with the
-/// observers of `spec`, then its run folder. `progress` gets the run loop's
-/// progress and says whether to go on.
-fn simulate(spec: &Spec, progress: impl FnMut(Progress) -> bool) -> Result<RunFolder, EngineError> {
-    let t0 = Instant::now();
-    let outcome =
-        rodgas::run::run_configured(&spec.params, &spec.controls, &spec.observers, progress)?;
-    Ok(RunFolder::from_outcome(
-        &spec.params,
-        &spec.controls,
-        &spec.observers,
-        outcome,
-        t0.elapsed().as_secs_f64(),
-    ))
+/// Run one planned state point as the CLI does: the library's path from a
+/// plan to its run folder ([`rodgas::results::run_to_folder`]). `progress`
+/// gets the run loop's progress and says whether to go on.
+fn simulate(plan: &Plan, progress: impl FnMut(Progress) -> bool) -> Result<RunFolder, EngineError> {
+    rodgas::results::run_to_folder(plan, progress)
 }
 
 /// The trajectory frames of `rodgas run --trajectory` without a number.
@@ -181,16 +171,12 @@ pub fn run(
     trajectory: Option<Bound<'_, PyAny>>,
     kwargs: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Folder> {
-    let mut spec = args::spec(kwargs, Scope::Run, &ObserverConfig::all())?;
-    if let Some(frames) = trajectory
+    let frames = trajectory
         .as_ref()
         .map(trajectory_frames)
         .transpose()?
-        .flatten()
-    {
-        spec.observers.trajectory_frames = frames;
-        args::validate_observers(&spec.observers)?;
-    }
+        .flatten();
+    let plan = args::plan(kwargs, &ObserverConfig::all(), frames)?;
     let every = checkpoint_every
         .as_ref()
         .filter(|v| !v.is_none())
@@ -201,8 +187,7 @@ pub fn run(
             "checkpoint_every needs out=DIR: checkpoints are written into the run folder",
         ));
     }
-    let runner =
-        Runner::new(&spec.params, &spec.controls, &spec.observers).map_err(engine_error)?;
+    let runner = Runner::from_plan(&plan).map_err(engine_error)?;
     // Fail fast: the output folder must be writable before the run starts.
     let staging = out
         .as_deref()
@@ -269,21 +254,14 @@ pub fn sweep(
     let mut specs = Vec::with_capacity(values.len());
     for (k, v) in values.iter().enumerate() {
         base.set_item(key, v)?;
-        let mut spec = args::spec(Some(&base), Scope::Run, &ObserverConfig::scalars_only())
-            .map_err(|e| {
-                let shown = args::display_value(key, v);
-                PyValueError::new_err(format!("point {k} ({key}={shown}): {}", e.value(py)))
-            })?;
-        spec.controls.seed = rodgas::run::point_seed(spec.controls.seed, k as u64);
-        specs.push(spec);
+        let plan = args::plan(Some(&base), &ObserverConfig::scalars_only(), None).map_err(|e| {
+            let shown = args::display_value(key, v);
+            PyValueError::new_err(format!("point {k} ({key}={shown}): {}", e.value(py)))
+        })?;
+        let seed = rodgas::run::point_seed(plan.controls().seed, k as u64);
+        specs.push(plan.with_seed(seed));
     }
-    let total: u64 = specs
-        .iter()
-        .map(|s| {
-            rodgas::run::layout(&s.params, &s.controls)
-                .map_or(0, |l| l.warmup_steps + l.production_steps())
-        })
-        .sum();
+    let total: u64 = specs.iter().map(|s| s.layout().total_steps()).sum();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
         .build()

@@ -190,7 +190,7 @@ pub fn duration(plan: &Plan) -> RunCost {
     let rod_steps = steps as f64 * n;
     let rate = if !theory::collisions_active(p) {
         0.0
-    } else if p.restitution == 1.0 {
+    } else if plan.model().law.is_elastic() {
         theory::elastic_collision_rate_limit(p.mean_free_path(), p.bath_temperature, p.mass)
     } else {
         theory::collision_rate_estimate(p)
@@ -255,7 +255,7 @@ pub const WARMUP_WARN_RELAXATION_TIMES: f64 = 5.0;
 /// The scheme's long-time diffusion coefficient of a free rod in the
 /// Kramers bath over the exact T_b/(m gamma), at x = gamma tau:
 /// (1 - e^{-2x})/(2x). Within a step a rod flies the deterministic
-/// v0 (1 - e^{-gamma t})/gamma (DESIGN §2) and the noise arrives at the step
+/// v0 (1 - e^{-gamma t})/gamma (docs/physics.md §2) and the noise arrives at the step
 /// end, so the displacement per step is v_k phi(tau) with v_k the exact OU
 /// velocity at the step ends (correlation e^{-x} per step): summing,
 /// D = phi^2 (T_b/m) (1 + e^{-x}) / (2 tau (1 - e^{-x})), phi = (1 - e^{-x})/gamma,
@@ -271,11 +271,11 @@ pub fn scheme_diffusion_ratio(x: f64) -> f64 {
 
 /// Warnings about a run's settings (empty when there is nothing to say):
 /// - a bath step far above the mean collision time tau_c, when the bath
-///   kicks at the end of every step. DESIGN §2: tau must be small against
+///   kicks at the end of every step. docs/physics.md §2: tau must be small against
 ///   tau_c, the ratio changes the physics (large kicks between many
 ///   collisions make a different, clustered gas); tau_c = lambda
 ///   sqrt(m/T_g) is paper Eq. (tauc) with T_g of Eq. (Tg);
-/// - a Kramers step with gamma tau not small (DESIGN §2: tau must be small
+/// - a Kramers step with gamma tau not small (docs/physics.md §2: tau must be small
 ///   against 1/gamma): velocities stay exact, but positions diffuse with
 ///   [`scheme_diffusion_ratio`] of the exact coefficient;
 /// - a warm-up shorter than [`WARMUP_WARN_RELAXATION_TIMES`] bath

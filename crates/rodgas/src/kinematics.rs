@@ -9,7 +9,7 @@
 
 /// Approach speed, in units of sqrt(T_b/m) (of sqrt(1/m) when T_b = 0),
 /// above which a collision counts as "fast": the rate of fast collisions
-/// does not depend on the collapse guard (DESIGN §3).
+/// does not depend on the collapse guard (docs/physics.md §3).
 pub const FAST_COLLISION_SPEED: f64 = 1e-3;
 
 /// phi(t) = (1 - e^{-gamma t})/gamma \[time\]: the distance covered per unit of
@@ -40,7 +40,7 @@ pub fn flight_time_for_factor(gamma: f64, d: f64) -> Option<f64> {
 
 /// Time to contact of a pair whose gap is `gap` (>= 0 when valid) and whose
 /// approach speed is `approach` (v_left - v_right), both at the same instant,
-/// under a common friction gamma: t* = -ln(1 - gamma g/u)/gamma (DESIGN §2).
+/// under a common friction gamma: t* = -ln(1 - gamma g/u)/gamma (docs/physics.md §2).
 /// `None` when they do not approach or friction stops them first.
 #[inline(always)]
 pub fn time_to_contact(gamma: f64, gap: f64, approach: f64) -> Option<f64> {

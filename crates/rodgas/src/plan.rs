@@ -82,6 +82,13 @@ impl Plan {
         &self.layout
     }
 
+    /// The same plan with master seed `seed` (the seed has no rule to
+    /// check: a sweep gives each point its own, [`crate::run::point_seed`]).
+    pub fn with_seed(mut self, seed: u64) -> Self {
+        self.controls.seed = seed;
+        self
+    }
+
     /// Refuse the run when it takes more than `max_steps` bath steps.
     pub fn check_steps(&self) -> Result<(), ParamError> {
         check_steps(&self.layout, self.controls.max_steps)

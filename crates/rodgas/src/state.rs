@@ -30,12 +30,7 @@ impl State {
     pub fn lattice(p: &Params, noise: &Noise) -> Self {
         let n = p.n;
         let a = p.length / n as f64;
-        let t0 = if p.bath_temperature > 0.0 {
-            p.bath_temperature
-        } else {
-            1.0
-        };
-        let sd = (t0 / p.mass).sqrt();
+        let sd = (p.bath().temperature_scale() / p.mass).sqrt();
         let key = noise.step_key(0, Purpose::Init);
         let x = (0..n).map(|i| (i as f64 + 0.5) * a).collect();
         let v = (0..n).map(|i| sd * key.rod(i as u64).gaussian()).collect();
@@ -54,7 +49,7 @@ impl State {
     /// a uniform random partition of the free length F = L - N sigma, drawn
     /// as F E_i / sum E (E_i independent standard exponentials). This is the
     /// exact equilibrium of elastic rods (configurational weight uniform on
-    /// the simplex of gaps, DESIGN §4), so long-wavelength density modes,
+    /// the simplex of gaps, docs/physics.md §4), so long-wavelength density modes,
     /// which relax in ~ S(0)/(D0 k^2), need no warm-up to build up from a
     /// lattice. For free rods (sigma is ignored) it is the ideal gas.
     pub fn equilibrium(p: &Params, noise: &Noise) -> Self {

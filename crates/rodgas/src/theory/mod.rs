@@ -97,7 +97,7 @@ fn packing_complement(p: &Params) -> f64 {
 /// at T_b > 0: no dissipation (r = 1, or no collisions) and a bath that
 /// brings the velocities to the Maxwellian at T_b ([`Bath::thermalizes`]).
 fn is_equilibrium(p: &Params) -> bool {
-    (p.restitution == 1.0 || !collisions_active(p))
+    (p.model().law.is_elastic() || !collisions_active(p))
         && Bath::of(p).thermalizes()
         && p.bath_temperature > 0.0
 }

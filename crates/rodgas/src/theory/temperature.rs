@@ -73,8 +73,13 @@ pub fn solve_temperature_cubic(a: f64, bath_temperature: f64) -> f64 {
 /// u = T_b/T_g - 1 (u = +inf for the kicks bath; 0 without dissipation).
 pub(super) fn temperature_balance(p: &Params) -> (f64, f64) {
     let t_b = p.bath_temperature;
+    // The paper's balance assumes one restitution for every impact; a law
+    // that depends on the impact has no such closed form here (NaN).
     let dissipation = if collisions_active(p) {
-        dissipation_factor(p.restitution)
+        p.model()
+            .law
+            .constant_restitution()
+            .map_or(f64::NAN, dissipation_factor)
     } else {
         0.0
     };
