@@ -251,7 +251,7 @@ fn finish_run(
     let drive = Drive {
         dir: out,
         every,
-        stop,
+        stop: Some(stop),
         wall_before,
     };
     let sim = crate::drive::drive(runner, &drive, staging, |p| {

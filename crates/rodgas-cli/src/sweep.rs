@@ -179,7 +179,7 @@ pub fn run_points_checkpointed(
             let drive = Drive {
                 dir: Some(&dir),
                 every,
-                stop: opts.stop,
+                stop: Some(opts.stop),
                 wall_before,
             };
             let sim = crate::drive::drive(runner, &drive, Some(staging), |p| {

@@ -153,7 +153,7 @@ fn drive_detached(
         let res = checkpointed::drive(runner, how, staging, &mut watch);
         (res, watch)
     });
-    let folder = res.map_err(checkpointed::Failure::into_py)?;
+    let folder = res.map_err(checkpointed::drive_error)?;
     watch.into_result()?;
     Ok(Folder { inner: folder })
 }
@@ -197,6 +197,7 @@ pub fn run(
     let how = checkpointed::Drive {
         dir: out.as_deref(),
         every,
+        stop: None,
         wall_before: 0.0,
     };
     drive_detached(py, runner, &how, staging, detach::callback(progress)?)
@@ -222,6 +223,7 @@ pub fn resume(
     let how = checkpointed::Drive {
         dir: Some(&dir),
         every: given.or(saved_every),
+        stop: None,
         wall_before: wall,
     };
     drive_detached(py, runner, &how, Some(staging), cb)

@@ -42,11 +42,12 @@
 //! std::fs::remove_dir_all(&dir).unwrap();
 //! ```
 
-// The modules from the top layer down (ARCHITECTURE.md, "Layers"; the
-// test `tests/layers.rs` holds every `use crate::` to this order).
+// The modules' layers are listed in ARCHITECTURE.md ("Layers"); the test
+// `tests/layers.rs` holds every `crate::` path to that order.
 pub mod atomic;
 pub mod budget;
 pub mod checkpoint;
+pub mod drive;
 pub mod engine;
 pub mod fmt;
 pub mod kinematics;
