@@ -41,30 +41,6 @@ fn measure(p: &Params, dt: Option<f64>, time: f64, seed: u64) -> (Estimate, Esti
     )
 }
 
-/// Weighted least-squares line y = a + b x: (a, se(a), b, chi^2).
-fn fit_line(x: &[f64], y: &[Estimate]) -> (f64, f64, f64, f64) {
-    let w: Vec<f64> = y.iter().map(|e| 1.0 / (e.stderr * e.stderr)).collect();
-    let sw: f64 = w.iter().sum();
-    let sx: f64 = w.iter().zip(x).map(|(w, x)| w * x).sum();
-    let sxx: f64 = w.iter().zip(x).map(|(w, x)| w * x * x).sum();
-    let sy: f64 = w.iter().zip(y).map(|(w, y)| w * y.mean).sum();
-    let sxy: f64 = w
-        .iter()
-        .zip(x)
-        .zip(y)
-        .map(|((w, x), y)| w * x * y.mean)
-        .sum();
-    let det = sw * sxx - sx * sx;
-    let a = (sxx * sy - sx * sxy) / det;
-    let b = (sw * sxy - sx * sy) / det;
-    let chi2 = x
-        .iter()
-        .zip(y)
-        .map(|(x, y)| ((y.mean - a - b * x) / y.stderr).powi(2))
-        .sum();
-    (a, (sxx / det).sqrt(), b, chi2)
-}
-
 /// chi^2 of the line through three points (1 degree of freedom) below
 /// 10.83 (probability 0.001); the intercept within 4 combined standard
 /// errors of the default-step run and within 2% of it (a relative bound
@@ -91,7 +67,7 @@ fn temperature_and_pressure_converge_linearly_in_the_bath_step() {
     let (t0, p0, dt0) = measure(&p, None, time, seed + 4);
     eprintln!("default tau = {dt0:.5}: T_g = {t0:?}, P = {p0:?}");
     for (name, ys, def) in [("T_g", &ts, t0), ("P", &ps, p0)] {
-        let (a, se_a, b, chi2) = fit_line(&dts, ys);
+        let (a, se_a, b, chi2) = physics::fit_line(&dts, ys);
         let se = (se_a * se_a + def.stderr * def.stderr).sqrt();
         let z = (a - def.mean) / se;
         eprintln!(

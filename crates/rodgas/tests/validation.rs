@@ -5,6 +5,9 @@
 //!
 //! They print the numbers quoted in BENCHMARKS.md.
 
+#[path = "common/physics.rs"]
+mod physics;
+
 use rodgas::observe::{Observer, Thermo};
 use rodgas::results::Observable;
 use rodgas::{run, Controls, Estimate, Params};
@@ -30,25 +33,6 @@ fn collapse_point() -> Params {
         restitution: 0.6,
         ..Params::default()
     }
-}
-
-/// Weighted least-squares line y = a + b x; returns (a, se(a), b).
-fn fit_line(x: &[f64], y: &[Estimate]) -> (f64, f64, f64) {
-    let w: Vec<f64> = y.iter().map(|e| 1.0 / (e.stderr * e.stderr)).collect();
-    let sw: f64 = w.iter().sum();
-    let sx: f64 = w.iter().zip(x).map(|(w, x)| w * x).sum();
-    let sxx: f64 = w.iter().zip(x).map(|(w, x)| w * x * x).sum();
-    let sy: f64 = w.iter().zip(y).map(|(w, y)| w * y.mean).sum();
-    let sxy: f64 = w
-        .iter()
-        .zip(x)
-        .zip(y)
-        .map(|((w, x), y)| w * x * y.mean)
-        .sum();
-    let det = sw * sxx - sx * sx;
-    let a = (sxx * sy - sx * sxy) / det;
-    let b = (sw * sxy - sx * sy) / det;
-    (a, (sxx / det).sqrt(), b)
 }
 
 /// dt convergence: T_g and P at several bath steps, extrapolated linearly to
@@ -95,7 +79,7 @@ fn dt_convergence_at_collapse_point() {
         t_def.mean, t_def.stderr, p_def.mean, p_def.stderr, counters.guard_triggers
     );
     for (name, ys, def) in [("T_g", &ts, t_def), ("P", &ps, p_def)] {
-        let (a, se_a, b) = fit_line(&xs, ys);
+        let (a, se_a, b, _) = physics::fit_line(&xs, ys);
         let bias = b * dt0;
         eprintln!(
             "{name}: extrapolated dt->0 = {a:.5} ± {se_a:.5}, slope {b:.4}/time; bias of the default dt = {bias:.2e} (stat. error {:.2e}); default - extrapolation = {:.2e}",

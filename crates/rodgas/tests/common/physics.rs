@@ -76,3 +76,13 @@ pub fn assert_close(name: &str, e: Estimate, expected: f64, rel: f64) {
         e.mean
     );
 }
+
+/// Weighted least-squares line y = a + b x through estimates
+/// ([`rodgas::stats::fit::weighted_line_fit`]): (a, se(a), b, chi^2), the
+/// intercept's error not scaled by the fit's chi^2.
+pub fn fit_line(x: &[f64], y: &[Estimate]) -> (f64, f64, f64, f64) {
+    let (mean, stderr): (Vec<f64>, Vec<f64>) = y.iter().map(|e| (e.mean, e.stderr)).unzip();
+    let f = rodgas::stats::fit::weighted_line_fit(x, &mean, &stderr)
+        .expect("at least three points with errors");
+    (f.intercept, f.var_intercept.sqrt(), f.slope, f.chi2)
+}
