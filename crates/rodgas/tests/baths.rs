@@ -16,7 +16,10 @@
 //! (rods, or disjoint time windows), fixed seeds, z < 5 and a relative
 //! bound of 5 standard errors at the run's length or more.
 
-use rodgas::{BathKind, Controls, Engine, Estimate, Params};
+#[path = "common/physics.rs"]
+mod physics;
+
+use rodgas::{BathKind, Engine, Estimate, Params};
 
 fn free_rods(bath: BathKind, n: usize) -> Params {
     Params {
@@ -31,17 +34,6 @@ fn free_rods(bath: BathKind, n: usize) -> Params {
         andersen_rate: 0.43,
         collisions: false,
         momentum_conserving: false,
-    }
-}
-
-fn controls(dt: f64, seed: u64) -> Controls {
-    Controls {
-        dt: Some(dt),
-        warmup: 0.0,
-        time: 1e4,
-        blocks: 4,
-        seed,
-        ..Controls::default()
     }
 }
 
@@ -76,7 +68,7 @@ fn andersen_free_rods_velocity_correlation_and_diffusion() {
         .iter()
         .map(|l| (l / (nu * dt)).round() as usize)
         .collect();
-    let mut e = Engine::new(&p, &controls(dt, 31)).unwrap();
+    let mut e = Engine::new(&p, &physics::controls(dt, 31)).unwrap();
     let windows = 40;
     let (mut c, mut msd) = (
         vec![Vec::new(); lags_nu.len()],
@@ -140,7 +132,7 @@ fn andersen_free_rods_velocity_correlation_and_diffusion() {
 fn kicks_velocity_variance_grows_linearly() {
     let p = free_rods(BathKind::Kicks, 50_000);
     let dt = 0.02;
-    let mut e = Engine::new(&p, &controls(dt, 32)).unwrap();
+    let mut e = Engine::new(&p, &physics::controls(dt, 32)).unwrap();
     let v0 = e.state().v.clone();
     let mut done = 0;
     for steps in [50usize, 200, 800] {

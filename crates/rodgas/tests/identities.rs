@@ -18,6 +18,9 @@
 //! relaxation time) and a relative bound. Each runs in a few seconds
 //! (release).
 
+#[path = "common/physics.rs"]
+mod physics;
+
 use rodgas::observe::{Observer, Thermo};
 use rodgas::results::Observable;
 use rodgas::{run, BathKind, Collision, Controls, Engine, Estimate, Params};
@@ -36,17 +39,6 @@ fn odd_point(bath: BathKind) -> Params {
         andersen_rate: 0.43,
         collisions: true,
         momentum_conserving: false,
-    }
-}
-
-fn controls(dt: f64, seed: u64) -> Controls {
-    Controls {
-        dt: Some(dt),
-        warmup: 0.0,
-        time: 1e4,
-        blocks: 4,
-        seed,
-        ..Controls::default()
     }
 }
 
@@ -162,7 +154,7 @@ struct Budgets {
 }
 
 fn budgets(p: &Params, dt: f64, seed: u64, warmup: usize, steps: usize, kick_sd: f64) -> Budgets {
-    let mut e = Engine::new(p, &controls(dt, seed)).unwrap();
+    let mut e = Engine::new(p, &physics::controls(dt, seed)).unwrap();
     for _ in 0..warmup {
         e.step().unwrap();
     }

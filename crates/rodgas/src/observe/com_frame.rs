@@ -31,7 +31,7 @@
 //! S_v(k) needs no frame: v~(k) at k = 2 pi n/N, n != 0, does not change
 //! when the same V is subtracted from every v_j.
 
-use super::pdf::{histogram_bytes, velocity_pdf_table, VelocityPdfOptions};
+use super::pdf::{histogram_memory, velocity_pdf_table, VelocityPdfOptions};
 use super::thermo::{kinetic_snapshot, KineticColumns};
 use super::{Context, Describe, MemoryTerm, NoOptions};
 use super::{Layout, Observer, StepInfo};
@@ -153,13 +153,8 @@ impl Describe for ComFrame {
     type Options = NoOptions;
     fn memory(_: &NoOptions, cx: &Context, out: &mut Vec<MemoryTerm>) {
         let o = cx.config.options::<VelocityPdfOptions>();
-        let bytes = histogram_bytes(o.velocity_pdf_bins, cx.layout.blocks);
-        out.push(MemoryTerm::new(
-            "observers.velocity_pdf_bins",
-            Self::NAME,
-            bytes,
-        ));
-        out.push(MemoryTerm::new("n", Self::NAME, 8.0 * cx.params.n as f64));
+        let key = "observers.velocity_pdf_bins";
+        histogram_memory(out, cx, Self::NAME, key, o.velocity_pdf_bins, 8.0);
     }
     fn build(_: &NoOptions, cx: &Context) -> Option<Box<dyn Observer + Send>> {
         let o = cx.config.options::<VelocityPdfOptions>();

@@ -337,9 +337,19 @@ impl Observer for CollisionTimePdf {
     }
 }
 
-/// Bytes of a blocked histogram of `bins` bins over `blocks` blocks.
-pub(crate) fn histogram_bytes(bins: usize, blocks: usize) -> f64 {
-    8.0 * bins as f64 * (blocks as f64 + 2.0)
+/// The memory of a histogram observer: its blocked histogram of `bins`
+/// bins (sized by the option `bins_key`) and `per_rod` bytes for each rod.
+pub(crate) fn histogram_memory(
+    out: &mut Vec<MemoryTerm>,
+    cx: &Context,
+    what: &'static str,
+    bins_key: &'static str,
+    bins: usize,
+    per_rod: f64,
+) {
+    let bytes = 8.0 * bins as f64 * (cx.layout.blocks as f64 + 2.0);
+    out.push(MemoryTerm::new(bins_key, what, bytes));
+    out.push(MemoryTerm::new("n", what, per_rod * cx.params.n as f64));
 }
 
 /// The options of P(v) (also the range and bins of the centre-of-mass
@@ -373,13 +383,14 @@ impl Describe for VelocityPdf {
     const NAME: &'static str = "velocity_pdf";
     type Options = VelocityPdfOptions;
     fn memory(o: &VelocityPdfOptions, cx: &Context, out: &mut Vec<MemoryTerm>) {
-        let bytes = histogram_bytes(o.velocity_pdf_bins, cx.layout.blocks);
-        out.push(MemoryTerm::new(
-            "observers.velocity_pdf_bins",
+        histogram_memory(
+            out,
+            cx,
             Self::NAME,
-            bytes,
-        ));
-        out.push(MemoryTerm::new("n", Self::NAME, 0.0));
+            "observers.velocity_pdf_bins",
+            o.velocity_pdf_bins,
+            0.0,
+        );
     }
     fn build(o: &VelocityPdfOptions, cx: &Context) -> Option<Box<dyn Observer + Send>> {
         let a = o.velocity_pdf_range * cx.scales.thermal_speed;
@@ -423,13 +434,14 @@ impl Describe for SpacingPdf {
     const NAME: &'static str = "spacing_pdf";
     type Options = SpacingPdfOptions;
     fn memory(o: &SpacingPdfOptions, cx: &Context, out: &mut Vec<MemoryTerm>) {
-        let bytes = histogram_bytes(o.spacing_pdf_bins, cx.layout.blocks);
-        out.push(MemoryTerm::new(
-            "observers.spacing_pdf_bins",
+        histogram_memory(
+            out,
+            cx,
             Self::NAME,
-            bytes,
-        ));
-        out.push(MemoryTerm::new("n", Self::NAME, 8.0 * cx.params.n as f64));
+            "observers.spacing_pdf_bins",
+            o.spacing_pdf_bins,
+            8.0,
+        );
     }
     fn build(o: &SpacingPdfOptions, cx: &Context) -> Option<Box<dyn Observer + Send>> {
         let p = cx.params;
@@ -487,13 +499,14 @@ impl Describe for CollisionTimePdf {
         true
     }
     fn memory(o: &CollisionTimePdfOptions, cx: &Context, out: &mut Vec<MemoryTerm>) {
-        let bytes = histogram_bytes(o.collision_time_pdf_bins, cx.layout.blocks);
-        out.push(MemoryTerm::new(
-            "observers.collision_time_pdf_bins",
+        histogram_memory(
+            out,
+            cx,
             Self::NAME,
-            bytes,
-        ));
-        out.push(MemoryTerm::new("n", Self::NAME, 8.0 * cx.params.n as f64));
+            "observers.collision_time_pdf_bins",
+            o.collision_time_pdf_bins,
+            8.0,
+        );
     }
     fn build(o: &CollisionTimePdfOptions, cx: &Context) -> Option<Box<dyn Observer + Send>> {
         Some(Box::new(CollisionTimePdf::new(

@@ -2,8 +2,12 @@
 //! `tests/queues.rs`): random hard-rod states, their controls, and the
 //! proptest strategy that draws a whole system.
 
+#[path = "physics.rs"]
+mod physics;
+pub use physics::controls;
+
 use proptest::prelude::*;
-use rodgas::{BathKind, Controls, Params, State};
+use rodgas::{BathKind, Params, State};
 
 /// A random hard-rod state: gaps drawn as random fractions of the free length.
 pub fn random_state(p: &Params, gaps: &[f64], v: &[f64], offset: f64) -> State {
@@ -23,18 +27,6 @@ pub fn random_state(p: &Params, gaps: &[f64], v: &[f64], offset: f64) -> State {
         length: p.length,
         sigma: p.sigma,
         mass: p.mass,
-    }
-}
-
-/// Controls with a fixed bath step `dt`, no warm-up and 4 blocks.
-pub fn controls(dt: f64, seed: u64) -> Controls {
-    Controls {
-        dt: Some(dt),
-        warmup: 0.0,
-        time: 1e4,
-        blocks: 4,
-        seed,
-        ..Controls::default()
     }
 }
 

@@ -1,6 +1,7 @@
 //! What the physics tests (`tests/elastic.rs`, `tests/edges.rs`,
 //! `tests/budget.rs`) share: the thermodynamic scalars of a run, one-rod
-//! displacements over many seeds, and the statistical check.
+//! displacements over many seeds, the statistical check, the controls of
+//! a fixed bath step and a weighted line fit.
 
 // Each test file that includes this module uses a part of it.
 #![allow(dead_code)]
@@ -85,4 +86,16 @@ pub fn fit_line(x: &[f64], y: &[Estimate]) -> (f64, f64, f64, f64) {
     let f = rodgas::stats::fit::weighted_line_fit(x, &mean, &stderr)
         .expect("at least three points with errors");
     (f.intercept, f.var_intercept.sqrt(), f.slope, f.chi2)
+}
+
+/// Controls with a fixed bath step `dt`, no warm-up and 4 blocks.
+pub fn controls(dt: f64, seed: u64) -> Controls {
+    Controls {
+        dt: Some(dt),
+        warmup: 0.0,
+        time: 1e4,
+        blocks: 4,
+        seed,
+        ..Controls::default()
+    }
 }
